@@ -1,0 +1,25 @@
+# tcf's primary config. Each group selects a registered plugin by name (see `tcf-plugins`);
+# `tcf --cfg job` prints the composed config, `tcf GROUP=NAME GROUP.KEY=VALUE` overrides it.
+defaults:
+  - tcf_schema
+  - sensor: kinect
+  - segmenter: null
+  - collision: null
+  - planner: null
+  - reachability: null
+  - robot: pybullet
+  - scene: default
+  - override hydra/job_logging: tcf
+  - override hydra/hydra_logging: tcf
+  - _self_
+
+seed: 0
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false

@@ -1,0 +1,142 @@
+"""Running a tcf Hydra app with one-line errors and a JSON result line.
+
+Every tcf command is a Hydra app built with :func:`hydra_app`. Errors a user can cause
+(unknown plugin, bad override, missing file, typed :class:`tcf.errors.TcfError`) are
+printed as one line ``<prog>: error: <problem> (fix: <what to do>)`` with a non-zero exit;
+``HYDRA_FULL_ERROR=1`` shows the full traceback instead. :func:`emit_result` prints the
+command's results as the last line of stdout.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import re
+import sys
+from typing import Any, Callable
+
+from omegaconf import DictConfig
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException, ValidationError
+
+from tcf.errors import TcfError
+from tcf.registry import KIND_NAMES, Registry, get_registry
+
+log = logging.getLogger("tcf")
+
+
+def emit_result(result: dict[str, Any]) -> None:
+    """Print ``result`` as one JSON object: the last line of stdout, for scripts and sweeps."""
+    sys.stdout.write(json.dumps(result, default=_plain) + "\n")
+    sys.stdout.flush()
+
+
+def _plain(value: Any) -> Any:
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    return str(value)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _schema_keys(registry: Registry, object_type: str | None) -> tuple[str, list[str]] | None:
+    """(``kind/name``, its keys) of the backend whose config class is called ``object_type``."""
+    if not object_type:
+        return None
+    import dataclasses
+
+    for spec in registry.specs():
+        if spec.config.__name__ == object_type:
+            return f"{spec.kind}/{spec.name}", [f.name for f in dataclasses.fields(spec.config)]
+    return None
+
+
+def describe_error(exc: BaseException, registry: Registry) -> str:
+    """One line naming the problem and the fix, for any exception a tcf command can raise."""
+    from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
+
+    if isinstance(exc, TcfError):
+        return exc.one_line()
+    if isinstance(exc, MissingConfigException):
+        missing = exc.missing_cfg_file or ""
+        match = re.search(r"Could not find '([^']+)'", str(exc))
+        missing = match.group(1) if match else missing
+        group, _, name = missing.rpartition("/")
+        if group in KIND_NAMES:
+            return registry.not_found(group, name).one_line()
+        options = ", ".join(exc.options or [])
+        if group:
+            return _one_line(f"unknown {group} option {name!r}; available: {options or 'none'} (fix: choose one with {group}=NAME)")
+        return _one_line(f"config {missing!r} not found (fix: check the name; available: {options or 'none'})")
+    if isinstance(exc, OverrideParseException):
+        return _one_line(f"cannot parse override {exc.override!r}: {exc.message} (fix: write KEY=VALUE, quote values with spaces)")
+    if isinstance(exc, ConfigCompositionException):
+        cause = exc.__cause__
+        override = re.search(r"override '?([^'\s]+?)'?\.?(\s|$)", str(exc))
+        where = f"override {override.group(1)!r}" if override else "config"
+        if isinstance(cause, OmegaConfBaseException):
+            first = str(cause).splitlines()[0]
+            key = getattr(cause, "full_key", None) or ""
+            owner = _schema_keys(registry, getattr(cause, "object_type_str", None) or _object_type(cause))
+            if isinstance(cause, (ConfigKeyError, ConfigAttributeError)) and owner:
+                return _one_line(
+                    f"bad {where}: {first} of plugin {owner[0]} (fix: valid keys are {', '.join(owner[1])})"
+                )
+            if isinstance(cause, ValidationError):
+                plugin = f" of plugin {owner[0]}" if owner else ""
+                example = _default_of(registry, owner[0], key) if owner else None
+                fix = f"give a value of the key's type, e.g. {key}={example}" if example else "give a value of the key's type"
+                return _one_line(f"bad {where}: {first} (key {key}{plugin}) (fix: {fix})")
+            return _one_line(f"bad {where}: {first}")
+        return _one_line(str(exc).split("\n\n")[0]) + (" (fix: to add a new key use +KEY=VALUE)" if "append" in str(exc) else "")
+    if isinstance(exc, OmegaConfBaseException):
+        return _one_line(f"config error: {str(exc).splitlines()[0]}")
+    return _one_line(f"{type(exc).__name__}: {exc} (set HYDRA_FULL_ERROR=1 for the traceback)")
+
+
+def _default_of(registry: Registry, owner: str, key: str) -> str | None:
+    """The default value of ``key``'s last part in the config of backend ``owner`` (``kind/name``)."""
+    import dataclasses
+
+    kind, _, name = owner.partition("/")
+    field_name = key.rsplit(".", 1)[-1]
+    for f in dataclasses.fields(registry.get(kind, name).config):
+        if f.name == field_name:
+            value = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
+            return str(value).replace(" ", "")
+    return None
+
+
+def _object_type(exc: OmegaConfBaseException) -> str | None:
+    obj = getattr(exc, "object_type", None)
+    return getattr(obj, "__name__", None)
+
+
+def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
+    """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``."""
+
+    def main() -> None:
+        import hydra
+
+        from tcf.config import CONF_DIR, register_configs
+
+        registry = get_registry()
+        register_configs(registry)
+        full_error = os.environ.get("HYDRA_FULL_ERROR", "") == "1"
+        # Hydra re-raises (instead of printing its own multi-line report) when this is set.
+        os.environ["HYDRA_FULL_ERROR"] = "1"
+        app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(task)
+        try:
+            app()
+        except KeyboardInterrupt:
+            sys.stderr.write(f"{prog}: interrupted\n")
+            sys.exit(130)
+        except Exception as exc:
+            if full_error:
+                raise
+            sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
+            sys.exit(getattr(exc, "exit_code", 1) or 1)
+
+    return main

@@ -1,0 +1,61 @@
+"""Typed errors of tcf.
+
+Every error a user can cause is a :class:`TcfError`: its message names the problem and
+its ``fix`` says what to do. The CLI prints ``tcf: error: <message> (fix: <fix>)`` as one
+line and exits non-zero; library users catch the type they care about.
+"""
+
+from __future__ import annotations
+
+
+class TcfError(Exception):
+    """Base of every tcf error: a problem a user can act on."""
+
+    exit_code: int = 2
+
+    def __init__(self, message: str, fix: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.fix = fix
+
+    def one_line(self) -> str:
+        """The message and the fix as one line, as the CLI prints it."""
+        text = " ".join(self.message.split())
+        if self.fix:
+            text += f" (fix: {' '.join(self.fix.split())})"
+        return text
+
+    def __str__(self) -> str:
+        return self.one_line()
+
+
+class ConfigError(TcfError):
+    """A configuration value or key is wrong (unknown key, bad type, bad value)."""
+
+
+class PluginError(TcfError):
+    """A plugin cannot be found, loaded or instantiated."""
+
+
+class PluginNotFoundError(PluginError):
+    """No plugin of that kind has that name."""
+
+
+class PluginUnavailableError(PluginError):
+    """The plugin is registered but its dependencies do not import here."""
+
+
+class SceneError(TcfError):
+    """A scene file or scene specification is missing, unreadable or invalid."""
+
+
+class SensorError(TcfError):
+    """A depth sensor could not produce a capture."""
+
+
+class RobotError(TcfError):
+    """The robot backend failed (simulation, execution, rendering)."""
+
+
+class InputFileError(TcfError):
+    """A user-given file is missing, unreadable or malformed."""

@@ -1,0 +1,31 @@
+"""Parameters of the parallel gripper, as measured in the thesis (Sec. 1.5, Fig. 1.6).
+
+The tool frame has its origin at the fingers' closing point, z along the approach
+direction (out of the palm, towards the object) and y along the closing direction. All
+values are metres. The robot backend's gripper is described by the same parameters, so
+the state generator's gripper model and the simulated gripper agree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class GripperParams:
+    """The thesis gripper: opening width 7 cm, closing width 3 cm, finger height 4.5 cm."""
+
+    opening_width: float = 0.07  # distance between the fingers when open (m)
+    closing_width: float = 0.03  # distance between the fingers when closed (m)
+    finger_width: float = 0.02  # finger extent across the closing direction (m)
+    finger_thickness: float = 0.01  # finger extent along the closing direction (m)
+    finger_height: float = 0.045  # finger length along the approach direction (m)
+    palm_width: float = 0.12  # gripper body extent along the closing direction (m)
+    palm_height: float = 0.06  # gripper body extent along the approach direction (m)
+    palm_depth: float = 0.04  # gripper body extent across the closing direction (m)
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.closing_width < self.opening_width:
+            raise ValueError(
+                f"gripper closing_width ({self.closing_width} m) must be below opening_width ({self.opening_width} m)"
+            )

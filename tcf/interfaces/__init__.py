@@ -1,0 +1,36 @@
+"""The six swappable parts of tcf, one ``typing.Protocol`` per kind.
+
+A plugin's factory returns an object that satisfies the protocol of its kind; the core
+only calls the methods documented here. ``KINDS`` is the list of kinds the registry
+knows, which are also the names of the Hydra config groups.
+"""
+
+from tcf.interfaces.collision import CollisionChecker
+from tcf.interfaces.planner import SymbolicPlanner
+from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
+from tcf.interfaces.robot import ArmModel, RobotBackend, TrajectoryResult
+from tcf.interfaces.segmenter import Segmenter
+from tcf.interfaces.sensor import Capture, DepthSensor
+
+KINDS: dict[str, type] = {
+    "sensor": DepthSensor,
+    "segmenter": Segmenter,
+    "collision": CollisionChecker,
+    "planner": SymbolicPlanner,
+    "reachability": ReachabilityChecker,
+    "robot": RobotBackend,
+}
+
+__all__ = [
+    "KINDS",
+    "ArmModel",
+    "Capture",
+    "CollisionChecker",
+    "DepthSensor",
+    "ReachabilityChecker",
+    "ReachabilityResult",
+    "RobotBackend",
+    "Segmenter",
+    "SymbolicPlanner",
+    "TrajectoryResult",
+]

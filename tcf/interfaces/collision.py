@@ -1,0 +1,32 @@
+"""The collision checker: convex shapes, placements, boolean collision and distance.
+
+Contract: shapes are convex hulls of (N, 3) vertices given in the shape's own frame (m);
+placements are :class:`Pose` in one common frame. ``distance`` is the minimum separation
+(m), 0 or negative when the shapes touch or overlap (backends differ inside, so only its
+sign is compared there). ``collide_many`` answers a batch of pairs in one call.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, Sequence, runtime_checkable
+
+import numpy as np
+
+from tcf.pose import Pose
+
+
+@runtime_checkable
+class CollisionChecker(Protocol):
+    """Narrow-phase queries between convex shapes."""
+
+    def convex(self, vertices: np.ndarray) -> Any:
+        """A backend shape for the convex hull of (N, 3) vertices in its own frame (m)."""
+
+    def collide(self, a: Any, pose_a: Pose, b: Any, pose_b: Pose) -> bool:
+        """True when the placed shapes intersect."""
+
+    def distance(self, a: Any, pose_a: Pose, b: Any, pose_b: Pose) -> float:
+        """Minimum distance (m) between the placed shapes; <= 0 when they touch."""
+
+    def collide_many(self, pairs: Sequence[tuple[Any, Pose, Any, Pose]]) -> np.ndarray:
+        """(len(pairs),) bool: ``collide`` for each pair."""

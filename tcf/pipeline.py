@@ -1,0 +1,110 @@
+"""Building the configured backends and capturing a scene: the first stage of every run.
+
+The backends are built from the composed config through the registry (never imported
+here), the scene is resolved and loaded into the robot backend, and the sensor captures
+it. :func:`write_capture` writes what a capture holds into a run folder.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from tcf.errors import ConfigError
+from tcf.interfaces.robot import RobotBackend
+from tcf.interfaces.sensor import Capture, DepthSensor
+from tcf.registry import BuildContext, Registry, get_registry
+from tcf.scenes.resolve import resolve_scene, write_scene
+from tcf.scenes.spec import SceneSpec
+
+log = logging.getLogger("tcf")
+
+
+@dataclass
+class World:
+    """The scene loaded into a robot backend, with the sensor that watches it."""
+
+    scene: SceneSpec
+    robot: RobotBackend
+    sensor: DepthSensor
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def close(self) -> None:
+        """Release the robot backend."""
+        self.robot.close()
+
+
+def build(kind: str, cfg: DictConfig, ctx: BuildContext, registry: Registry | None = None) -> Any:
+    """Instantiate the backend that ``cfg[kind]`` selects."""
+    node = cfg.get(kind)
+    if node is None:
+        raise ConfigError(f"no {kind} selected", f"choose one with {kind}=NAME (see `tcf-plugins`)")
+    return (registry or get_registry()).create(kind, node, ctx)
+
+
+def make_world(cfg: DictConfig, run_dir: Path | None = None, registry: Registry | None = None) -> World:
+    """Resolve the scene, build the robot backend and the sensor, and load the scene."""
+    timings: dict[str, float] = {}
+    ctx = BuildContext(seed=int(cfg.seed), run_dir=run_dir)
+    t0 = time.perf_counter()
+    scene = resolve_scene(cfg.scene)
+    timings["scene"] = time.perf_counter() - t0
+    log.info("scene %s: %d objects", scene.name, len(scene.objects))
+
+    t0 = time.perf_counter()
+    robot = build("robot", cfg, ctx, registry)
+    ctx.robot = robot
+    try:
+        robot.load_scene(scene)
+        sensor = build("sensor", cfg, ctx, registry)
+    except BaseException:
+        robot.close()
+        raise
+    timings["load"] = time.perf_counter() - t0
+    log.info("robot %s loaded the scene in %.2f s", cfg.robot.name, timings["load"])
+    return World(scene, robot, sensor, timings)
+
+
+def depth_png(depth: np.ndarray) -> np.ndarray:
+    """uint16 depth in millimetres, 0 where invalid (the usual depth-PNG convention)."""
+    mm = np.where(np.isfinite(depth), np.round(depth * 1000.0), 0.0)
+    return np.clip(mm, 0, 65535).astype(np.uint16)
+
+
+def write_capture(capture: Capture, run_dir: Path, images: bool = True, cloud: bool = True) -> dict[str, Any]:
+    """Write ``cloud.ply``, ``rgb.png``, ``depth.png`` and ``capture.json``; returns the JSON record."""
+    import cv2
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    if cloud:
+        capture.cloud.write_ply(run_dir / "cloud.ply")
+    if images:
+        cv2.imwrite(str(run_dir / "rgb.png"), cv2.cvtColor(capture.rgb, cv2.COLOR_RGB2BGR))
+        cv2.imwrite(str(run_dir / "depth.png"), depth_png(capture.depth))
+    record = {
+        "frame": capture.cloud.frame,
+        "points": len(capture.cloud),
+        "valid_points": capture.cloud.num_valid,
+        "image_shape": list(capture.depth.shape),
+        "intrinsics": capture.intrinsics.to_dict(),
+        "extrinsics": {"camera_in_world": capture.pose.to_dict(), "matrix": capture.pose.matrix.tolist()},
+        "depth_png": "uint16 millimetres, 0 = no measurement",
+        "timings": {**capture.timings, "write": time.perf_counter() - t0},
+    }
+    (run_dir / "capture.json").write_text(json.dumps(record, indent=2) + "\n")
+    return record
+
+
+def write_resolved(cfg: DictConfig, scene: SceneSpec, run_dir: Path) -> None:
+    """Write the resolved scene (``scene.yaml``, loadable with ``scene.file=``) and config."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_scene(scene, run_dir / "scene.yaml")
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))

@@ -1,0 +1,154 @@
+"""Rigid transforms (SE(3)) with named frames.
+
+A :class:`Pose` ``T`` with ``frame="world"`` and ``child="camera"`` maps coordinates in the
+child frame to the parent frame: ``p_world = T.rotation @ p_camera + T.translation``.
+Translations are in metres, angles in radians, quaternions in (x, y, z, w) order as
+PyBullet and SciPy use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+
+def _as_matrix3(rotation: np.ndarray) -> np.ndarray:
+    rotation = np.asarray(rotation, dtype=float)
+    if rotation.shape != (3, 3):
+        raise ValueError(f"rotation must be a 3x3 matrix, got shape {rotation.shape}")
+    return rotation
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rigid transform from frame ``child`` to frame ``frame``.
+
+    Attributes:
+        rotation: 3x3 rotation matrix.
+        translation: (3,) translation in metres, expressed in ``frame``.
+        frame: name of the parent (reference) frame, e.g. ``"world"``.
+        child: name of the frame this pose places, e.g. ``"camera"`` or ``"o0"``.
+    """
+
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
+    translation: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    frame: str = "world"
+    child: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "rotation", _as_matrix3(self.rotation))
+        t = np.asarray(self.translation, dtype=float).reshape(3)
+        object.__setattr__(self, "translation", t)
+
+    # construction -------------------------------------------------------------------
+    @classmethod
+    def identity(cls, frame: str = "world", child: str = "") -> Pose:
+        """The identity transform between ``child`` and ``frame``."""
+        return cls(np.eye(3), np.zeros(3), frame, child)
+
+    @classmethod
+    def from_matrix(cls, matrix: np.ndarray, frame: str = "world", child: str = "") -> Pose:
+        """Build from a 4x4 homogeneous matrix (translation in metres)."""
+        m = np.asarray(matrix, dtype=float)
+        if m.shape != (4, 4):
+            raise ValueError(f"homogeneous matrix must be 4x4, got shape {m.shape}")
+        return cls(m[:3, :3], m[:3, 3], frame, child)
+
+    @classmethod
+    def from_quat(
+        cls, translation: np.ndarray, quat_xyzw: np.ndarray, frame: str = "world", child: str = ""
+    ) -> Pose:
+        """Build from a translation (m) and a unit quaternion in (x, y, z, w) order."""
+        return cls(Rotation.from_quat(np.asarray(quat_xyzw, float)).as_matrix(), translation, frame, child)
+
+    @classmethod
+    def from_rpy(
+        cls, translation: np.ndarray, rpy: np.ndarray, frame: str = "world", child: str = ""
+    ) -> Pose:
+        """Build from a translation (m) and roll, pitch, yaw (rad) about fixed x, y, z axes."""
+        return cls(Rotation.from_euler("xyz", np.asarray(rpy, float)).as_matrix(), translation, frame, child)
+
+    @classmethod
+    def look_at(
+        cls,
+        eye: np.ndarray,
+        target: np.ndarray,
+        up: np.ndarray = (0.0, 0.0, 1.0),
+        frame: str = "world",
+        child: str = "camera",
+    ) -> Pose:
+        """Pose of an OpenCV camera (x right, y down, z forward) at ``eye`` looking at ``target``.
+
+        ``up`` is a hint for the image's up direction in ``frame``; when it is parallel to the
+        viewing direction, the frame's x axis is used instead.
+        """
+        eye = np.asarray(eye, float)
+        z = np.asarray(target, float) - eye
+        norm = np.linalg.norm(z)
+        if norm < 1e-9:
+            raise ValueError("look_at: eye and target coincide")
+        z /= norm
+        up = np.asarray(up, float)
+        if np.linalg.norm(np.cross(z, up)) < 1e-6:
+            up = np.array([1.0, 0.0, 0.0])
+        x = np.cross(z, -up)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        return cls(np.column_stack([x, y, z]), eye, frame, child)
+
+    # conversion ---------------------------------------------------------------------
+    @property
+    def matrix(self) -> np.ndarray:
+        """The 4x4 homogeneous matrix."""
+        m = np.eye(4)
+        m[:3, :3] = self.rotation
+        m[:3, 3] = self.translation
+        return m
+
+    @property
+    def quat_xyzw(self) -> np.ndarray:
+        """The rotation as a unit quaternion (x, y, z, w)."""
+        return Rotation.from_matrix(self.rotation).as_quat()
+
+    @property
+    def rpy(self) -> np.ndarray:
+        """The rotation as roll, pitch, yaw (rad) about fixed x, y, z axes."""
+        return Rotation.from_matrix(self.rotation).as_euler("xyz")
+
+    # algebra ------------------------------------------------------------------------
+    def __matmul__(self, other: Pose) -> Pose:
+        """Compose: ``(A @ B)`` maps ``B.child`` coordinates into ``A.frame``."""
+        if self.child and other.frame and self.child != other.frame:
+            raise ValueError(f"cannot compose {self.frame}<-{self.child} with {other.frame}<-{other.child}")
+        return Pose(
+            self.rotation @ other.rotation,
+            self.rotation @ other.translation + self.translation,
+            self.frame,
+            other.child,
+        )
+
+    def inverse(self) -> Pose:
+        """The inverse transform (``child`` <- ``frame``)."""
+        rt = self.rotation.T
+        return Pose(rt, -rt @ self.translation, self.child, self.frame)
+
+    def apply(self, points: np.ndarray) -> np.ndarray:
+        """Map (N, 3) or (3,) points from ``child`` into ``frame`` coordinates (m)."""
+        pts = np.asarray(points, float)
+        return pts @ self.rotation.T + self.translation
+
+    def to_dict(self) -> dict:
+        """JSON-friendly form: frames, translation (m), quaternion (x, y, z, w)."""
+        return {
+            "frame": self.frame,
+            "child": self.child,
+            "translation": [float(v) for v in self.translation],
+            "quat_xyzw": [float(v) for v in self.quat_xyzw],
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Pose:
+        """Inverse of :meth:`to_dict`."""
+        return cls.from_quat(data["translation"], data["quat_xyzw"], data.get("frame", "world"), data.get("child", ""))

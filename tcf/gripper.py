@@ -20,11 +20,17 @@ class GripperParams:
     finger_width: float = 0.02  # finger extent across the closing direction (m)
     finger_thickness: float = 0.01  # finger extent along the closing direction (m)
     finger_height: float = 0.045  # finger length along the approach direction (m)
+    closing_point_to_tip: float = 0.0225  # fingertip to the closing point along the approach (m); thesis: mid-finger
     palm_width: float = 0.12  # gripper body extent along the closing direction (m)
     palm_height: float = 0.06  # gripper body extent along the approach direction (m)
     palm_depth: float = 0.04  # gripper body extent across the closing direction (m)
 
     def __post_init__(self) -> None:
+        if not 0.0 <= self.closing_point_to_tip <= self.finger_height:
+            raise ValueError(
+                f"gripper closing_point_to_tip ({self.closing_point_to_tip} m) must lie on the finger "
+                f"(0..finger_height={self.finger_height} m)"
+            )
         if not 0.0 <= self.closing_width < self.opening_width:
             raise ValueError(
                 f"gripper closing_width ({self.closing_width} m) must be below opening_width ({self.opening_width} m)"

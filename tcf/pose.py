@@ -93,7 +93,7 @@ class Pose:
         up = np.asarray(up, float)
         if np.linalg.norm(np.cross(z, up)) < 1e-6:
             up = np.array([1.0, 0.0, 0.0])
-        x = np.cross(z, -up)
+        x = np.cross(z, up)
         x /= np.linalg.norm(x)
         y = np.cross(z, x)
         return cls(np.column_stack([x, y, z]), eye, frame, child)

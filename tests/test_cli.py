@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 pytestmark = [pytest.mark.pybullet, pytest.mark.kinect]
 

@@ -114,6 +114,13 @@ def _object_type(exc: OmegaConfBaseException) -> str | None:
     return getattr(obj, "__name__", None)
 
 
+def _is_multirun() -> bool:
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
     """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``."""
 
@@ -127,7 +134,20 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         full_error = os.environ.get("HYDRA_FULL_ERROR", "") == "1"
         # Hydra re-raises (instead of printing its own multi-line report) when this is set.
         os.environ["HYDRA_FULL_ERROR"] = "1"
-        app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(task)
+
+        def job(cfg: DictConfig) -> Any:
+            try:
+                return task(cfg)
+            except Exception as exc:
+                if full_error or _is_multirun():
+                    raise  # a sweep reports the failed job and its overrides itself
+                # Report here: past this point Hydra adds its own "Error executing job" line.
+                sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
+                raise SystemExit(getattr(exc, "exit_code", 1) or 1) from exc
+
+        job.__name__ = task.__name__  # Hydra names the job (and its log file) after the function
+        job.__module__ = task.__module__
+        app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(job)
         try:
             app()
         except KeyboardInterrupt:

@@ -3,7 +3,7 @@
 Frames: every pose is in ``world`` (the robot base frame, z up). Joint values are radians,
 widths metres, durations seconds of simulated time.
 
-Contract (checked by ``tcf.testing.contracts.RobotContract``):
+Contract (checked by ``tcf.testing.contracts.RobotContract``, defined in ``tcf/testing/robot_contract.py``):
 - ``load_scene`` builds the table, the bin and the objects of a :class:`SceneSpec` and puts
   the arm at ``arm.home``; calling it again replaces the previous scene.
 - ``object_poses`` returns the ground-truth pose of every object still in the scene, keyed
@@ -11,7 +11,7 @@ Contract (checked by ``tcf.testing.contracts.RobotContract``):
 - ``execute_trajectory`` follows joint-space waypoints with physics stepping (objects react)
   and reports the joint error at the end; it never teleports objects.
 - ``set_gripper`` moves the fingers towards a width and returns the width reached
-  (smaller than asked when an object is between the fingers).
+  (larger than asked when closing on an object between the fingers).
 - ``render`` returns RGB, z-depth (m) and a segmentation mask for a camera pose in ``world``.
 - The same scene, seed and commands give the same result (deterministic stepping).
 """

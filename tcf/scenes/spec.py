@@ -39,7 +39,9 @@ class BinSpec:
     """An open, static box the grasped objects are dropped into; its rim is at ``rim_height``."""
 
     center: List[float] = field(default_factory=lambda: [0.15, -0.55])  # x, y (m)
-    size: List[float] = field(default_factory=lambda: [0.30, 0.30, 0.15])  # outer x, y, depth (m)
+    # Outer x, y, depth (m). 0.20 m in x so that, centred at x = 0.15, it ends at the default
+    # table's near edge (x = 0.25) instead of reaching 5 cm under the table top.
+    size: List[float] = field(default_factory=lambda: [0.20, 0.30, 0.15])
     rim_height: float = 0.0  # z of the rim in world (m)
     wall: float = 0.01  # wall thickness (m)
     color: List[float] = field(default_factory=lambda: [0.2, 0.2, 0.25, 1.0])

@@ -16,3 +16,7 @@ root:
   level: INFO
   handlers: [console, file]
 disable_existing_loggers: false
+loggers:
+  # tcf prints its own one-line error; Hydra's "Error executing job with overrides" would repeat it.
+  hydra.core.utils:
+    level: CRITICAL

@@ -1,0 +1,79 @@
+"""Parameters of the PyBullet robot backend (the Hydra structured config of ``robot=pybullet``).
+
+SI units throughout: metres, radians, seconds, kilograms, newtons (newton-metres for the
+revolute joints). Only OmegaConf-friendly types, and no heavy import: this module is
+imported when plugins are listed and configs are composed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+# Arm up and back: shoulder tilted back (-1.7 rad), elbow folded, hand pointing down with
+# the tool at about (0.07, 0, 0.41) m, behind the table's near edge (x = 0.25 m). Checked by
+# rendering (tests/test_pybullet_render.py): from cameras above the table and the thesis's
+# Kinect pose, all looking at (0.55, 0, 0), no robot pixel covers the table top.
+# Joint order: panda_joint1..7 (rad).
+DEFAULT_HOME = [0.0, -1.7, 0.0, -2.8, 0.0, 1.1, 0.785398]
+
+
+@dataclass
+class PybulletConfig:
+    """PyBullet backend parameters (SI units; see the comments for each field)."""
+
+    name: str = "pybullet"
+
+    # --- engine -------------------------------------------------------------------------
+    time_step: float = 1.0 / 240.0  # physics step (s); PyBullet's tuned default
+    solver_iterations: int = 150  # constraint solver iterations per step (more = stiffer grasps)
+    gravity: List[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])  # in world (m/s^2)
+    load_settle_time: float = 0.5  # simulated time (s) objects settle after load_scene (stacks come to rest)
+    remove_below: float = 0.5  # objects falling this far below the table top (m) leave the scene
+
+    # --- the arm ------------------------------------------------------------------------
+    urdf: str = "franka_panda/panda.urdf"  # relative to pybullet_data.getDataPath(), or an absolute path
+    base_position: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # in world (m): world = base frame
+    base_rpy: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # roll, pitch, yaw (rad)
+    home: List[float] = field(default_factory=lambda: list(DEFAULT_HOME))  # arm joints (rad), out of the camera's view
+    joint_forces: List[float] = field(
+        default_factory=lambda: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]
+    )  # per-joint motor torque limits (N m), the Panda's datasheet efforts
+    position_gain: float = 0.3  # PyBullet position-control gain (kp, dimensionless)
+    velocity_gain: float = 1.0  # PyBullet velocity-control gain (kd, dimensionless)
+    max_joint_velocity: float = 1.0  # trajectories are slowed so no joint exceeds this (rad/s)
+    reach_tolerance: float = 0.01  # a trajectory is reached when max |q - q_goal| is below this (rad)
+    settle_timeout: float = 1.0  # extra time after a trajectory for the joints to converge (s)
+
+    # --- the gripper --------------------------------------------------------------------
+    opening_width: float = 0.07  # the finger opening is limited to this (m), the thesis gripper
+    closing_width: float = 0.03  # the thesis gripper's closed width (m), used by the planner's model
+    gripper_force: float = 40.0  # force limit of each finger's motor (N)
+    gripper_velocity: float = 0.1  # maximum speed of each finger (m/s)
+    gripper_timeout: float = 1.5  # set_gripper steps at most this long (s)
+    finger_coupling: bool = True  # couple the two fingers (q1 = q2) like the Franka hand's mechanism
+    finger_coupling_force: float = 100.0  # force limit of the coupling constraint (N)
+    finger_friction: float = 1.0  # lateral (Coulomb) friction coefficient of the finger pads
+    finger_spinning_friction: float = 0.1  # torsional friction of the pads (m), resists the object spinning
+    grasp_mode: str = "friction"  # "friction" (physical grasp) or "constraint" (fixed joint on close)
+
+    # --- objects ------------------------------------------------------------------------
+    object_spinning_friction: float = 0.001  # torsional friction of the objects (m), damps endless spinning
+    object_rolling_friction: float = 0.0  # rolling friction of the objects (m)
+
+    # --- rendering ----------------------------------------------------------------------
+    render_shadow: bool = False  # TinyRenderer shadows (slower, not needed for depth)
+    light_direction: Optional[List[float]] = None  # direction towards the light in world; None = PyBullet's
+
+    def __post_init__(self) -> None:
+        if self.grasp_mode not in ("friction", "constraint"):
+            raise ValueError(f"grasp_mode must be 'friction' or 'constraint', got {self.grasp_mode!r}")
+        if len(self.home) != 7 or len(self.joint_forces) != 7:
+            raise ValueError("home and joint_forces need 7 values (panda_joint1..7)")
+        if not 0.0 <= self.closing_width < self.opening_width <= 0.08:
+            raise ValueError(
+                f"need 0 <= closing_width ({self.closing_width}) < opening_width ({self.opening_width}) <= 0.08 m "
+                "(the Panda hand opens 8 cm at most)"
+            )
+        if self.time_step <= 0.0:
+            raise ValueError(f"time_step must be positive, got {self.time_step}")

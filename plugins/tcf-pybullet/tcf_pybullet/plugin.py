@@ -1,0 +1,22 @@
+"""Entry point of the ``tcf`` plugin group: registers the ``pybullet`` robot backend.
+
+Imports nothing heavy: PyBullet is imported by the factory ``tcf_pybullet.backend:create``.
+"""
+
+from __future__ import annotations
+
+from tcf.hookspecs import hookimpl
+from tcf_pybullet.config import PybulletConfig
+
+
+@hookimpl
+def tcf_register_backends(registry) -> None:  # type: ignore[no-untyped-def]
+    """Add the lazy spec of ``robot/pybullet`` to the tcf registry."""
+    registry.add(
+        "robot",
+        "pybullet",
+        factory="tcf_pybullet.backend:create",
+        config=PybulletConfig,
+        requires=["pybullet", "pybullet_data"],
+        description="Franka Panda + parallel gripper in PyBullet (DIRECT, friction grasps, TinyRenderer camera)",
+    )

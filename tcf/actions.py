@@ -45,11 +45,17 @@ class GraspAction(Action):
 
 @dataclass
 class PushAction(Action):
-    """Push ``obj`` along ``direction`` by ``length`` (m) at symbolic ``cost``."""
+    """Push ``obj`` along ``direction`` by ``length`` (m) at symbolic ``cost``.
+
+    Waypoints: pre-push (30 cm above), pushing pose (closed gripper 5 cm behind the object),
+    midway, end, post-push (30 cm above the end).
+    """
 
     direction: str = "dir1"
     length: float = 0.0
     cost: int = 1
+    # Grasp and approach poses of the object at its predicted final place (checked for reach, Sec. 3.5).
+    predicted_grasp: list[tuple[str, Pose]] = field(default_factory=list)
 
     @property
     def kind(self) -> str:

@@ -1,7 +1,9 @@
 """Object models built by perception: what the state generator reasons about.
 
 All geometry is in the ``world`` frame, metres. ``directions`` are the four pushing
-directions dir1..dir4 (DESIGN.md): unit vectors on the table plane.
+directions dir1..dir4 (DESIGN.md): unit vectors on the table plane; dir1 is the first
+principal axis of the (top) surface projected onto the table, dir2 = -dir1, dir3 the second
+projected axis with the sign of ``normal x dir1``, dir4 = -dir3.
 """
 
 from __future__ import annotations
@@ -15,23 +17,34 @@ DIRECTIONS = ("dir1", "dir2", "dir3", "dir4")
 
 @dataclass
 class ObjectModel:
-    """A segmented object.
+    """A segmented object and its models (thesis Sec. 4.4.1, 5.1).
 
     Attributes:
         name: ``o0``, ``o1``, ... assigned afresh each iteration.
-        points: (N, 3) segment points in ``frame``.
-        hull_vertices: (M, 3) vertices of the convex collision model (points + table projections).
-        centroid: (3,) centroid of the points.
+        points: (N, 3) segment points.
+        top_points: (M, 3) the surface the principal directions and the grasp come from: the
+            top surface when refinement is on, otherwise ``points``.
+        projected: (N, 3) ``points`` projected onto the table plane (the ``on`` predicate uses them).
+        hull_vertices: (K, 3) vertices of the convex collision model: the convex hull of the
+            points plus their projections onto the table.
+        centroid: (3,) barycentre of the points and their projections (Fig. 5.1).
+        top_centroid: (3,) centroid of ``top_points`` (the grasp reference, Sec. 5.2).
         directions: (4, 3) unit pushing directions dir1..dir4 on the table plane.
-        box_dims: (3,) oriented box extents along dir1, dir3 and the table normal.
-        top_height: height of the highest point above the table (m).
+        normal: (3,) the table's unit normal, pointing up.
+        box_dims: (3,) oriented box extents along dir1, dir3 and the normal.
+        top_height: height of the highest point above the table.
+        frame: the frame of every array (``world``).
     """
 
     name: str
     points: np.ndarray
+    top_points: np.ndarray
+    projected: np.ndarray
     hull_vertices: np.ndarray
     centroid: np.ndarray
+    top_centroid: np.ndarray
     directions: np.ndarray
+    normal: np.ndarray
     box_dims: np.ndarray
     top_height: float
     frame: str = "world"
@@ -48,6 +61,7 @@ class ObjectModel:
             "frame": self.frame,
             "num_points": int(len(self.points)),
             "centroid": [float(v) for v in self.centroid],
+            "top_centroid": [float(v) for v in self.top_centroid],
             "box_dims": [float(v) for v in self.box_dims],
             "top_height": float(self.top_height),
             "directions": {d: [float(v) for v in self.directions[i]] for i, d in enumerate(DIRECTIONS)},

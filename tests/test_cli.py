@@ -110,3 +110,27 @@ def test_third_party_plugin_is_listed_and_selectable(third_party_site, tmp_path,
     # without the plugin on the path the same selection is a clear error listing what exists
     line = one_error_line(tcf_cli("tcf", "sensor=ideal_depth", f"hydra.run.dir={tmp_path}"))
     assert "ideal_depth" in line and "kinect" in line
+
+
+def test_config_works_from_an_installed_wheel(tmp_path):
+    """conf/ ships inside the wheel (tcf/conf): an installed tcf composes without the source tree."""
+    wheels, site = tmp_path / "wheels", tmp_path / "site"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation", "-w", str(wheels), str(REPO)],
+        check=True, capture_output=True, text=True,
+    )
+    [wheel] = wheels.glob("tcf-*.whl")
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(site), str(wheel)],
+        check=True, capture_output=True, text=True,
+    )
+    code = "import tcf.config as c; print(c.CONF_DIR)"
+    env = {"PYTHONPATH": str(site), "PATH": "/usr/bin:/bin"}
+    where = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert where.stdout.strip().startswith(str(site)), where.stderr
+    out = subprocess.run(
+        [sys.executable, "-m", "tcf.cli.run", "--cfg", "job", "scene=thesis_fig_4_32"],
+        cwd=tmp_path, env=env, capture_output=True, text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "thesis_fig_4_32" in out.stdout and "name: kinect" in out.stdout

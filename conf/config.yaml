@@ -1,10 +1,10 @@
 # tcf's primary config. Each group selects a registered plugin by name (see `tcf-plugins`);
 # `tcf --cfg job` prints the composed config, `tcf GROUP=NAME GROUP.KEY=VALUE` overrides it.
 defaults:
-  - tcf_schema
+  - schema: tcf
   - sensor: kinect
-  - segmenter: null
-  - collision: null
+  - segmenter: lccp
+  - collision: coal
   - planner: null
   - reachability: null
   - robot: pybullet

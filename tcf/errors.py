@@ -57,5 +57,9 @@ class RobotError(TcfError):
     """The robot backend failed (simulation, execution, rendering)."""
 
 
+class CollisionError(TcfError):
+    """A collision query cannot be answered (e.g. unusable vertices for a convex shape)."""
+
+
 class InputFileError(TcfError):
     """A user-given file is missing, unreadable or malformed."""

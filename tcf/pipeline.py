@@ -108,3 +108,42 @@ def write_resolved(cfg: DictConfig, scene: SceneSpec, run_dir: Path) -> None:
     run_dir.mkdir(parents=True, exist_ok=True)
     write_scene(scene, run_dir / "scene.yaml")
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+
+
+@dataclass
+class SceneState:
+    """What perception and state generation made of one cloud."""
+
+    perception: Any  # tcf.perception.pipeline.PerceptionResult
+    state: Any  # tcf.state.generator.StateResult | None (None when the table frame is not world)
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig) -> SceneState:
+    """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``."""
+    from tcf.perception.pipeline import perceive
+    from tcf.registry import to_dataclass
+    from tcf.perception.config import PerceptionConfig
+    from tcf.state.config import StateConfig
+    from tcf.state.generator import generate_state
+
+    pcfg = to_dataclass(cfg.perception, PerceptionConfig)
+    scfg = to_dataclass(cfg.state, StateConfig)
+    t0 = time.perf_counter()
+    perception = perceive(cloud, segmenter, pcfg, seed=int(cfg.seed))
+    t1 = time.perf_counter()
+    log.info(
+        "perception: table + %d objects in %.3f s (%s)",
+        len(perception.objects),
+        t1 - t0,
+        ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in perception.timings.items() if k != "total"),
+    )
+    state = generate_state(perception.objects, perception.plane, checker, scfg)
+    t2 = time.perf_counter()
+    log.info(
+        "state: %d facts, %d narrow-phase queries in %.1f ms",
+        len(state.state.facts),
+        state.narrow_phase_queries,
+        (t2 - t1) * 1000,
+    )
+    return SceneState(perception, state, {"perception": t1 - t0, "state": t2 - t1})

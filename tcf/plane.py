@@ -40,6 +40,13 @@ class Plane:
         pts = np.asarray(points, float)
         return pts - np.outer(self.signed_distance(pts), self.normal)
 
+    def transformed(self, pose) -> Plane:  # type: ignore[no-untyped-def]
+        """The plane in ``pose.frame``; ``pose`` (a :class:`tcf.pose.Pose`) maps this plane's frame into it."""
+        if pose.child and pose.child != self.frame:
+            raise ValueError(f"pose maps {pose.child!r} but the plane is in {self.frame!r}")
+        normal = pose.rotation @ self.normal
+        return Plane(np.append(normal, self.offset - normal @ pose.translation), pose.frame)
+
     def flipped(self) -> Plane:
         """The same plane with the opposite normal."""
         return Plane(-self.coefficients, self.frame)

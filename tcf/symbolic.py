@@ -58,6 +58,9 @@ class PlanResult:
     planner: str
     time: float  # wall-clock seconds
     output: str = ""  # the planner's own output, kept for the trace on failure
+    # Per-phase wall-clock split (s); keys depend on the planner, e.g. Fast Downward's ``write``,
+    # ``subprocess``, ``translate``, ``search``, ``overhead`` (process start-ups), ``python``.
+    timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def solved(self) -> bool:

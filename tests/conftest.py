@@ -48,3 +48,9 @@ def run_command(
 def tcf_cli():
     """``tcf_cli("tcf", "scene=clutter", ...)`` -> CommandResult."""
     return run_command
+
+
+@pytest.fixture(scope="module")
+def tcf_cli_module():
+    """``tcf_cli`` for module-scoped fixtures."""
+    return run_command

@@ -46,7 +46,7 @@ objects:
   - name: thesis_o2
     shape: box
     size: [0.13, 0.05, 0.08]
-    position: [0.618, 0.005, 0.04]
+    position: [0.614, 0.005, 0.04]
     rpy: [0.0, 0.0, 1.5707963267948966]   # long axis along world y, across the others' ends
     color: [0.95, 0.85, 0.15, 1.0]
     mass: 0.3

@@ -71,7 +71,7 @@ def describe_error(exc: BaseException, registry: Registry) -> str:
             return _one_line(f"unknown {group} option {name!r}; available: {options or 'none'} (fix: choose one with {group}=NAME)")
         return _one_line(f"config {missing!r} not found (fix: check the name; available: {options or 'none'})")
     if isinstance(exc, OverrideParseException):
-        return _one_line(f"cannot parse override {exc.override!r}: {exc.message} (fix: write KEY=VALUE, quote values with spaces)")
+        return _one_line(f"cannot parse override {exc.override!r}: {exc.message} (fix: write KEY=VALUE; quote values with spaces or parentheses, e.g. 'planner.search=\"astar(hmax())\"')")
     if isinstance(exc, ConfigCompositionException):
         cause = exc.__cause__
         override = re.search(r"override '?([^'\s]+?)'?\.?(\s|$)", str(exc))

@@ -3,7 +3,12 @@
 Contract: shapes are convex hulls of (N, 3) vertices given in the shape's own frame (m);
 placements are :class:`Pose` in one common frame. ``distance`` is the minimum separation
 (m), 0 or negative when the shapes touch or overlap (backends differ inside, so only its
-sign is compared there). ``collide_many`` answers a batch of pairs in one call.
+sign is compared there; whether exactly touching shapes "collide" is within solver
+tolerance and may differ between backends). ``collide_many`` / ``distance_many`` answer a
+batch of pairs in one call. ``convex`` accepts one or more points and gives thin sets (a flat
+top surface) a tiny thickness (:mod:`tcf.convex`); unusable vertices raise
+:class:`tcf.errors.CollisionError`. A shape works only with the checker that built it, and
+checkers are not thread-safe: use one per thread.
 """
 
 from __future__ import annotations
@@ -30,3 +35,6 @@ class CollisionChecker(Protocol):
 
     def collide_many(self, pairs: Sequence[tuple[Any, Pose, Any, Pose]]) -> np.ndarray:
         """(len(pairs),) bool: ``collide`` for each pair."""
+
+    def distance_many(self, pairs: Sequence[tuple[Any, Pose, Any, Pose]]) -> np.ndarray:
+        """(len(pairs),) float64: ``distance`` (m) for each pair; equal to the single calls."""

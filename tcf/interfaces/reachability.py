@@ -4,6 +4,10 @@ Contract: ``check(action, q_start)`` solves every waypoint of ``action`` (tool p
 ``world``) from the current joint configuration ``q_start`` (rad) and returns a
 :class:`ReachabilityResult` whose joint solutions the robot backend can execute, or says
 which waypoint failed and why. Seeded: the same inputs give the same answer.
+
+A checker that plans collision-free paths may also offer ``set_obstacles(hulls)``: (K, 3)
+world vertex arrays of the object models, replacing the previous set; the loop calls it
+before each check when present. The table and bin come from the robot backend's ``scene``.
 """
 
 from __future__ import annotations
@@ -18,10 +22,24 @@ from tcf.actions import Action
 
 @dataclass
 class ReachabilityResult:
-    """Feasibility of an action: joint solutions per waypoint (rad), or the failing waypoint."""
+    """Feasibility of an action: the joint path to execute (rad), or the failing waypoint.
+
+    Attributes:
+        feasible: every waypoint (and the path to the first one, if planned) is reachable.
+        joint_path: what the robot backend executes, in order: planned path states from
+            ``q_start`` first (``path_states`` of them), then one solution per waypoint; when
+            infeasible, the part solved before the failure.
+        labels: one per ``joint_path`` entry: ``"path"`` or the waypoint's name.
+        path_states: how many leading ``joint_path`` entries are planned path states.
+        failed_waypoint: the waypoint that failed, or None.
+        reason: why it failed, for people and the trace.
+        time: wall-clock seconds of the check.
+    """
 
     feasible: bool
     joint_path: list[np.ndarray] = field(default_factory=list)
+    labels: list[str] = field(default_factory=list)
+    path_states: int = 0
     failed_waypoint: str | None = None
     reason: str = ""
     time: float = 0.0

@@ -68,6 +68,7 @@ class RobotBackend(Protocol):
     """A world with an arm, a gripper, the scene's bodies and a renderer."""
 
     arm: ArmModel
+    scene: SceneSpec | None  # the scene last loaded (table and bin for motion planning), None before
 
     def load_scene(self, scene: SceneSpec) -> None:
         """Build the scene (replacing any previous one) and move the arm home."""

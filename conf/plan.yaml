@@ -1,0 +1,21 @@
+# tcf-plan's primary config: plan once from a symbolic state file (see tcf/planning/state.py).
+# `tcf-plan state=FILE.json [planner=NAME] [planner.KEY=VALUE]`; the planners' structured
+# configs come from the registry (`tcf-plugins` lists them), presets from conf/planner/.
+defaults:
+  - planner: fast_downward
+  - override hydra/job_logging: tcf
+  - override hydra/hydra_logging: tcf
+  - _self_
+
+state: ???  # path of the JSON state file (relative to the working directory)
+seed: 0
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}
+  job:
+    name: tcf-plan
+    chdir: false

@@ -1,0 +1,129 @@
+"""Convex hull preparation shared by the collision checkers: validation, padding of degenerate sets, hull.
+
+Pure numpy/scipy (no engine). Input and output vertices are in the shape's own frame (m).
+
+Degenerate vertex sets get a tiny thickness instead of an error, because perception makes
+them (a flat top surface, a segment of 1-3 points): the set is expressed in its principal
+axes (eigenvectors of its scatter matrix) and, along every axis on which its extent is
+below ``min_thickness``, replaced by two copies offset by +-``min_thickness``/2. A flat set
+becomes a slab of thickness ``min_thickness`` centred on its plane, a segment a thin
+square prism, a single point a cube of side ``min_thickness``. Distances to such a shape
+are therefore at most ``min_thickness``/2 shorter than to the ideal flat set.
+
+The hull is scipy's Qhull (triangulated facets); triangles are oriented counter-clockwise
+seen from outside (outward normals), and only the hull's own vertices are kept.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from tcf.errors import CollisionError
+
+log = logging.getLogger(__name__)
+
+
+class InvalidShapeError(CollisionError):
+    """The vertices given for a convex shape are unusable (not (N, 3), empty, NaN or inf)."""
+
+
+@dataclass(frozen=True)
+class HullMesh:
+    """A closed convex triangle mesh in the shape's frame.
+
+    Attributes:
+        vertices: (K, 3) float64 hull vertices (m), C-contiguous.
+        triangles: (F, 3) int64 indices into ``vertices``, counter-clockwise seen from outside.
+        padded_axes: how many principal axes were padded to ``min_thickness`` (0 for a
+            proper 3D set, 1 for a flat set, 2 for a segment, 3 for a point).
+    """
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    padded_axes: int = 0
+
+
+def validate_vertices(vertices: object) -> np.ndarray:
+    """``vertices`` as an (N, 3) float64 array of finite points, or an :class:`InvalidShapeError`."""
+    try:
+        v = np.asarray(vertices, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidShapeError(
+            f"convex shape: vertices are not numeric ({exc})", "pass an (N, 3) array of points in metres"
+        ) from None
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise InvalidShapeError(
+            f"convex shape: vertices must be an (N, 3) array, got shape {v.shape}",
+            "pass an (N, 3) array of points in metres, in the shape's frame",
+        )
+    if v.shape[0] == 0:
+        raise InvalidShapeError("convex shape: no vertices (an empty (0, 3) array)", "pass at least one point")
+    finite = np.isfinite(v).all(axis=1)
+    if not finite.all():
+        bad = np.flatnonzero(~finite)
+        kinds = " and ".join(k for k, m in (("NaN", np.isnan(v).any()), ("inf", np.isinf(v).any())) if m)
+        raise InvalidShapeError(
+            f"convex shape: {len(bad)} of {len(v)} vertices contain {kinds} (rows {bad[:5].tolist()}"
+            f"{', ...' if len(bad) > 5 else ''})",
+            "drop non-finite points before building the hull (e.g. the NaN pixels of an organized cloud)",
+        )
+    return v
+
+
+def pad_degenerate(v: np.ndarray, min_thickness: float) -> tuple[np.ndarray, int]:
+    """Pad the principal axes of (N, 3) ``v`` whose extent is below ``min_thickness`` (m).
+
+    Returns the (possibly larger) point set and the number of padded axes.
+    """
+    centred = v - v.mean(axis=0)
+    # eigh of the 3x3 scatter matrix gives a full orthonormal basis even for 1 or 2 points.
+    _, axes = np.linalg.eigh(centred.T @ centred)
+    proj = centred @ axes
+    extent = proj.max(axis=0) - proj.min(axis=0)
+    padded = 0
+    for k in range(3):
+        if extent[k] < min_thickness:
+            offset = (0.5 * min_thickness) * axes[:, k]
+            v = np.concatenate([v + offset, v - offset])
+            padded += 1
+    return v, padded
+
+
+def _qhull(v: np.ndarray) -> ConvexHull:
+    try:
+        return ConvexHull(v)
+    except QhullError:
+        # A nearly degenerate set that survived padding (extreme aspect ratio): joggling
+        # perturbs the input by about 1e-11 relative and always gives a simplicial hull.
+        try:
+            return ConvexHull(v, qhull_options="QJ")
+        except QhullError as exc:
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else "Qhull failed"
+            raise InvalidShapeError(
+                f"convex shape: Qhull cannot build the hull of {len(v)} points ({first})",
+                "check the vertices' scale (metres) and that they are not all (nearly) identical",
+            ) from None
+
+
+def build_hull(vertices: object, min_thickness: float) -> HullMesh:
+    """Validate ``vertices`` ((N, 3), m), pad degenerate sets and triangulate their convex hull."""
+    v = validate_vertices(vertices)
+    v, padded = pad_degenerate(v, min_thickness)
+    if padded:
+        log.debug("convex shape: padded %d degenerate axis/axes to %.3g m", padded, min_thickness)
+    hull = _qhull(v)
+    keep = hull.vertices
+    remap = np.empty(len(v), dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    tris = remap[hull.simplices]
+    pts = np.ascontiguousarray(v[keep])
+    # Qhull's simplices have arbitrary winding: flip those whose normal opposes the facet's
+    # outward normal (hull.equations[:, :3]).
+    a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
+    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), hull.equations[:, :3]) < 0.0
+    tris[inward] = tris[inward][:, ::-1]
+    return HullMesh(pts, np.ascontiguousarray(tris), padded)

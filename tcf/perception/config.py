@@ -1,0 +1,69 @@
+"""Parameters of perception (tabletop extraction, outlier filter, object modelling).
+
+Every length is in metres, every angle in degrees (as the name says), in the frame of the
+cloud being perceived. Only OmegaConf-friendly types, so the dataclass can be a Hydra
+structured config (``perception.KEY=VALUE``) and a misspelt key is a config error.
+
+The thesis (Sec. 4.3, 4.4.1) names the algorithms but few values; where the thesis author's
+code (``tos_supervoxels``: PCL ``SACSegmentation`` with a 0.01 m distance threshold, prism
+height limits, a minimum cluster size) gives one, the comment says so; the other values are
+ours and say why.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class PerceptionConfig:
+    """Perception parameters (SI units); the RANSAC seed is the caller's (``perceive(..., seed)``)."""
+
+    # --- statistical outlier removal (thesis Sec. 4.3 step 1, PCL StatisticalOutlierRemoval) ---
+    mean_k: int = 10  # neighbours whose mean distance is each point's statistic
+    std_ratio: float = 1.0  # drop points whose statistic exceeds mean + std_ratio * std
+
+    # --- table plane by RANSAC (Sec. 4.3.1 step 1) ---
+    plane_threshold: float = 0.01  # inlier distance to the plane (m), the author's PCL value
+    ransac_iterations: int = 1000
+    ransac_points: int = 3  # points per RANSAC hypothesis
+    plane_downsample: float = 0.005  # voxel size (m) of the copy RANSAC runs on; classification uses every point
+    # "No plane" when the table has fewer inliers than either bound (of the finite points).
+    min_plane_fraction: float = 0.1
+    min_plane_points: int = 100
+    # The table is the largest connected patch of plane inliers on a grid of this cell (m):
+    # other inliers at table height (the robot's base, a distant shelf) must not widen the hull.
+    table_component_cell: float = 0.02
+
+    # --- polygonal prism (Sec. 4.3.1 steps 2-3): height band above the table (m) ---
+    # The thesis gives no value; the author's tos_supervoxels uses zmin = 0.02 and zmax = 2.0
+    # (PCL setHeightLimits). 2.5 mm keeps thin objects; prism_excludes_table keeps the table's
+    # own noise out of the band.
+    min_height: float = 0.0025
+    max_height: float = 2.0
+    # A point is either table or object (Sec. 4.3.1: the plane's points are the table), so the
+    # band starts above the inlier band when True. With a Kinect (sigma ~2 mm at 1 m) about 3.5 %
+    # of the table's own points lie above 2.5 mm and would otherwise become object points.
+    prism_excludes_table: bool = True
+
+    # --- object modelling (Sec. 4.4.1, 5.1, 5.2) ---
+    refine_top: bool = True  # principal directions and top centroid from the top surface only
+    top_max_angle_deg: float = 45.0  # the top plane's normal is within this of the table normal
+    # Inlier distance (m) of the top-surface plane: ~2.5 sigma of the Kinect's noise at 1 m.
+    top_plane_threshold: float = 0.005
+    top_ransac_iterations: int = 200  # a segment has a few thousand points: 200 hypotheses suffice
+    # Planes tried, largest first (a box shows at most 5 faces), before falling back to all points.
+    top_max_planes: int = 5
+    top_min_points: int = 10  # a top surface needs at least this many points ...
+    top_min_fraction: float = 0.05  # ... and this share of the segment (a tall box seen from above: ~9 %)
+    min_object_points: int = 100  # smaller segments are dropped (the author's ROS node: th_points = 100)
+
+    # --- size guards ---
+    # Tabletop points above this count are voxel-downsampled (with a logged notice) before the
+    # outlier filter, the segmenter and modelling; every input point still gets a label.
+    max_points: int = 100_000
+    max_points_voxel: float = 0.003  # voxel (m) used then
+    # Unit check: a median absolute deviation of the points above this (m, any axis), or a
+    # plane offset above millimetre_offset (m), means the cloud is in millimetres.
+    millimetre_spread: float = 5.0
+    millimetre_offset: float = 100.0

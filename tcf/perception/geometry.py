@@ -1,0 +1,232 @@
+"""Small vectorised geometry helpers shared by tabletop extraction and modelling.
+
+All functions work on numpy arrays in one (unnamed) frame, metres; none of them knows a
+backend. 2D coordinates are in a plane's own basis (:func:`plane_basis`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+# Two measured traps on tall (N, 3) arrays, and the forms used instead:
+# - numpy reduces along axis 0 with a strided inner loop, ~10x slower than one reduction per
+#   column (column_min / column_max / column_mean);
+# - OpenBLAS threads its products of 10^5-row arrays, and next to open3d's spinning OpenMP
+#   threads on 2 cores that oversubscription took the tabletop step from 50 to 180 ms
+#   (median). numpy's einsum loops run in the calling thread: ~1 ms for 250k points, steady.
+def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors."""
+    vectors = np.asarray(vectors, dtype=points.dtype)
+    return np.einsum("ij,j->i" if vectors.ndim == 1 else "ij,kj->ik", points, vectors)
+
+
+def column_mean(a: np.ndarray) -> np.ndarray:
+    """Mean of the rows of a 2D float array."""
+    return np.array([a[:, j].mean() for j in range(a.shape[1])])
+
+
+def column_min(a: np.ndarray) -> np.ndarray:
+    """Per-column minimum of a 2D array."""
+    return np.array([a[:, j].min() for j in range(a.shape[1])])
+
+
+def column_max(a: np.ndarray) -> np.ndarray:
+    """Per-column maximum of a 2D array."""
+    return np.array([a[:, j].max() for j in range(a.shape[1])])
+
+
+def plane_basis(normal: np.ndarray) -> np.ndarray:
+    """(2, 3) orthonormal in-plane axes ``u, v`` with ``u x v = normal``.
+
+    ``u`` is the frame's x axis projected onto the plane (the y axis when the plane is nearly
+    perpendicular to x), so the basis depends only on the normal: for a z-up table in ``world``
+    ``u`` = +x (away from the robot base) and ``v`` = +y.
+    """
+    n = np.asarray(normal, float)
+    n = n / np.linalg.norm(n)
+    ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = ref - (ref @ n) * n
+    u /= np.linalg.norm(u)
+    return np.stack([u, np.cross(n, u)])
+
+
+def fit_plane_lsq(points: np.ndarray) -> np.ndarray:
+    """Total-least-squares plane ``(a, b, c, d)`` (unit normal, any sign) of (N, 3) points, N >= 3."""
+    centroid = column_mean(points)
+    # Covariance as E[p p^T] - c c^T: no (N, 3) centred copy; float64 keeps mm noise exact at
+    # metre coordinates. The smallest eigenvalue's vector is the normal.
+    _, vecs = np.linalg.eigh(np.einsum("ij,ik->jk", points, points) / len(points) - np.outer(centroid, centroid))
+    n = vecs[:, 0]
+    return np.append(n, -n @ centroid)
+
+
+def principal_axes(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """PCA of (N, 3) points: (3,) variances (descending) and (3, 3) axes as rows, first = largest."""
+    x = points - column_mean(points)
+    vals, vecs = np.linalg.eigh(x.T @ x / max(len(points), 1))
+    return vals[::-1], vecs[:, ::-1].T
+
+
+def ransac_plane(
+    points: np.ndarray,
+    threshold: float,
+    iterations: int = 1000,
+    sample_size: int = 3,
+    seed: int = 0,
+    probability: float = 0.99999999,
+) -> tuple[np.ndarray, np.ndarray]:
+    """RANSAC plane of (N, 3) points: coefficients ``(a, b, c, d)`` (unit normal) and the inlier mask.
+
+    The algorithm of open3d's ``segment_plane`` / PCL's ``SACSegmentation`` (hypotheses from
+    ``sample_size`` random points, score = inliers within ``threshold``, at most ``iterations``
+    hypotheses, stop early once ``probability`` says a better plane is unlikely), but
+    deterministic: the hypotheses come from ``numpy.random.default_rng(seed)`` and are scored
+    in fixed batches, one matrix product per batch. open3d's version, even after
+    ``open3d.utility.random.seed``, races on the early stop between its OpenMP threads (3 % of
+    runs on a 2.4k-point segment gave another plane), and without the early stop it needs
+    290 ms for a 45k-point table; this one needs ~5 ms.
+
+    Returns zeros and an all-False mask when no hypothesis spans a plane.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    n = len(pts)
+    best = np.zeros(4)
+    best_mask = np.zeros(n, dtype=bool)
+    if n < max(sample_size, 3):
+        return best, best_mask
+    rng = np.random.default_rng(np.random.SeedSequence(int(seed) % 2**63))
+    scored = pts.astype(np.float32)  # scoring only: float32 halves the memory traffic, 1e-7 m at 1 m
+    max_batch = int(np.clip(4_000_000 // n, 8, 64))  # bounds the (N, batch) distance matrix
+    batch = min(16, max_batch)  # a dominant plane stops after ~20 hypotheses: start small
+    best_count, done, bound = 0, 0, iterations
+    while done < min(iterations, bound):
+        size = min(batch, iterations - done)
+        batch = min(2 * batch, max_batch)
+        sample = pts[rng.integers(0, n, size=(size, sample_size))]  # (size, k, 3)
+        if sample_size == 3:
+            normals = np.cross(sample[:, 1] - sample[:, 0], sample[:, 2] - sample[:, 0])
+        else:  # least-squares plane of each sample: smallest eigenvector of its covariance
+            centred = sample - sample.mean(axis=1, keepdims=True)
+            normals = np.linalg.eigh(np.einsum("bki,bkj->bij", centred, centred))[1][:, :, 0]
+        norms = np.linalg.norm(normals, axis=1)
+        ok = norms > 1e-12  # repeated or collinear samples span no plane
+        done += size
+        if not ok.any():
+            continue
+        normals = normals[ok] / norms[ok, None]
+        offsets = -np.einsum("bi,bi->b", normals, sample[ok].mean(axis=1))
+        counts = (np.abs(dot_rows(scored, normals) + offsets.astype(np.float32)) <= threshold).sum(axis=0)
+        k = int(np.argmax(counts))  # first maximum: ties go to the earlier hypothesis
+        if counts[k] > best_count:
+            best_count = int(counts[k])
+            best = np.append(normals[k], offsets[k])
+            ratio = best_count / n
+            # Hypotheses needed to draw one all-inlier sample with `probability` (as open3d).
+            miss = 1.0 - ratio**sample_size
+            bound = done if miss <= 0.0 else int(np.ceil(np.log(1.0 - probability) / np.log(miss)))
+    if best_count:
+        best_mask = np.abs(dot_rows(pts, best[:3]) + best[3]) <= threshold
+    return best, best_mask
+
+
+def points_in_convex_polygon(points2d: np.ndarray, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:
+    """(N,) bool: points inside (or within ``tol`` of) the convex polygon with CCW ``vertices`` (K, 2).
+
+    A point is inside when it is on the left of every edge (the polygon's half-planes); one
+    vectorised pass per edge keeps memory at O(N).
+    """
+    inside = np.ones(len(points2d), dtype=bool)
+    x, y = points2d[:, 0], points2d[:, 1]
+    nxt = np.roll(vertices, -1, axis=0)
+    for (ax, ay), (bx, by) in zip(vertices, nxt):
+        ex, ey = bx - ax, by - ay
+        length = np.hypot(ex, ey)
+        if length == 0.0:
+            continue
+        # cross(edge, p - a) / |edge| is the signed distance to the edge's line (left > 0).
+        inside &= (ex * (y - ay) - ey * (x - ax)) >= -tol * length
+    return inside
+
+
+def convex_hull_2d(points2d: np.ndarray) -> np.ndarray:
+    """(K, 2) vertices of the 2D convex hull of (N, 2) points, counter-clockwise.
+
+    Raises:
+        QhullError, ValueError: fewer than 3 points, or all points collinear.
+    """
+    pts = np.asarray(points2d, float)
+    if len(pts) < 3:
+        raise ValueError(f"a 2D convex hull needs 3 points, got {len(pts)}")
+    return pts[ConvexHull(pts).vertices]  # scipy orders 2D hull vertices counter-clockwise
+
+
+def convex_hull_3d(points: np.ndarray) -> np.ndarray:
+    """(K, 3) vertices of the 3D convex hull of (N, 3) points, N >= 4.
+
+    Flat inputs (all points coplanar) are joggled (Qhull ``QJ``) rather than rejected: the
+    vertices are then the input points on the flat hull's border.
+    """
+    try:
+        return points[ConvexHull(points).vertices]
+    except QhullError:
+        return points[ConvexHull(points, qhull_options="QJ").vertices]
+
+
+def largest_patch_hull(
+    points2d: np.ndarray, cell: float, max_cells: int = 4_000_000
+) -> tuple[np.ndarray, np.ndarray]:
+    """The largest connected patch of 2D points and its convex hull.
+
+    Points are binned on a grid of ``cell`` (m; grown when the grid would exceed ``max_cells``);
+    the patch is the largest 8-connected set of occupied cells, "largest" counting points,
+    ties to the lowest component id (deterministic).
+
+    Returns:
+        (N,) bool: the points of the patch; (K, 2) their convex hull, counter-clockwise.
+
+    The hull is exact but Qhull sees only the points near the patch's border: a point whose
+    cell has its four diagonal neighbour cells occupied lies in the quadrilateral of any four
+    points taken one from each of those cells (a separating line would have to miss the
+    neighbour in its quadrant), so it is not a hull vertex. A 230k-point table: 6 ms instead of 30.
+
+    Raises:
+        QhullError, ValueError: the patch has fewer than 3 points or they are collinear.
+    """
+    from scipy import ndimage
+
+    lo = column_min(points2d)
+    span = column_max(points2d) - lo
+    cell = max(float(cell), float(np.sqrt(np.prod(span + cell) / max_cells)))
+    shape = (int(span[0] / cell) + 1, int(span[1] / cell) + 1)
+    # Flat cell index per point; truncation is floor here (offsets are >= 0). Flat indexing
+    # (np.take) is several times faster than 2D fancy indexing on 10^5 points.
+    cell_of = (((points2d[:, 0] - lo[0]) / cell).astype(np.intp) * shape[1]
+               + ((points2d[:, 1] - lo[1]) / cell).astype(np.intp))
+    occupied = np.zeros(shape[0] * shape[1], dtype=bool)
+    occupied[cell_of] = True
+    components, count = ndimage.label(occupied.reshape(shape), structure=np.ones((3, 3), dtype=bool))
+    if count > 1:
+        of_point = np.take(components.ravel(), cell_of)
+        sizes = np.bincount(of_point, minlength=count + 1)
+        sizes[0] = 0
+        best = int(np.argmax(sizes))
+        in_patch = of_point == best
+        patch = components == best
+    else:
+        in_patch = np.ones(len(points2d), dtype=bool)
+        patch = occupied.reshape(shape)
+    pad = np.pad(patch, 1)
+    interior = pad[:-2, :-2] & pad[2:, 2:] & pad[:-2, 2:] & pad[2:, :-2]
+    border = in_patch & ~np.take(interior.ravel(), cell_of)
+    return in_patch, convex_hull_2d(np.compress(border, points2d, axis=0))
+
+
+def voxel_representatives(points: np.ndarray, voxel: float) -> tuple[np.ndarray, np.ndarray]:
+    """One representative per ``voxel``-sized cube: (R,) indices of the representatives (the
+    first point of each voxel in input order) and (N,) the representative slot of every point."""
+    keys = np.floor((points - column_min(points)) / voxel).astype(np.int64)
+    dims = column_max(keys) + 1
+    linear = (keys[:, 0] * dims[1] + keys[:, 1]) * dims[2] + keys[:, 2]
+    _, first, inverse = np.unique(linear, return_index=True, return_inverse=True)
+    return first, inverse.reshape(-1)

@@ -1,0 +1,166 @@
+"""One perception pass (thesis Sec. 4.3-4.4.1): cloud -> table, segments, object models.
+
+Stages (the keys of ``PerceptionResult.timings``, seconds):
+
+``tabletop``  table plane, hull and prism on the whole cloud (:func:`extract_tabletop`);
+``downsample`` only when the prism holds more than ``max_points`` points (logged);
+``filter``    statistical outlier removal on the prism points only (why: module docstring of
+              :mod:`tcf.perception.tabletop`);
+``segment``   the configured :class:`tcf.interfaces.segmenter.Segmenter` on the kept points;
+``model``     :func:`model_objects`; ``total`` everything.
+
+Labels are one int32 per *input* point: -1 unassigned (NaN, off the table, outlier, left out
+by the segmenter, or in a dropped segment), 0 table, k >= 1 object ``o{k-1}``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tcf.cloud import PointCloud
+from tcf.interfaces.segmenter import Segmenter
+from tcf.objects import ObjectModel
+from tcf.perception.config import PerceptionConfig
+from tcf.perception.errors import SegmenterOutputError
+from tcf.perception.filtering import statistical_outlier_mask
+from tcf.perception.geometry import voxel_representatives
+from tcf.perception.modelling import model_objects
+from tcf.perception.tabletop import Tabletop, extract_tabletop
+from tcf.plane import Plane
+
+log = logging.getLogger("tcf.perception")
+
+
+@dataclass
+class PerceptionResult:
+    """What one perception pass found.
+
+    Attributes:
+        plane: the table plane (frame of the cloud), normal up / towards the sensor.
+        tabletop: the table and prism masks, the hull and the tabletop step timings.
+        labels: (N,) int32 per input point: -1 unassigned, 0 table, k >= 1 object ``o{k-1}``.
+        objects: the object models ``o0..oK-1``.
+        timings: seconds per stage (module docstring).
+        segment_indices: (M,) input rows handed to the segmenter (prism points kept by the filter).
+        segment_ids: (M,) the segmenter's ids for them.
+    """
+
+    plane: Plane
+    tabletop: Tabletop
+    labels: np.ndarray
+    objects: list[ObjectModel]
+    timings: dict[str, float] = field(default_factory=dict)
+    segment_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    segment_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+
+    def to_dict(self) -> dict:
+        """JSON-friendly summary (no per-point arrays)."""
+        return {
+            "plane": self.plane.to_dict(),
+            "num_objects": len(self.objects),
+            "objects": [o.to_dict() for o in self.objects],
+            "table_points": int((self.labels == 0).sum()),
+            "object_points": int((self.labels > 0).sum()),
+            "timings": dict(self.timings),
+            "tabletop_timings": dict(self.tabletop.timings),
+        }
+
+
+def _check_segment_ids(ids: object, n: int, segmenter: object) -> np.ndarray:
+    arr = np.asarray(ids)
+    name = type(segmenter).__name__
+    if arr.shape != (n,):
+        raise SegmenterOutputError(
+            f"segmenter {name} returned ids of shape {arr.shape} for {n} points",
+            "Segmenter.segment must return one id per input point, shape (N,)",
+        )
+    if arr.dtype.kind not in "iu" and not (arr.dtype.kind == "f" and np.all(arr == np.round(arr))):
+        raise SegmenterOutputError(
+            f"segmenter {name} returned non-integer ids (dtype {arr.dtype})",
+            "return an int32 array of ids, -1 unassigned",
+        )
+    return arr.astype(np.int32)
+
+
+def perceive(
+    cloud: PointCloud, segmenter: Segmenter, cfg: PerceptionConfig | None = None, seed: int = 0
+) -> PerceptionResult:
+    """Table, segments and object models of ``cloud`` (m, any frame; ``world`` for a sensor's capture).
+
+    Args:
+        cloud: the captured cloud, organized or not, NaN rows allowed.
+        segmenter: splits the filtered tabletop points into objects (gets them in ``cloud.frame``).
+        cfg: perception parameters.
+        seed: seed of every RANSAC (table and top surfaces): the same seed, cloud and
+            segmenter give the same result.
+
+    Raises:
+        The :mod:`tcf.perception.errors` of :func:`extract_tabletop`, and
+        :class:`SegmenterOutputError` when the segmenter breaks its contract.
+    """
+    cfg = cfg or PerceptionConfig()
+    timings: dict[str, float] = {}
+    t_start = time.perf_counter()
+    xyz = cloud.xyz
+
+    top = extract_tabletop(xyz, cfg, seed=seed, frame=cloud.frame)
+    timings["tabletop"] = time.perf_counter() - t_start
+
+    t = time.perf_counter()
+    prism = np.flatnonzero(top.object_mask)
+    work, slot = prism, None  # `slot` maps each prism point to its representative in `work`
+    if len(prism) > cfg.max_points:
+        first, slot = voxel_representatives(xyz[prism], cfg.max_points_voxel)
+        work = prism[first]
+        log.info(
+            "perception: %d tabletop points > perception.max_points %d: voxel-downsampled at %.4f m to %d",
+            len(prism),
+            cfg.max_points,
+            cfg.max_points_voxel,
+            len(work),
+        )
+        timings["downsample"] = time.perf_counter() - t
+        t = time.perf_counter()
+
+    keep = statistical_outlier_mask(xyz[work], cfg.mean_k, cfg.std_ratio)
+    kept = work[keep]
+    timings["filter"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    if len(kept):
+        rgb = None if cloud.rgb is None else cloud.rgb[kept]
+        raw = segmenter.segment(PointCloud(xyz[kept], cloud.frame, rgb), top.plane)
+        ids = _check_segment_ids(raw, len(kept), segmenter)
+    else:  # a bare table: nothing to segment
+        ids = np.zeros(0, np.int32)
+    timings["segment"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)
+    timings["model"] = time.perf_counter() - t
+
+    labels = np.full(len(xyz), -1, dtype=np.int32)
+    labels[top.table_mask] = 0
+    work_labels = np.full(len(work), -1, dtype=np.int32)
+    kept_rows = np.flatnonzero(keep)
+    by_segment = {o.extra["segment"]: k + 1 for k, o in enumerate(objects)}
+    if by_segment:
+        lut = np.full(int(ids.max()) + 2, -1, dtype=np.int32)  # segment id + 1 -> label (-1 stays -1)
+        for seg, label in by_segment.items():
+            lut[seg + 1] = label
+        work_labels[kept_rows] = lut[ids + 1]
+    # Downsampled prism points take their representative's label; otherwise slot is identity.
+    labels[prism] = work_labels if slot is None else work_labels[slot]
+    timings["total"] = time.perf_counter() - t_start
+    log.info(
+        "perception: %d objects, %d table points, %.1f ms (%s)",
+        len(objects),
+        int(top.table_mask.sum()),
+        1e3 * timings["total"],
+        ", ".join(f"{k} {1e3 * v:.1f}" for k, v in timings.items() if k != "total"),
+    )
+    return PerceptionResult(top.plane, top, labels, objects, timings, kept, ids)

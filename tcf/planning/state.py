@@ -1,0 +1,214 @@
+"""Validating symbolic states and reading/writing the ``tcf-plan`` state file.
+
+The state file is JSON::
+
+    {"objects": ["o0", "o1", "o2"],
+     "facts": ["(on o0 o1)", "(block_grasp o1 o0)", "(block_push o1 o0 dir2)", "(ik_unfeasible_grasp o2)"],
+     "push_costs": {"o0 dir1": 75, "o2 dir3": 4},
+     "goal": ["o0", "o2"],
+     "description": "optional free text"}
+
+``facts``, ``push_costs``, ``goal`` and ``description`` are optional: omitted push costs are
+1, an omitted goal is every object. Objects are lowercase PDDL names (``o0``...); the
+directions are always ``dir1..dir4``. Every problem raises a :class:`StateError` (a
+:class:`StateFileError` for files) naming the fact or key and the fix.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from tcf.planning.errors import StateError, StateFileError
+from tcf.symbolic import PREDICATES, SymbolicState, format_fact
+
+DIRECTIONS: tuple[str, ...] = ("dir1", "dir2", "dir3", "dir4")
+
+# Argument types of each predicate (the domain's signatures, Listing 3.1).
+SIGNATURES: dict[str, tuple[str, ...]] = {
+    "removed": ("obj",),
+    "on": ("obj", "obj"),
+    "block_grasp": ("obj", "obj"),
+    "block_push": ("obj", "obj", "direction"),
+    "ik_unfeasible_dir": ("obj", "direction"),
+    "ik_unfeasible_grasp": ("obj",),
+}
+assert {p: len(s) for p, s in SIGNATURES.items()} == PREDICATES
+
+# PDDL names are case-insensitive and Fast Downward lowercases them in plans, so only
+# lowercase names map back unambiguously; no '-' so grounded action names stay parseable.
+NAME_RE = re.compile(r"[a-z][a-z0-9_]*\Z")
+# Names that would clash with the domain's own symbols in the written PDDL.
+RESERVED = frozenset({*DIRECTIONS, *SIGNATURES, "obj", "direction", "grasp", "push", "total-cost", "push-cost"})
+STATE_KEYS = ("objects", "facts", "push_costs", "goal", "description")
+
+
+def parse_fact(text: str) -> tuple[str, ...]:
+    """``"(on o0 o1)"`` -> ``("on", "o0", "o1")`` (syntax only; see :func:`check_fact`)."""
+    if not isinstance(text, str):
+        raise StateError(f"fact {text!r} is not a string", 'write facts as strings like "(on o0 o1)"')
+    body = text.strip()
+    if not (body.startswith("(") and body.endswith(")")) or "(" in body[1:-1] or ")" in body[1:-1]:
+        raise StateError(f"malformed fact {text!r}", 'write one parenthesised atom like "(block_grasp o1 o0)"')
+    parts = tuple(body[1:-1].split())
+    if not parts:
+        raise StateError(f"malformed fact {text!r}: it is empty", 'write one atom like "(on o0 o1)"')
+    return parts
+
+
+def check_fact(fact: tuple[str, ...], objects: Iterable[str]) -> None:
+    """Raise a :class:`StateError` unless ``fact`` is a known predicate over known objects and directions."""
+    objs = set(objects)
+    shown = format_fact(fact)
+    pred, args = fact[0], fact[1:]
+    if pred not in SIGNATURES:
+        raise StateError(f"fact {shown}: unknown predicate {pred!r}", f"use one of {', '.join(SIGNATURES)}")
+    sig = SIGNATURES[pred]
+    if len(args) != len(sig):
+        usage = "(" + " ".join([pred, *("?o" if t == "obj" else "?d" for t in sig)]) + ")"
+        raise StateError(f"fact {shown}: {pred} takes {len(sig)} argument(s), got {len(args)}", f"write {usage}")
+    for arg, kind in zip(args, sig):
+        if kind == "direction" and arg not in DIRECTIONS:
+            raise StateError(f"fact {shown}: {arg!r} is not a direction", f"use one of {', '.join(DIRECTIONS)}")
+        if kind == "obj" and arg not in objs:
+            raise StateError(
+                f"fact {shown}: unknown object {arg!r}",
+                f"add {arg!r} to objects or use one of {', '.join(sorted(objs))}",
+            )
+    if len(sig) >= 2 and sig[1] == "obj" and args[0] == args[1]:
+        raise StateError(
+            f"fact {shown} relates {args[0]} to itself", "drop it: an object never blocks or supports itself"
+        )
+
+
+def check_cost(key: str, cost: Any) -> int:
+    """A push cost as a positive int (integral floats are accepted); else a :class:`StateError`."""
+    if isinstance(cost, bool) or not isinstance(cost, (int, float)) or not math.isfinite(cost) or cost != int(cost):
+        raise StateError(
+            f"push cost {key!r}: {cost!r} is not an integer", "push costs are positive integers (Sec. 3.4.3)"
+        )
+    if cost < 1:
+        raise StateError(
+            f"push cost {key!r}: {cost!r} is not positive", "push costs are integers >= 1; omitted costs are 1"
+        )
+    return int(cost)
+
+
+def validate_state(state: SymbolicState) -> SymbolicState:
+    """Check names, facts, costs and goal of ``state``; return it unchanged or raise :class:`StateError`."""
+    if not state.objects:
+        raise StateError("the state has no objects", 'list them, e.g. "objects": ["o0", "o1"]')
+    seen: set[str] = set()
+    for name in state.objects:
+        if not isinstance(name, str) or not NAME_RE.match(name):
+            raise StateError(
+                f"object name {name!r} is not a lowercase PDDL name", "use names like o0, o1 (letters, digits, '_')"
+            )
+        if name in RESERVED:
+            raise StateError(f"object name {name!r} is reserved by the domain", "rename it, e.g. o0")
+        if name in seen:
+            raise StateError(f"object {name!r} is listed twice", "list each object once")
+        seen.add(name)
+    for fact in sorted(state.facts):
+        check_fact(fact, seen)
+    for (obj, direction), cost in state.push_costs.items():
+        key = f"{obj} {direction}"
+        if obj not in seen:
+            raise StateError(f"push cost {key!r}: unknown object {obj!r}", f"use one of {', '.join(state.objects)}")
+        if direction not in DIRECTIONS:
+            raise StateError(
+                f"push cost {key!r}: unknown direction {direction!r}", f"use one of {', '.join(DIRECTIONS)}"
+            )
+        check_cost(key, cost)
+    if state.goal is not None:
+        for obj in state.goal:
+            if obj not in seen:
+                raise StateError(
+                    f"goal object {obj!r} is not one of the objects", f"use a subset of {', '.join(state.objects)}"
+                )
+        if len(set(state.goal)) != len(state.goal):
+            raise StateError("the goal lists an object twice", "list each goal object once")
+    return state
+
+
+def state_from_dict(data: Mapping[str, Any]) -> SymbolicState:
+    """Build and validate a :class:`SymbolicState` from the state-file form (raises :class:`StateError`)."""
+    if not isinstance(data, Mapping):
+        raise StateError(f"the state is a JSON {type(data).__name__}, not an object", 'write {"objects": [...], ...}')
+    unknown = sorted(set(data) - set(STATE_KEYS))
+    if unknown:
+        raise StateError(f"unknown key(s) {', '.join(map(repr, unknown))}", f"valid keys are {', '.join(STATE_KEYS)}")
+    if "objects" not in data:
+        raise StateError("key 'objects' is missing", 'add "objects": ["o0", "o1", ...]')
+    objects = data["objects"]
+    if not isinstance(objects, list):
+        raise StateError("key 'objects' is not a list", 'write "objects": ["o0", "o1", ...]')
+    facts_raw = data.get("facts", [])
+    if not isinstance(facts_raw, list):
+        raise StateError("key 'facts' is not a list", 'write "facts": ["(on o0 o1)", ...]')
+    costs_raw = data.get("push_costs", {})
+    if not isinstance(costs_raw, Mapping):
+        raise StateError("key 'push_costs' is not an object", 'write "push_costs": {"o0 dir1": 75, ...}')
+    push_costs: dict[tuple[str, str], int] = {}
+    for key, cost in costs_raw.items():
+        parts = key.split() if isinstance(key, str) else []
+        if len(parts) != 2:
+            raise StateError(f"push cost key {key!r} is not 'OBJECT DIRECTION'", 'write keys like "o0 dir1"')
+        push_costs[(parts[0], parts[1])] = check_cost(key, cost)
+    goal = data.get("goal")
+    if goal is not None and not (isinstance(goal, list) and all(isinstance(g, str) for g in goal)):
+        raise StateError("key 'goal' is not a list of object names", 'write "goal": ["o0", ...] or omit it')
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise StateError("key 'description' is not a string", "write free text or omit it")
+    facts = {parse_fact(f) for f in facts_raw}
+    state = SymbolicState(
+        objects=list(objects), facts=facts, push_costs=push_costs, goal=None if goal is None else list(goal)
+    )
+    return validate_state(state)
+
+
+def load_state(path: str | Path) -> SymbolicState:
+    """Read a ``tcf-plan`` state file; a :class:`StateFileError` names the file, the key and the fix."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise StateFileError(
+            f"state file {str(path)!r} not found", "give an existing JSON file with state=PATH"
+        ) from None
+    except OSError as exc:
+        raise StateFileError(
+            f"cannot read state file {str(path)!r}: {exc.strerror or exc}", "check the path and permissions"
+        ) from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise StateFileError(
+            f"state file {str(path)!r} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
+            "fix the JSON syntax (see the format in tcf/planning/state.py)",
+        ) from None
+    try:
+        return state_from_dict(data)
+    except StateError as exc:
+        raise StateFileError(f"state file {str(path)!r}: {exc.message}", exc.fix) from None
+
+
+def save_state(state: SymbolicState, path: str | Path, description: str = "") -> Path:
+    """Write ``state`` (validated) as a ``tcf-plan`` state file; returns the path."""
+    validate_state(state)
+    data = state.to_dict()
+    if description:
+        data["description"] = description
+    path = Path(path)
+    path.write_text(json.dumps(data, indent=2) + "\n")
+    return path
+
+
+def push_cost(state: SymbolicState, obj: str, direction: str) -> int:
+    """The cost of ``(push obj direction)``: the state's value, 1 when omitted."""
+    return int(state.push_costs.get((obj, direction), 1))

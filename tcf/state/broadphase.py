@@ -1,0 +1,72 @@
+"""Broad phase: separating-axis bounds on placed convex vertex sets, vectorised with numpy.
+
+Every placed shape (object hull, gripper piece at a pose; vertices in ``world``, m) is
+projected once onto a shared set of unit axes: the table normal and every object's and
+gripper pose's horizontal axes. For two convex sets the separation of their projections
+on any unit axis is a lower bound of their Euclidean distance, so
+
+* a pair whose bound exceeds a margin (0 for collision, the grasp clearance, the safe
+  distance n of the push cost) cannot matter and costs no narrow-phase query;
+* for a shape translated by ``t * d`` the projections shift by ``t * (u . d)``, so the set of
+  ``t`` where a pair may matter is an interval per axis, and their intersection is the one
+  interval of push lengths where the narrow phase is needed.
+
+With box-like objects and the boxes of the gripper model the axes include every face
+normal of both shapes, so the bound is the exact separating-axis test for vertical prisms.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_PARALLEL = 1e-12  # |u . d| below this: the axis does not see the translation
+
+
+def unique_axes(axes: np.ndarray, tol: float = 1e-7) -> np.ndarray:
+    """Unit axes (K, 3) without duplicates (u and -u are the same axis)."""
+    a = np.asarray(axes, float)
+    a = a / np.linalg.norm(a, axis=1, keepdims=True)
+    # canonical sign: first clearly non-zero component positive
+    first = np.argmax(np.abs(a) > 1e-9, axis=1)
+    sign = np.sign(a[np.arange(len(a)), first])
+    a = a * sign[:, None]
+    _, keep = np.unique(np.round(a / tol).astype(np.int64), axis=0, return_index=True)
+    return a[np.sort(keep)]
+
+
+def project_sets(vertex_sets: list[np.ndarray], axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Projection intervals of each vertex set on each axis: ``lo``, ``hi`` of shape (S, K) (m)."""
+    sizes = np.fromiter((len(v) for v in vertex_sets), dtype=np.int64, count=len(vertex_sets))
+    proj = np.concatenate(vertex_sets) @ axes.T
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    return np.minimum.reduceat(proj, starts, axis=0), np.maximum.reduceat(proj, starts, axis=0)
+
+
+def separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
+    """Lower bound (m) of the distance between sets with projections ``a`` and ``b`` (broadcast over
+    leading dims, axes last); <= 0 when no axis separates them."""
+    return np.max(np.maximum(blo - ahi, alo - bhi), axis=-1)
+
+
+def sweep_interval(
+    mlo: np.ndarray, mhi: np.ndarray, s: np.ndarray, blo: np.ndarray, bhi: np.ndarray, margin: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Interval ``[t_lo, t_hi]`` of translations ``t`` (m) along a direction where the moving set
+    (projections ``mlo``, ``mhi``, shifted by ``t * s`` with ``s = axes . d``) may come within
+    ``margin`` of the fixed set ``b``. Broadcasts over leading dims (axes last); empty when
+    ``t_lo > t_hi``.
+    """
+    upper_gap = bhi + margin - mlo  # need  t * s <= upper_gap
+    lower_gap = blo - margin - mhi  # need  t * s >= lower_gap
+    moving = np.abs(s) > _PARALLEL
+    safe = np.where(moving, s, 1.0)
+    a, b = upper_gap / safe, lower_gap / safe
+    pos = s > 0.0
+    t_hi_ax = np.where(moving, np.where(pos, a, b), np.inf)
+    t_lo_ax = np.where(moving, np.where(pos, b, a), -np.inf)
+    # An axis the translation does not see either always overlaps or never does.
+    static_ok = (upper_gap >= 0.0) & (lower_gap <= 0.0)
+    never = ~moving & ~static_ok
+    t_lo_ax = np.where(never, np.inf, t_lo_ax)
+    t_hi_ax = np.where(never, -np.inf, t_hi_ax)
+    return np.max(t_lo_ax, axis=-1), np.min(t_hi_ax, axis=-1)

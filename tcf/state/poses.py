@@ -1,0 +1,264 @@
+"""Grasp and push poses of an object model (thesis Ch. 5), as tool-frame poses in ``world``.
+
+Every pose returned is a :class:`Pose` with ``frame = obj.frame`` (``world``) and
+``child = "tool"``: its rotation's columns are the tool axes in world (x, y = closing
+direction, z = approach direction), its translation the closing point (m). Heights are
+measured along the table normal ``n`` from the table plane.
+
+Grasp (Sec. 5.2): closing direction orthogonal to the principal axis, approach along the
+third principal direction of the top surface (pointing down into the object), closing
+point ``closing_depth`` below the top-surface centroid along the approach; approach pose
+``approach_distance`` back along the approach; post-grasp ``lift_height`` up along n.
+
+Push along direction d (Sec. 5.1, Eq. 5.1.1): tool z = -n, tool x = -d. The thesis's rows
+(dir2, dir4, -n) for d = dir1 form a left-handed frame with our dir3 = sign(n x dir1)
+(DESIGN.md), so the closing axis is y = z x x = n x d (= dir3 for dir1); the gripper is
+symmetric about it, so the geometry is the thesis's. That is the *wide* pose (closing
+direction orthogonal to the push, fingers far apart: stable). A *thin* object (narrower
+across the push than ``thin_object_width``) is pushed with the closing direction parallel to
+the push (y = d, x = n x d), so the fingers do not stick out sideways onto neighbours
+(Fig. 5.4). The closing point is ``pushing_distance`` behind the object's rear extent, at the
+height where the finger bases are ``push_palm_clearance`` above the object's top (the fingers
+touch the object, the palm does not). Path: pre-push (``lift_height`` above), pushing pose,
+midway, end, post-push (``lift_height`` above the end).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tcf.actions import GraspAction, PushAction
+from tcf.objects import DIRECTIONS, ObjectModel
+from tcf.plane import Plane
+from tcf.pose import Pose
+from tcf.state.config import StateConfig
+from tcf.state.gripper_model import GripperModel
+
+TOOL = "tool"
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """3-vector cross product (np.cross costs ~15x more on single vectors)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def fast_pose(rotation: np.ndarray, translation: np.ndarray, frame: str = "world", child: str = "") -> Pose:
+    """A :class:`Pose` without the constructor's conversions (about 5x cheaper).
+
+    Only for arrays this package built itself: ``rotation`` a float (3, 3) rotation matrix,
+    ``translation`` a float (3,) vector. State generation makes a few hundred poses per call.
+    """
+    pose = object.__new__(Pose)
+    object.__setattr__(pose, "rotation", rotation)
+    object.__setattr__(pose, "translation", translation)
+    object.__setattr__(pose, "frame", frame)
+    object.__setattr__(pose, "child", child)
+    return pose
+
+
+def _tool_pose(rotation: np.ndarray, point: np.ndarray, frame: str) -> Pose:
+    return fast_pose(rotation, point, frame, TOOL)
+
+
+def _translated(pose: Pose, offset: np.ndarray) -> Pose:
+    return fast_pose(pose.rotation, pose.translation + offset, pose.frame, pose.child)
+
+
+def approach_axis(obj: ObjectModel, normal: np.ndarray, cfg: StateConfig) -> np.ndarray:
+    """The grasp's approach direction (unit, world): minus the top surface's third principal direction.
+
+    Falls back to straight down (-``normal``, the table's) when the top surface has fewer than
+    3 points, is degenerate, or its third direction is tilted more than ``cfg.max_approach_tilt``
+    from the normal.
+    """
+    n = _unit(np.asarray(normal, float))
+    pts = np.asarray(obj.top_points, float)
+    if not cfg.approach_from_pca or len(pts) < 3:
+        return -n
+    centred = pts - pts.mean(axis=0)
+    evals, evecs = np.linalg.eigh(centred.T @ centred)
+    if evals[1] <= 1e-12 * max(evals[2], 1e-300):  # collinear points: no plane
+        return -n
+    third = evecs[:, 0] * (1.0 if evecs[:, 0] @ n >= 0.0 else -1.0)  # sign: pointing up
+    if third @ n < np.cos(cfg.max_approach_tilt):
+        return -n
+    return -third
+
+
+def grasp_pose(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float = 0.0) -> Pose:
+    """The grasp pose (tool in ``world``) of ``obj`` where it is.
+
+    ``support`` is the height (m, above the table) of the surface ``obj`` stands on: the
+    table (0) or the top of the object it is on. With ``cfg.tip_clearance`` set, the closing
+    depth shrinks so the fingertips stay that far above it.
+    """
+    g = cfg.gripper
+    z = approach_axis(obj, table.normal, cfg)
+    d1 = np.asarray(obj.directions[0], float)
+    x = d1 - (d1 @ z) * z  # principal axis, orthogonal to the approach
+    if np.linalg.norm(x) < 1e-6:  # principal axis along the approach: any orthogonal axis
+        x = np.cross(z, [1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.cross(z, [0.0, 1.0, 0.0])
+    x = _unit(x)
+    y = _cross(z, x)  # closing direction: orthogonal to the principal axis
+    top = np.asarray(obj.top_centroid, float)
+    depth = cfg.closing_depth
+    if cfg.tip_clearance is not None:
+        cos_tilt = float(-(z @ table.normal))
+        top_h = float(table.signed_distance(top[None])[0]) - support
+        depth = min(depth, (top_h - cfg.tip_clearance) / cos_tilt - g.closing_point_to_tip)
+        depth = max(depth, -g.closing_point_to_tip)  # at worst the fingertips at the top surface
+    return _tool_pose(np.array([x, y, z]).T, top + depth * z, obj.frame)
+
+
+def grasp_waypoints(pose: Pose, table: Plane, cfg: StateConfig) -> list[tuple[str, Pose]]:
+    """``[("post_grasp", ..), ("approach", ..), ("grasp", ..)]`` from a grasp pose (Sec. 5.2)."""
+    z = pose.rotation[:, 2]
+    return [
+        ("post_grasp", _translated(pose, cfg.lift_height * table.normal)),
+        ("approach", _translated(pose, -cfg.approach_distance * z)),
+        ("grasp", pose),
+    ]
+
+
+def grasp_action(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float = 0.0) -> GraspAction:
+    """The :class:`GraspAction` of ``obj`` with its three waypoints."""
+    return GraspAction(obj.name, grasp_waypoints(grasp_pose(obj, table, cfg, support), table, cfg))
+
+
+@dataclass(frozen=True)
+class PushGeometry:
+    """The geometry of pushing one object along one direction, before the length is known.
+
+    Attributes:
+        direction: ``dir1``..``dir4``.
+        vector: (3,) unit push direction in world, on the table plane.
+        thin: True when the object is narrower across the push than ``thin_object_width``
+            (closing direction parallel to the push), False otherwise (orthogonal).
+        width_across: the object's extent across the push, on the table plane (m).
+        pushing_pose: the closed gripper's start pose (tool in world).
+        rear_extent: how far the object reaches behind its centroid, against the push (m).
+        front_extent: how far the closed fingers reach ahead of the closing point, along the push (m).
+    """
+
+    direction: str
+    vector: np.ndarray
+    thin: bool
+    width_across: float
+    pushing_pose: Pose
+    rear_extent: float
+    front_extent: float
+
+
+def push_rotation(push: np.ndarray, normal: np.ndarray, thin: bool) -> np.ndarray:
+    """Tool rotation (columns x, y, z in world) for pushing along the unit vector ``push``.
+
+    z = -n always. Wide: x = -push, y = n x push (Eq. 5.1.1). Thin: y = push, x = n x push.
+    """
+    side = _cross(normal, push)
+    if thin:
+        return np.array([side, push, -normal]).T
+    return np.array([-push, side, -normal]).T
+
+
+def all_push_geometries(
+    obj: ObjectModel, table: Plane, cfg: StateConfig, gripper: GripperModel, support: float = 0.0
+) -> dict[str, PushGeometry]:
+    """Pushing direction, thin/wide choice and pushing pose of ``obj`` along dir1..dir4.
+
+    ``support`` is the height (m) of the surface ``obj`` stands on (see :func:`grasp_pose`).
+    """
+    n = table.normal
+    dirs = np.asarray(obj.directions, float)
+    dirs = dirs - np.outer(dirs @ n, n)  # on the table plane (perception gives them so; guard drift)
+    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
+    # (4, 3) n x d: across each push, on the plane, as push_rotation (np.cross is slow on tiny arrays)
+    dx, dy, dz = dirs[:, 0], dirs[:, 1], dirs[:, 2]
+    sides = np.stack([n[1] * dz - n[2] * dy, n[2] * dx - n[0] * dz, n[0] * dy - n[1] * dx], axis=1)
+    centroid = np.asarray(obj.centroid, float)
+    rel = np.asarray(obj.hull_vertices, float) - centroid
+    along, across = rel @ dirs.T, rel @ sides.T  # (K, 4)
+    widths = across.max(axis=0) - across.min(axis=0)
+    rears = -along.min(axis=0)
+    g = cfg.gripper
+    base_h = float(obj.top_height) + cfg.push_palm_clearance  # finger bases (palm bottom) above the top
+    if cfg.tip_clearance is not None:
+        base_h = max(base_h, support + cfg.tip_clearance + g.finger_height)
+    closing_h = base_h - g.finger_height + g.closing_point_to_tip
+    ground = centroid - (centroid @ n + table.offset) * n
+    out = {}
+    for k, name in enumerate(DIRECTIONS):
+        d = dirs[k]
+        thin = bool(widths[k] < cfg.thin_object_width)
+        rot = push_rotation(d, n, thin)
+        point = ground + closing_h * n - (rears[k] + cfg.pushing_distance) * d
+        front = gripper.front_thin if thin else gripper.front_wide
+        out[name] = PushGeometry(
+            name, d, thin, float(widths[k]), _tool_pose(rot, point, obj.frame), float(rears[k]), front
+        )
+    return out
+
+
+def push_geometry(
+    obj: ObjectModel,
+    direction: str,
+    table: Plane,
+    cfg: StateConfig,
+    gripper: GripperModel,
+    support: float = 0.0,
+) -> PushGeometry:
+    """Pushing direction, thin/wide choice and pushing pose of ``obj`` along ``direction``."""
+    return all_push_geometries(obj, table, cfg, gripper, support)[direction]
+
+
+def push_waypoints(geom: PushGeometry, length: float, table: Plane, cfg: StateConfig) -> list[tuple[str, Pose]]:
+    """``[("pre_push",..), ("pushing",..), ("midway",..), ("end",..), ("post_push",..)]`` for ``length`` (m)."""
+    start = geom.pushing_pose
+    d = geom.vector
+    if cfg.end_at_centroid:
+        # Thesis literal: closing point at (object centroid + length * d), at the pushing height.
+        travel = geom.rear_extent + cfg.pushing_distance + length
+    else:
+        # Close the gap to the object, then move it by `length`.
+        travel = max(cfg.pushing_distance - geom.front_extent, 0.0) + length
+    end_point = start.translation + travel * d
+    up = cfg.lift_height * table.normal
+    end = _tool_pose(start.rotation, end_point, start.frame)
+    return [
+        ("pre_push", _translated(start, up)),
+        ("pushing", start),
+        ("midway", _tool_pose(start.rotation, (start.translation + end_point) / 2.0, start.frame)),
+        ("end", end),
+        ("post_push", _translated(end, up)),
+    ]
+
+
+def push_action(
+    obj: ObjectModel,
+    geom: PushGeometry,
+    length: float,
+    cost: int,
+    grasp: Pose,
+    table: Plane,
+    cfg: StateConfig,
+) -> PushAction:
+    """The :class:`PushAction`: waypoints, length, cost and the predicted grasp at the final place.
+
+    ``grasp`` is the object's grasp pose where it is now; ``predicted_grasp`` holds its
+    approach and grasp poses translated by ``length`` along the push.
+    """
+    moved = _translated(grasp, length * geom.vector)
+    predicted = [(name, pose) for name, pose in grasp_waypoints(moved, table, cfg) if name != "post_grasp"]
+    return PushAction(
+        obj.name,
+        push_waypoints(geom, length, table, cfg),
+        direction=geom.direction,
+        length=float(length),
+        cost=int(cost),
+        predicted_grasp=predicted,
+    )

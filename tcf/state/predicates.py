@@ -1,0 +1,491 @@
+"""The relational predicates of the thesis (Sec. 3.4, 4.4) and the push cost (Sec. 3.4.3).
+
+* ``on``: the projected-point / convex-hull criterion of Eq. 4.4.1, on the table plane,
+  pure numpy (no collision checker).
+* ``block_grasp`` (Alg. 3): the open gripper at A's grasp pose collides with, or comes
+  within ``grasp_clearance`` of, B.
+* ``block_push`` (Alg. 4) and the push length: A is translated by ``push_step`` along the
+  direction until it is graspable -- ignoring the objects already known to block this push
+  (the skip set) -- and every object the moved A collides with blocks the push; then the
+  closed gripper at the pushing pose blocks it too. The push cost comes from the closed
+  gripper's clearance at the pushing pose.
+
+All geometry is in ``world`` (m). Objects are convex hulls (``ObjectModel.hull_vertices``),
+built once per object with ``checker.convex``; a pushed object is moved by a translation
+pose. A separating-axis broad phase (:mod:`tcf.state.broadphase`) decides which pairs need
+a narrow-phase query at all; every query is counted.
+
+Consistency choices (the planner's preconditions handle stacks, Sec. 3.4.3): an object's
+supports (the objects it is ``on``) never block its own grasp -- they cannot be removed
+before it, and its fingertips are kept ``tip_clearance`` above their top instead; otherwise
+every predicate is computed for every object.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from tcf.objects import DIRECTIONS, ObjectModel
+from tcf.plane import Plane
+from tcf.pose import Pose
+from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes
+from tcf.state.config import StateConfig
+from tcf.state.gripper_model import GripperModel
+from tcf.state.poses import PushGeometry, all_push_geometries, fast_pose, grasp_pose
+
+Fact = tuple[str, ...]
+_EYE = np.eye(3)
+_TIE = 1e-9  # slack (m) on broad-phase intervals: never cull a pair the narrow phase could accept
+# Distances within this of a threshold (grasp clearance, safe distance n) count as on it, i.e.
+# not below it: scenes built on a grid put faces exactly 2 or 5 cm apart, and coal and fcl
+# disagree in the last bits there (0.04999999999999998 vs 0.05).
+DIST_TOL = 1e-7
+
+
+# --- on (Eq. 4.4.1) ---------------------------------------------------------------------------
+
+
+@dataclass
+class OnResult:
+    """The ``on`` facts and what they were decided from.
+
+    Attributes:
+        facts: ``("on", top, bottom)`` tuples.
+        counts: (N, N) ``counts[i, j]`` = points of P_i deeper than ``on_margin`` inside C_Pj.
+        areas: (N, N) the counts as projected areas, ``counts[i, j] / density[i]`` (m^2).
+        density: (N,) points per m^2 of each object's projected points.
+        supports: per object, the indices of the objects it is on.
+    """
+
+    facts: set[Fact]
+    counts: np.ndarray
+    areas: np.ndarray
+    density: np.ndarray
+    supports: list[list[int]]
+
+
+def table_basis(table: Plane) -> np.ndarray:
+    """(3, 2) orthonormal in-plane axes (u, v) with u x v = n: ``points @ basis`` gives plane coordinates."""
+    n = table.normal
+    seed = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = seed - (seed @ n) * n
+    u /= np.linalg.norm(u)
+    return np.column_stack([u, np.cross(n, u)])
+
+
+def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> OnResult:
+    """Eq. 4.4.1: ``(on i j)`` iff |C_Pi ∩ P_j| < th and |C_Pj ∩ P_i| > th.
+
+    P_i are the object's projected points (``ObjectModel.projected``) in plane coordinates,
+    C_Pi the 2D convex hull of P_i. A point is inside a hull when it lies at least
+    ``cfg.on_margin`` inside it; counts are compared with the threshold as areas (see
+    :class:`StateConfig`), and at least ``cfg.on_min_fraction`` of P_i must be inside C_Pj.
+    Pairs whose 2D bounding boxes or hulls do not overlap cost no point test.
+    """
+    n_obj = len(objects)
+    basis = table_basis(table)
+    # Plane coordinates as separate contiguous columns: numpy reduces (N, 2) arrays along axis 0
+    # with a strided loop, ~10x slower than per column, and Kinect segments have 1e3-1e4 points.
+    cols = []
+    for o in objects:
+        uv = (np.asarray(o.projected, float).reshape(-1, 3) @ basis).T
+        cols.append((np.ascontiguousarray(uv[0]), np.ascontiguousarray(uv[1])))
+    eqs: list[np.ndarray | None] = []
+    corners: list[np.ndarray] = []  # each 2D hull's vertices
+    density = np.empty(n_obj)
+    lo = np.full((n_obj, 2), np.inf)
+    hi = np.full((n_obj, 2), -np.inf)
+    for i, ((u, v), obj) in enumerate(zip(cols, objects)):
+        eq, area = None, 0.0
+        # C_Pi from the hull vertices: the projection of hull(points + projections) is the hull
+        # of the projections, and it has far fewer points to hull.
+        hv = np.asarray(obj.hull_vertices, float) @ basis
+        if len(u) >= 3 and len(hv) >= 3:
+            try:
+                hull = ConvexHull(hv)
+                eq, area = hull.equations, float(hull.volume)  # 2D: volume is the area
+                hv = hv[hull.vertices]
+            except QhullError:  # collinear or duplicate points: no area, contains nothing
+                pass
+        eqs.append(eq)
+        corners.append(hv)
+        if len(u):
+            lo[i] = u.min(), v.min()
+            hi[i] = u.max(), v.max()
+        if cfg.cloud_density is not None:
+            density[i] = cfg.cloud_density
+        else:
+            density[i] = len(u) / area if area > 1e-12 else cfg.on_reference_density
+    m = cfg.on_margin
+    # Broad phase: P_i can only reach margin-deep into C_Pj where their 2D boxes overlap.
+    near = np.all((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m), axis=2)
+    np.fill_diagonal(near, False)
+    counts = np.zeros((n_obj, n_obj), dtype=np.int64)
+    for i, j in zip(*np.nonzero(near)):
+        eq = eqs[j]
+        if eq is None:
+            continue
+        side = corners[i] @ eq[:, :2].T + eq[:, 2]  # (corners of C_Pi, edges of C_Pj)
+        # C_Pi wholly outside one edge of C_Pj (shrunk by the margin): no point of P_i counts;
+        # wholly inside all of them (a stacked object): every point does (P_i lies in C_Pi).
+        if np.any(np.min(side, axis=0) > -m):
+            continue
+        if np.all(side <= -m):
+            counts[i, j] = len(cols[i][0])
+            continue
+        u, v = cols[i]
+        box = (u > lo[j, 0] + m) & (u < hi[j, 0] - m) & (v > lo[j, 1] + m) & (v < hi[j, 1] - m)
+        qu, qv = u[box], v[box]
+        inside = np.ones(len(qu), dtype=bool)
+        for a, b, c in eq:  # one half-plane per hull edge: a u + b v + c <= -margin inside
+            inside &= a * qu + b * qv + c <= -m
+        counts[i, j] = int(np.count_nonzero(inside))
+    areas = counts / density[:, None]
+    th = cfg.on_threshold_area
+    sizes = np.array([max(len(c[0]), 1) for c in cols], dtype=float)
+    share = counts / sizes[:, None]  # share[i, j]: fraction of P_i inside C_Pj
+    # on[i, j]: P_j barely in C_Pi, P_i well inside C_Pj (and a fair share of it)
+    on = (areas.T < th) & (areas > th) & (share >= cfg.on_min_fraction)
+    np.fill_diagonal(on, False)
+    facts = {("on", objects[i].name, objects[j].name) for i, j in zip(*np.nonzero(on))}
+    supports = [[int(j) for j in np.nonzero(on[i])[0]] for i in range(n_obj)]
+    return OnResult(facts, counts, areas, density, supports)
+
+
+def push_cost(d_min: float, cfg: StateConfig) -> int:
+    """Sec. 3.4.3: ``ceil(exp(k (n - d_min)))``, 1 when ``d_min >= n``.
+
+    ``d_min`` is clamped at 0: backends disagree on penetration depths, so a colliding
+    pushing pose costs the maximum ``ceil(exp(k n))`` (149 with the thesis values). Within
+    ``DIST_TOL`` of n counts as n (cost 1).
+    """
+    if d_min >= cfg.cost_n - DIST_TOL:
+        return 1
+    return int(math.ceil(math.exp(cfg.cost_k * (cfg.cost_n - max(d_min, 0.0)))))
+
+
+# --- the workspace: shapes, poses and broad-phase bounds ---------------------------------------
+
+
+@dataclass
+class Workspace:
+    """Everything the collision predicates share, built once per state.
+
+    Attributes:
+        objects, table, cfg, checker: the inputs.
+        names: object labels in order.
+        obj_shapes: backend convex of each hull, vertices relative to ``origins[i]``.
+        obj_poses: identity-rotation poses placing them (translation ``origins[i]``).
+        open_shapes / closed_shapes: backend convex of each gripper piece (tool frame).
+        supports: per object, indices of the objects it is on.
+        grasps: each object's grasp pose (tool in world).
+        pushes: ``(i, direction) -> PushGeometry``.
+        queries: narrow-phase query counts per family.
+    """
+
+    objects: list[ObjectModel]
+    table: Plane
+    cfg: StateConfig
+    checker: Any
+    gripper: GripperModel
+    supports: list[list[int]]
+    names: list[str] = field(default_factory=list)
+    origins: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    obj_shapes: list[Any] = field(default_factory=list)
+    obj_poses: list[Pose] = field(default_factory=list)
+    open_shapes: list[Any] = field(default_factory=list)
+    closed_shapes: list[Any] = field(default_factory=list)
+    grasps: list[Pose] = field(default_factory=list)
+    pushes: dict[tuple[int, str], PushGeometry] = field(default_factory=dict)
+    queries: dict[str, int] = field(default_factory=lambda: {"block_grasp": 0, "block_push": 0})
+    # broad-phase candidates (filled by build_bounds); everything absent needs no query
+    grasp_cands: dict = field(default_factory=dict)  # A -> [(B, piece, bound)]: open gripper at A's grasp
+    move_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, t_lo, t_hi)]: moved object A vs B
+    grip_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, piece, t_lo, t_hi)]: moved open gripper
+    pp_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, piece, bound)]: closed gripper, pushing pose
+
+    def support_height(self, i: int) -> float:
+        """Height (m) above the table of the surface object i stands on (top of its highest support)."""
+        return max((float(self.objects[j].top_height) for j in self.supports[i]), default=0.0)
+
+
+_GRIPPER_SHAPES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
+
+
+def gripper_shapes(checker: Any, gripper: GripperModel) -> tuple[list[Any], list[Any]]:
+    """Backend shapes of the open and closed gripper pieces, built once per checker and gripper."""
+    key = tuple(vars(gripper.params).items())
+    try:
+        cache = _GRIPPER_SHAPES.setdefault(checker, {})
+    except TypeError:  # a checker that cannot be weakly referenced: no cache
+        cache = {}
+    if key not in cache:
+        cache[key] = (
+            [checker.convex(pc.vertices) for pc in gripper.open],
+            [checker.convex(pc.vertices) for pc in gripper.closed],
+        )
+    return cache[key]
+
+
+def build_workspace(
+    objects: list[ObjectModel], table: Plane, checker: Any, cfg: StateConfig, supports: list[list[int]]
+) -> Workspace:
+    """Backend shapes (one convex per object hull and per gripper piece), poses and broad-phase bounds."""
+    gripper = GripperModel(cfg.gripper)
+    ws = Workspace(list(objects), table, cfg, checker, gripper, supports)
+    ws.names = [o.name for o in objects]
+    verts = [np.asarray(o.hull_vertices, float) for o in objects]
+    ws.origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
+    # Shapes in a frame at the hull's mean vertex: small coordinates keep GJK accurate.
+    ws.obj_shapes = [checker.convex(v - c) for v, c in zip(verts, ws.origins)]
+    ws.obj_poses = [Pose(_EYE, c) for c in ws.origins]
+    ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
+    for i, obj in enumerate(objects):
+        support = ws.support_height(i)
+        ws.grasps.append(grasp_pose(obj, table, cfg, support))
+        for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
+            ws.pushes[(i, d)] = geom
+    build_bounds(ws, verts)
+    return ws
+
+
+def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
+    """Project every placed shape on the shared axes and list the pairs the narrow phase needs.
+
+    Axes: the table normal, every object's dir1 and dir3 and every grasp pose's tool axes
+    (duplicates removed). Candidates are kept per family (``grasp_cands``, ``move_cands``,
+    ``grip_cands``, ``pp_cands``) in (A, direction, B, piece) order; an absent pair is proven
+    farther than the family's margin (0, the grasp clearance, or n) over all push lengths.
+    """
+    n_obj = len(ws.objects)
+    if n_obj == 0:
+        return
+    n = ws.table.normal
+    axes = [n[None]]
+    for i, obj in enumerate(ws.objects):
+        axes.append(np.asarray(obj.directions, float)[[0, 2]])
+        axes.append(ws.grasps[i].rotation.T)  # the grasp tool axes (rows)
+    axes_arr = unique_axes(np.concatenate(axes))
+    n_p = len(ws.gripper.open)
+    k = axes_arr.shape[0]
+    # Every gripper piece at every pose in two batched transforms (poses x corners x 3).
+    open_local = np.concatenate([pc.vertices for pc in ws.gripper.open])  # (n_p * 8, 3)
+    closed_local = np.concatenate([pc.vertices for pc in ws.gripper.closed])
+    g_rot = np.array([g.rotation for g in ws.grasps])
+    g_pos = np.array([g.translation for g in ws.grasps])
+    pp = [ws.pushes[(i, d)].pushing_pose for i in range(n_obj) for d in DIRECTIONS]
+    c_rot, c_pos = np.array([q.rotation for q in pp]), np.array([q.translation for q in pp])
+    open_w = np.einsum("nij,kj->nki", g_rot, open_local) + g_pos[:, None]
+    closed_w = np.einsum("nij,kj->nki", c_rot, closed_local) + c_pos[:, None]
+    corners = len(ws.gripper.open[0].vertices)
+    open_v = list(open_w.reshape(n_obj * n_p, corners, 3))
+    closed_v = list(closed_w.reshape(n_obj * 4 * n_p, corners, 3))
+    lo, hi = project_sets(verts + open_v + closed_v, axes_arr)
+    olo, ohi = lo[:n_obj], hi[:n_obj]  # (N, K)
+    glo = lo[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
+    ghi = hi[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
+    clo = lo[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
+    chi = hi[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
+    vec = np.array([[ws.pushes[(i, d)].vector for d in DIRECTIONS] for i in range(n_obj)])  # (N, 4, 3)
+    s = vec @ axes_arr.T  # (N, 4, K): projection speed of a pushed shape on each axis
+    c = ws.cfg
+    t_first = max(c.min_push_steps, 0) * c.push_step
+    t_last = c.max_push_steps * c.push_step
+    other = ~np.eye(n_obj, dtype=bool)  # (A, B): B != A
+    not_support = other.copy()
+    for a, sup in enumerate(ws.supports):
+        not_support[a, sup] = False  # A's supports never count for A's grasp
+    # open gripper at the grasp pose vs objects, as (A, B, p)
+    sep = separation(glo[:, None], ghi[:, None], olo[None, :, None], ohi[None, :, None])
+    _group(ws.grasp_cands, (sep <= c.grasp_clearance + _TIE) & not_support[:, :, None], 1, sep)
+    # moved object vs objects, as (A, d, B)
+    mlo, mhi = sweep_interval(
+        olo[:, None, None], ohi[:, None, None], s[:, :, None], olo[None, None], ohi[None, None], _TIE
+    )
+    live = (mhi >= max(t_first, c.push_step) - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :]
+    _group(ws.move_cands, live, 2, mlo, mhi)
+    # moved open gripper vs objects, as (A, d, B, p)
+    tlo, thi = sweep_interval(
+        glo[:, None, None],
+        ghi[:, None, None],
+        s[:, :, None, None],
+        olo[None, None, :, None],
+        ohi[None, None, :, None],
+        c.grasp_clearance + _TIE,
+    )
+    live = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi) & not_support[:, None, :, None]
+    _group(ws.grip_cands, live, 2, tlo, thi)
+    # closed gripper at each pushing pose vs objects, as (A, d, B, p)
+    sep = separation(clo[:, :, None], chi[:, :, None], olo[None, None, :, None], ohi[None, None, :, None])
+    _group(ws.pp_cands, (sep < c.cost_n + _TIE) & other[:, None, :, None], 2, sep)
+
+
+def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:
+    """``out[key] = [(*rest_of_index, *values at index), ...]`` for the True entries of ``mask``,
+    keyed by the first ``key_dims`` indices (one int, or a tuple of them), in index order."""
+    idx = np.nonzero(mask)
+    cols = [i.tolist() for i in idx] + [v[idx].tolist() for v in values]
+    for row in zip(*cols):
+        key = row[0] if key_dims == 1 else row[:key_dims]
+        out.setdefault(key, []).append(row[key_dims:])
+
+
+# --- block_grasp (Alg. 3) ----------------------------------------------------------------------
+
+
+def block_grasp(ws: Workspace) -> set[Fact]:
+    """``(block_grasp B A)`` for every B the open gripper at A's grasp pose is closer than the clearance to."""
+    facts: set[Fact] = set()
+    distance = ws.checker.distance
+    clearance = ws.cfg.grasp_clearance - DIST_TOL
+    queries = 0
+    for a, cands in ws.grasp_cands.items():
+        pose = ws.grasps[a]
+        done: set[int] = set()
+        for b, p, _ in sorted(cands, key=lambda c: (c[0], c[2])):  # per B, nearest piece first
+            if b in done:
+                continue
+            queries += 1
+            if distance(ws.open_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]) < clearance:
+                facts.add(("block_grasp", ws.names[b], ws.names[a]))
+                done.add(b)  # a block ends the pair
+    ws.queries["block_grasp"] += queries
+    return facts
+
+
+# --- block_push (Alg. 4), push lengths and costs -----------------------------------------------
+
+
+@dataclass
+class PushResult:
+    """One (object, direction) push as Alg. 4 evaluates it.
+
+    Attributes:
+        length: the push length (m), a multiple of ``push_step``; ``max_push_length`` rounded
+            down to a step when the object never became graspable (``exhausted``).
+        blockers: indices of the objects that block this push (the skip set BO at the end).
+        cost: the symbolic cost from ``d_min``.
+        d_min: the closed gripper's clearance at the pushing pose to the other objects (m),
+            ``inf`` when every object is farther than the broad-phase bound ``cost_n``.
+        exhausted: no graspable place within ``max_push_length``; the objects blocking the
+            grasp there are added to the blockers.
+    """
+
+    length: float
+    blockers: list[int]
+    cost: int
+    d_min: float
+    exhausted: bool = False
+
+
+def _grasp_blockers(
+    ws: Workspace, cands: list, t: float, grasp_t: Pose, skip: set[int], first_only: bool, ahead: dict
+) -> list[int]:
+    """Objects (not in ``skip``) that block the open gripper at A's grasp pose moved by ``t``.
+
+    ``cands`` are the broad-phase candidates ``(B, piece, t_lo, t_hi)``, grouped by B.
+    ``ahead[(b, p)]`` is a translation up to which (b, p) is known to stay clear: a distance
+    D measured at t0 cannot drop below the clearance before t0 + D - clearance, because a
+    translation by dt changes the distance by at most dt.
+    """
+    distance = ws.checker.distance
+    clearance = ws.cfg.grasp_clearance - DIST_TOL
+    found: list[int] = []
+    queries = 0
+    for b, p, lo, hi in cands:
+        if b in skip or t < lo or t > hi or (found and found[-1] == b) or t <= ahead.get((b, p), -1.0):
+            continue
+        queries += 1
+        dist = distance(ws.open_shapes[p], grasp_t, ws.obj_shapes[b], ws.obj_poses[b])
+        if dist < clearance:
+            found.append(b)
+            if first_only:
+                break
+        else:
+            ahead[(b, p)] = t + (dist - clearance) - _TIE
+    ws.queries["block_push"] += queries
+    return found
+
+
+def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
+    """Alg. 4 for object ``a`` along ``direction``: blockers, length, cost."""
+    cfg = ws.cfg
+    di = DIRECTIONS.index(direction)
+    geom = ws.pushes[(a, direction)]
+    vec = geom.vector
+    collide = ws.checker.collide
+    shape_a = ws.obj_shapes[a]
+    origin_a = ws.origins[a]
+    grasp = ws.grasps[a]
+    move_cands = ws.move_cands.get((a, di), [])
+    grip_cands = ws.grip_cands.get((a, di), [])
+    blockers: list[int] = []  # BO, in the order found
+    skip = set(ws.supports[a])  # BO plus A's supports (never part of A's graspability)
+    ahead: dict = {}
+    queries = 0
+    length, exhausted = None, False
+    k = max(cfg.min_push_steps, 0)
+    while k <= cfg.max_push_steps:
+        t = k * cfg.push_step
+        if k > 0:
+            pose_t = None
+            for b, lo, hi in move_cands:
+                if t < lo or t > hi or b in blockers:
+                    continue
+                if pose_t is None:
+                    pose_t = fast_pose(_EYE, origin_a + t * vec)
+                queries += 1
+                if collide(shape_a, pose_t, ws.obj_shapes[b], ws.obj_poses[b]):
+                    blockers.append(b)
+                    skip.add(b)
+        grasp_t = grasp if k == 0 else fast_pose(grasp.rotation, grasp.translation + t * vec)
+        if not _grasp_blockers(ws, grip_cands, t, grasp_t, skip, True, ahead):
+            length = t
+            break
+        k += 1
+    if length is None:  # never graspable: whatever blocks the grasp at the last place blocks the push
+        exhausted = True
+        t = cfg.max_push_steps * cfg.push_step
+        grasp_t = fast_pose(grasp.rotation, grasp.translation + t * vec)
+        for b in _grasp_blockers(ws, grip_cands, t, grasp_t, skip, False, {}):
+            blockers.append(b)
+            skip.add(b)
+        length = t
+    # The closed gripper at the pushing pose: collisions block, the clearance sets the cost.
+    d_min = math.inf
+    pp = geom.pushing_pose
+    distance = ws.checker.distance
+    hit: list[int] = []
+    for b, p, bound in ws.pp_cands.get((a, di), []):
+        if (hit and hit[-1] == b) or (bound > _TIE and d_min <= 0.0):
+            continue  # B already hits, or this piece cannot collide and the cost is already maximal
+        if bound <= _TIE:
+            queries += 1
+            if collide(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]):
+                hit.append(b)
+                d_min = min(d_min, 0.0)
+                continue
+        if d_min > 0.0:
+            queries += 1
+            d_min = min(d_min, distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]))
+    blockers.extend(b for b in hit if b not in blockers)
+    ws.queries["block_push"] += queries
+    return PushResult(round(length, 9), blockers, push_cost(d_min, cfg), d_min, exhausted)
+
+
+def block_push(ws: Workspace) -> tuple[set[Fact], dict[tuple[str, str], PushResult]]:
+    """Alg. 4 for every object and direction: the ``block_push`` facts and each push's result."""
+    facts: set[Fact] = set()
+    results: dict[tuple[str, str], PushResult] = {}
+    for a, name in enumerate(ws.names):
+        for d in DIRECTIONS:
+            res = evaluate_push(ws, a, d)
+            results[(name, d)] = res
+            facts.update(("block_push", ws.names[b], name, d) for b in res.blockers)
+    return facts, results

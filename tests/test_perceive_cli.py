@@ -1,0 +1,126 @@
+"""`tcf-perceive` as a user runs it: files in, perception.json / labels.npy / pictures out."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import open3d as o3d
+import pytest
+
+pytestmark = [pytest.mark.pybullet, pytest.mark.kinect]
+
+
+def one_error_line(out) -> str:
+    """The one error line (the last stderr line; log lines of the stages that ran may precede it)."""
+    lines = [line for line in out.stderr.strip().splitlines() if line.strip()]
+    assert out.returncode != 0, out.stdout
+    assert "Traceback" not in out.stderr
+    assert lines[-1].startswith("tcf-perceive: error: "), out.stderr
+    assert sum("error:" in line for line in lines) == 1, out.stderr
+    return lines[-1]
+
+
+def write_ply(path, xyz):
+    pc = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.asarray(xyz, float)))
+    assert o3d.io.write_point_cloud(str(path), pc)
+    return path
+
+
+def table_grid(step=0.004, half=0.3, noise=0.001, seed=0):
+    g = np.arange(-half, half, step)
+    x, y = np.meshgrid(g + 0.6, g)
+    z = np.random.default_rng(seed).normal(0.0, noise, x.shape)
+    return np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+
+
+@pytest.fixture(scope="module")
+def captured(tmp_path_factory, tcf_cli_module):
+    """A simulated Kinect cloud of the thesis's three-object scene, written by `tcf`."""
+    run = tmp_path_factory.mktemp("capture")
+    out = tcf_cli_module("tcf", "scene=thesis_fig_4_32", f"hydra.run.dir={run}")
+    assert out.returncode == 0, out.stderr
+    return run
+
+
+def test_perceive_a_captured_cloud(captured, tmp_path, tcf_cli):
+    out = tcf_cli("tcf-perceive", f"input={captured / 'cloud.ply'}", f"output_dir={tmp_path}")
+    assert out.returncode == 0, out.stderr
+    assert out.result["run_dir"] == str(tmp_path.resolve())
+    record = json.loads((tmp_path / "perception.json").read_text())
+    n_file = len(o3d.io.read_point_cloud(str(captured / "cloud.ply"), remove_nan_points=False).points)
+    labels = np.load(tmp_path / "labels.npy")
+    assert labels.dtype == np.int32 and labels.shape == (n_file,)
+    assert record["table_inliers"] == int((labels == 0).sum()) > 0.5 * n_file
+    assert len(record["objects"]) >= 3
+    for k, obj in enumerate(record["objects"]):
+        assert obj["id"] == f"o{k}" and (labels == k + 1).sum() == obj["num_points"]
+        assert set(obj["directions"]) == {"dir1", "dir2", "dir3", "dir4"}
+    a, b, c, d = record["plane"]["coefficients"]
+    assert c > 0.99 and abs(d) < 0.005  # the table z = 0 in world, normal up
+    facts = record["predicates"]["facts"]
+    assert any(f.startswith("(block_push") for f in facts)
+    for key, push in record["predicates"]["pushes"].items():
+        assert push["cost"] >= 1 and round(push["length"] / 0.03, 6).is_integer(), key
+    for name in ("segmented.ply", "objects.png"):
+        assert (tmp_path / name).is_file()
+
+
+def test_perceive_in_camera_frame_with_extrinsics(captured, tmp_path, tcf_cli):
+    capture = json.loads((captured / "capture.json").read_text())
+    world_from_camera = np.array(capture["extrinsics"]["matrix"])
+    xyz = np.asarray(o3d.io.read_point_cloud(str(captured / "cloud.ply"), remove_nan_points=False).points)
+    camera_from_world = np.linalg.inv(world_from_camera)
+    in_camera = xyz @ camera_from_world[:3, :3].T + camera_from_world[:3, 3]
+    np.savez(tmp_path / "cam.npz", xyz=in_camera.reshape(480, 640, 3))
+    extr = "[" + ",".join(f"{v:.9f}" for v in world_from_camera.ravel()) + "]"
+    out = tcf_cli("tcf-perceive", f"input={tmp_path / 'cam.npz'}", "input.frame=camera",
+                  f"input.extrinsics={extr}", f"output_dir={tmp_path / 'out'}")
+    assert out.returncode == 0, out.stderr
+    record = json.loads((tmp_path / "out" / "perception.json").read_text())
+    assert record["frame"] == "camera"
+    normal = np.array(record["plane"]["coefficients"][:3])
+    # in the camera frame the table normal points towards the sensor (the origin)
+    assert normal @ (world_from_camera[:3, :3].T @ np.array([0, 0, 1.0])) > 0.99
+    assert len(record["objects"]) >= 3
+
+
+def test_bare_table_is_zero_objects(tmp_path, tcf_cli):
+    path = write_ply(tmp_path / "table.ply", table_grid())
+    out = tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}")
+    assert out.returncode == 0, out.stderr
+    assert out.result["objects"] == 0
+    record = json.loads((tmp_path / "out" / "perception.json").read_text())
+    assert record["objects"] == [] and record["predicates"]["facts"] == []
+
+
+def test_missing_file(tmp_path, tcf_cli):
+    line = one_error_line(tcf_cli("tcf-perceive", f"input={tmp_path / 'missing.pcd'}", f"output_dir={tmp_path}"))
+    assert "missing.pcd" in line and "not found" in line
+
+
+def test_unreadable_file(tmp_path, tcf_cli):
+    path = tmp_path / "broken.ply"
+    path.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nend_header\n\x00\x01")
+    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
+    assert "broken.ply" in line
+
+
+def test_empty_cloud(tmp_path, tcf_cli):
+    path = tmp_path / "empty.npz"
+    np.savez(path, xyz=np.zeros((0, 3)))
+    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
+    assert "empty" in line.lower() or "no points" in line.lower()
+
+
+def test_cloud_without_a_plane(tmp_path, tcf_cli):
+    blob = np.random.default_rng(0).normal(0.0, 0.2, (5000, 3)) + [0.6, 0.0, 0.3]
+    path = write_ply(tmp_path / "blob.ply", blob)
+    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
+    assert "plane" in line.lower()
+
+
+def test_millimetre_cloud_is_detected(tmp_path, tcf_cli):
+    path = write_ply(tmp_path / "mm.ply", table_grid() * 1000.0)
+    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
+    assert "millimetre" in line.lower()

@@ -1,0 +1,275 @@
+"""State generation with the real collision backends: the thesis's facts (Sec. 4.4) and Ch. 5 poses.
+
+Object models come from scene geometry (tcf.state.from_scene); the checkers are the
+``coal`` and ``fcl`` collision plugins, built through the registry. World frame, metres.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tcf.objects import DIRECTIONS
+from tcf.registry import discover
+from tcf.scenes.resolve import load_scene_file
+from tcf.scenes.spec import ObjectSpec
+from tcf.state import StateConfig, StateError, generate_state
+from tcf.state.from_scene import object_models_from_specs, table_plane
+from tcf.state.gripper_model import GripperModel
+from tcf.state.predicates import DIST_TOL
+
+CONF_SCENE = Path(__file__).resolve().parents[1] / "conf" / "scene"
+TABLE = table_plane(0.0)
+
+
+def make_checker(name: str):
+    """The ``name`` collision backend; the test skips only when its plugin is not installed."""
+    pytest.importorskip(f"tcf_{name}", exc_type=ModuleNotFoundError)
+    return discover().create("collision", {"name": name})
+
+
+@pytest.fixture(params=["coal", "fcl"], scope="module")
+def checker(request):
+    return make_checker(request.param)
+
+
+def box(name: str, size, xy, yaw: float = 0.0, z0: float = 0.0) -> ObjectSpec:
+    """An upright box of full edges ``size`` (m) whose bottom is at ``z0``."""
+    position = [xy[0], xy[1], z0 + size[2] / 2]
+    return ObjectSpec(name=name, shape="box", size=list(size), position=position, rpy=[0.0, 0.0, yaw])
+
+
+def facts_of(res, kind: str) -> set[tuple[str, ...]]:
+    return {f for f in res.state.facts if f[0] == kind}
+
+
+def thesis_scene(name: str, density: float = 40_000.0):
+    spec = load_scene_file(CONF_SCENE / f"{name}.yaml")
+    names = [o.name.removeprefix("thesis_") for o in spec.objects]  # thesis_o1 -> o1, as in the text
+    objs = object_models_from_specs(spec.objects, spec.table.height, density, names=names)
+    return objs, table_plane(spec.table.height)
+
+
+# --- block_grasp (Sec. 4.4.2) ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("gap, blocked", [(0.01, True), (0.05, False)])
+def test_two_boxes_block_each_others_grasp_at_1_cm_not_at_5_cm(checker, gap, blocked):
+    width = 0.065
+    specs = [box("a", [0.10, width, 0.06], [0.5, 0.0]), box("b", [0.10, width, 0.06], [0.5, width + gap])]
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, StateConfig())
+    expected = {("block_grasp", "o1", "o0"), ("block_grasp", "o0", "o1")} if blocked else set()
+    assert facts_of(res, "block_grasp") == expected
+    assert facts_of(res, "on") == set()
+
+
+def test_the_palm_blocks_a_narrow_neighbour_5_cm_away(checker):
+    # 4 cm wide boxes 5 cm apart: the open fingers (outer faces 4.5 cm from the centre) are
+    # 2.5 cm clear of the neighbour (7 cm away), but the 12 cm palm, flush with the tops, reaches
+    # 6 cm: 1 cm from the equally tall neighbour, inside the 2 cm clearance.
+    specs = [box("a", [0.10, 0.04, 0.06], [0.5, 0.0]), box("b", [0.10, 0.04, 0.06], [0.5, 0.09])]
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, StateConfig())
+    assert facts_of(res, "block_grasp") == {("block_grasp", "o1", "o0"), ("block_grasp", "o0", "o1")}
+    lower = [box("a", [0.10, 0.04, 0.06], [0.5, 0.0]), box("b", [0.10, 0.04, 0.03], [0.5, 0.09])]
+    res = generate_state(object_models_from_specs(lower), TABLE, checker, StateConfig())
+    assert ("block_grasp", "o1", "o0") not in res.state.facts  # a 3 cm neighbour passes under the palm
+
+
+# --- the thesis's Fig. 4.32 (Sec. 4.4.4) ------------------------------------------------------------
+
+FIG_4_32_BLOCK_PUSH = {
+    # o0: "(block_push o2 o0 dir1)", "(block_push o2 o0 dir2)", "(block_push o1 o0 dir3) and (block_push o1 o0 dir4)"
+    ("block_push", "o2", "o0", "dir1"),
+    ("block_push", "o2", "o0", "dir2"),
+    ("block_push", "o1", "o0", "dir3"),
+    ("block_push", "o1", "o0", "dir4"),
+    # o1: "(block_push o0 o1 dir3), (block_push o0 o1 dir4), (block_push o2 o1 dir1) and (block_push o2 o1 dir2)"
+    ("block_push", "o0", "o1", "dir3"),
+    ("block_push", "o0", "o1", "dir4"),
+    ("block_push", "o2", "o1", "dir1"),
+    ("block_push", "o2", "o1", "dir2"),
+    # o2: "(block_push o0 o2 dir3), (block_push o0 o2 dir4), (block_push o1 o2 dir3) and (block_push o1 o2 dir4)"
+    ("block_push", "o0", "o2", "dir3"),
+    ("block_push", "o0", "o2", "dir4"),
+    ("block_push", "o1", "o2", "dir3"),
+    ("block_push", "o1", "o2", "dir4"),
+}
+
+
+@pytest.mark.parametrize("density", [40_000.0, 250_000.0])
+def test_fig_4_32_block_push_facts_and_lengths(checker, density):
+    objs, table = thesis_scene("thesis_fig_4_32", density)
+    res = generate_state(objs, table, checker, StateConfig())
+    assert facts_of(res, "block_push") == FIG_4_32_BLOCK_PUSH
+    # "o0 needs to be pushed 0.21 meters along dir1 to be graspable but it collides with o2"
+    assert res.push_lengths[("o0", "dir1")] == pytest.approx(0.21)
+    assert res.push_results[("o0", "dir1")].blockers == [2]
+    # "o0 is collision-free along dir2 and it has to be pushed 0.06 meters ... but o2 collides
+    # with the gripper in the pushing pose"
+    assert res.push_lengths[("o0", "dir2")] == pytest.approx(0.06)
+    assert res.push_results[("o0", "dir2")].d_min <= 0.0  # the closed gripper at the pushing pose hits o2
+    assert res.push_costs[("o0", "dir1")] == 1  # "the closed gripper model is collision-free"
+    # o0 and o1 lie side by side: each blocks the other's grasp; o1 also blocks o2's (the plan
+    # starts by pushing o2, so o2 is not graspable where it is)
+    assert facts_of(res, "block_grasp") == {
+        ("block_grasp", "o0", "o1"),
+        ("block_grasp", "o1", "o0"),
+        ("block_grasp", "o1", "o2"),
+    }
+    assert facts_of(res, "on") == set() and not res.exhausted
+
+
+def _successors(state, facts: frozenset, removed: frozenset):
+    """Applicable (cost, action, facts, removed) of the thesis domain (Listing 3.1, no ik predicates)."""
+    for o in state.objects:
+        if o in removed:
+            continue
+        if not any(f[0] in ("on", "block_grasp") and f[2] == o for f in facts if len(f) == 3):
+            kept = frozenset(f for f in facts if not (f[0] in ("on", "block_grasp", "block_push") and f[1] == o))
+            yield 1, f"(grasp {o})", kept, removed | {o}
+        if any(f[0] == "on" and o in f[1:] for f in facts):
+            continue
+        for d in DIRECTIONS:
+            if any(f[0] == "block_push" and f[2] == o and f[3] == d for f in facts):
+                continue
+            kept = frozenset(f for f in facts if not (f[0] in ("block_push", "block_grasp") and o in f[1:3]))
+            yield state.push_costs[(o, d)], f"(push {o} {d})", kept, removed
+
+
+def _optimal_plan(state) -> tuple[float, list[str]]:
+    """Uniform-cost search to the goal "every object removed"."""
+    queue: list = [(0, 0, [], (frozenset(state.facts), frozenset()))]
+    seen: set = set()
+    tick = 0
+    while queue:
+        cost, _, plan, (facts, removed) = heapq.heappop(queue)
+        if len(removed) == len(state.objects):
+            return cost, plan
+        if (facts, removed) in seen:
+            continue
+        seen.add((facts, removed))
+        for c, act, f2, r2 in _successors(state, facts, removed):
+            tick += 1
+            heapq.heappush(queue, (cost + c, tick, plan + [act], (f2, r2)))
+    return math.inf, []
+
+
+def _run_plan(state, plan: list[str]) -> float | None:
+    """The cost of executing ``plan`` symbolically, or None when an action is not applicable."""
+    facts, removed, total = frozenset(state.facts), frozenset(), 0
+    for act in plan:
+        step = {a: (c, f2, r2) for c, a, f2, r2 in _successors(state, facts, removed)}
+        if act not in step:
+            return None
+        c, facts, removed = step[act]
+        total += c
+    return total if len(removed) == len(state.objects) else None
+
+
+def test_fig_4_32_optimal_plan_is_the_thesis_plan(checker):
+    objs, table = thesis_scene("thesis_fig_4_32")
+    res = generate_state(objs, table, checker, StateConfig())
+    cost, plan = _optimal_plan(res.state)
+    # thesis: (push o2 dir1), (grasp o2), (push o0 dir1), (grasp o1), (grasp o0). o2's long axis
+    # is free both ways; with our sign rule the cheap side (cost 1) is its dir2.
+    thesis = ["(push o2 dir2)", "(grasp o2)", "(push o0 dir1)", "(grasp o1)", "(grasp o0)"]
+    assert cost == 5 and _run_plan(res.state, thesis) == 5
+    assert plan[0] == "(push o2 dir2)" and sorted(plan) == sorted(thesis)
+    assert _run_plan(res.state, ["(grasp o2)"] + thesis[1:]) is None  # o2 is not graspable first
+    assert _run_plan(res.state, ["(push o0 dir1)"] + thesis) is None  # o0 cannot go first
+
+
+# --- push lengths and costs ---------------------------------------------------------------------
+
+
+def _clearance(checker, objs, pose, skip: set[int]) -> float:
+    """Min distance (m) of the open gripper at ``pose`` to the objects not in ``skip``."""
+    shapes = [checker.convex(o.hull_vertices) for o in objs]
+    pieces = [checker.convex(p.vertices) for p in GripperModel().open]
+    from tcf.pose import Pose
+
+    return min(
+        (checker.distance(p, pose, s, Pose()) for i, s in enumerate(shapes) if i not in skip for p in pieces),
+        default=math.inf,
+    )
+
+
+def test_push_lengths_are_steps_and_make_the_object_graspable(checker):
+    from tcf.scenes.clutter import generate_clutter
+    from tcf.scenes.spec import ClutterSpec, TableSpec
+
+    cfg = StateConfig()
+    for seed in range(4):
+        objs = object_models_from_specs(generate_clutter(6, seed, ClutterSpec(min_stacks=1), TableSpec()))
+        res = generate_state(objs, TABLE, checker, cfg)
+        for i, o in enumerate(objs):
+            for d in DIRECTIONS:
+                length = res.push_lengths[(o.name, d)]
+                steps = length / cfg.push_step
+                assert abs(steps - round(steps)) < 1e-9 and cfg.min_push_steps <= round(steps) <= cfg.max_push_steps
+                act = res.pushes[(o.name, d)]
+                assert act.length == length and act.cost == res.push_costs[(o.name, d)] >= 1
+                if (o.name, d) in res.exhausted:
+                    continue
+                grasp = dict(act.predicted_grasp)["grasp"]
+                skip = {i, *res.push_results[(o.name, d)].blockers, *res.on.supports[i]}
+                assert _clearance(checker, objs, grasp, skip) >= cfg.grasp_clearance - DIST_TOL
+
+
+def test_push_cost_follows_the_formula_when_d_min_is_below_n(checker):
+    # o0 is pushed along dir1 (+x); its pushing pose (closing point 5 cm behind its rear face,
+    # fingers 1 cm thick along x) is 3 cm in front of a 3 cm high box: d_min = 0.03 < n = 0.05.
+    specs = [box("a", [0.10, 0.06, 0.05], [0.5, 0.0]), box("c", [0.06, 0.06, 0.03], [0.33, 0.0])]
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, StateConfig())
+    r = res.push_results[("o0", "dir1")]
+    assert r.d_min == pytest.approx(0.03, abs=1e-6)
+    assert r.cost == math.ceil(math.exp(100.0 * (0.05 - r.d_min))) == 8
+    assert res.push_costs[("o0", "dir2")] == 1  # nothing within 5 cm of the other pushing pose
+    assert ("block_push", "o1", "o0", "dir1") not in res.state.facts  # clearance is not collision
+
+
+def test_an_object_between_long_walls_is_never_graspable_along_them(checker):
+    walls = [box("w1", [0.9, 0.05, 0.08], [0.8, 0.06]), box("w2", [0.9, 0.05, 0.08], [0.8, -0.06])]
+    specs = [box("a", [0.10, 0.05, 0.06], [0.5, 0.0]), *walls]
+    cfg = StateConfig()
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, cfg)
+    assert ("o0", "dir1") in res.exhausted  # along +x the walls never end within 45 cm
+    assert res.push_lengths[("o0", "dir1")] == pytest.approx(cfg.max_push_steps * cfg.push_step)
+    assert {("block_push", "o1", "o0", "dir1"), ("block_push", "o2", "o0", "dir1")} <= res.state.facts
+    assert ("o0", "dir2") not in res.exhausted  # backwards it leaves them
+
+
+# --- the result ------------------------------------------------------------------------------------
+
+
+def test_result_structure_and_determinism(checker):
+    objs, table = thesis_scene("thesis_fig_4_32")
+    a = generate_state(objs, table, checker, StateConfig())
+    b = generate_state(objs, table, checker, StateConfig())
+    assert a.state.facts == b.state.facts and a.push_lengths == b.push_lengths and a.push_costs == b.push_costs
+    assert a.state.objects == ["o0", "o1", "o2"] and a.state.push_costs == a.push_costs
+    assert set(a.grasps) == {"o0", "o1", "o2"} and len(a.pushes) == 12
+    assert [n for n, _ in a.grasps["o0"].waypoints] == ["post_grasp", "approach", "grasp"]
+    assert [n for n, _ in a.pushes[("o0", "dir1")].waypoints] == ["pre_push", "pushing", "midway", "end", "post_push"]
+    assert {"on", "block_grasp", "block_push", "total"} <= set(a.timings)
+    assert a.narrow_phase_queries == sum(a.queries.values()) > 0
+    # the broad phase leaves far fewer queries than Alg. 3 + 4 done naively (every pair, piece, step)
+    assert a.narrow_phase_queries < 100
+    doc = a.state.to_dict()
+    assert "(block_push o2 o0 dir1)" in doc["facts"] and doc["push_costs"]["o0 dir1"] == 1
+
+
+def test_empty_scene_and_bad_input(checker):
+    res = generate_state([], TABLE, checker, StateConfig())
+    assert res.state.facts == set() and res.pushes == {} and res.narrow_phase_queries == 0
+    objs = object_models_from_specs([box("a", [0.1, 0.05, 0.05], [0.5, 0.0]), box("b", [0.1, 0.05, 0.05], [0.5, 0.2])])
+    with pytest.raises(StateError, match="points down"):
+        generate_state(objs, TABLE.flipped(), checker)
+    objs[1].name = "o0"
+    with pytest.raises(StateError, match="not unique"):
+        generate_state(objs, TABLE, checker)
+    assert "push_lengths" in generate_state(objs[:1], TABLE, checker).to_dict()

@@ -1,0 +1,127 @@
+"""generate_state against a literal Alg. 3 / Alg. 4, and coal against fcl, on clutter scenes.
+
+The reference below is the thesis's pseudo-code done naively: every pair, every gripper
+piece, every push step, no broad phase and no skipping. The generator's broad phase and
+distance-based step skipping must not change a single fact, length or cost. World frame, m.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tcf.objects import DIRECTIONS
+from tcf.pose import Pose
+from tcf.registry import discover
+from tcf.scenes.clutter import generate_clutter
+from tcf.scenes.spec import ClutterSpec, TableSpec
+from tcf.state import StateConfig, generate_state
+from tcf.state.from_scene import object_models_from_specs, table_plane
+from tcf.state.gripper_model import GripperModel
+from tcf.state.poses import all_push_geometries, grasp_pose
+from tcf.state.predicates import DIST_TOL, on_relations, push_cost
+
+TABLE = table_plane(0.0)
+
+
+def make_checker(name: str):
+    """The ``name`` collision backend; the test skips only when its plugin is not installed."""
+    pytest.importorskip(f"tcf_{name}", exc_type=ModuleNotFoundError)
+    return discover().create("collision", {"name": name})
+
+
+def clutter_models(seed: int):
+    n = 3 + seed % 10  # 3..12 objects
+    specs = generate_clutter(n, seed, ClutterSpec(min_stacks=1 if n >= 4 else 0), TableSpec())
+    return object_models_from_specs(specs, 0.0, 40_000.0)
+
+
+def reference_state(objs, table, checker, cfg: StateConfig):
+    """Alg. 3 and Alg. 4 as written (plus the documented rules: supports, min steps, exhaustion)."""
+    gripper = GripperModel(cfg.gripper)
+    on = on_relations(objs, table, cfg)
+    sup = on.supports
+    world = Pose()
+    shapes = [checker.convex(o.hull_vertices) for o in objs]  # vertices in world: identity placement
+    open_ = [checker.convex(p.vertices) for p in gripper.open]
+    closed = [checker.convex(p.vertices) for p in gripper.closed]
+    names = [o.name for o in objs]
+    height = [max((objs[j].top_height for j in sup[i]), default=0.0) for i in range(len(objs))]
+    grasps = [grasp_pose(o, table, cfg, height[i]) for i, o in enumerate(objs)]
+    facts = set(on.facts)
+
+    def blockers(a: int, pose: Pose, skip: set[int]) -> list[int]:
+        return [
+            b
+            for b in range(len(objs))
+            if b != a and b not in skip
+            and min(checker.distance(p, pose, shapes[b], world) for p in open_) < cfg.grasp_clearance - DIST_TOL
+        ]
+
+    for a in range(len(objs)):
+        facts |= {("block_grasp", names[b], names[a]) for b in blockers(a, grasps[a], set(sup[a]))}
+    lengths, costs = {}, {}
+    for a, obj in enumerate(objs):
+        geoms = all_push_geometries(obj, table, cfg, gripper, height[a])
+        for d in DIRECTIONS:
+            v, bo, length = geoms[d].vector, [], None
+            for k in range(cfg.min_push_steps, cfg.max_push_steps + 1):
+                t = k * cfg.push_step
+                if k > 0:
+                    moved = Pose(np.eye(3), t * v)
+                    bo += [b for b in range(len(objs)) if b != a and b not in bo
+                           and checker.collide(shapes[a], moved, shapes[b], world)]
+                grasp_t = Pose(grasps[a].rotation, grasps[a].translation + t * v)
+                if not blockers(a, grasp_t, set(bo) | set(sup[a])):
+                    length = t
+                    break
+            if length is None:
+                length = cfg.max_push_steps * cfg.push_step
+                grasp_t = Pose(grasps[a].rotation, grasps[a].translation + length * v)
+                bo += blockers(a, grasp_t, set(bo) | set(sup[a]))
+            d_min = math.inf
+            pp = geoms[d].pushing_pose
+            for b in range(len(objs)):
+                if b == a:
+                    continue
+                hit = any(checker.collide(p, pp, shapes[b], world) for p in closed)
+                if hit and b not in bo:
+                    bo.append(b)
+                d_min = min(d_min, 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed))
+            facts |= {("block_push", names[b], names[a], d) for b in bo}
+            lengths[(names[a], d)] = round(length, 9)
+            costs[(names[a], d)] = push_cost(d_min, cfg)
+    return facts, lengths, costs
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_generator_equals_the_literal_algorithms(seed):
+    checker = make_checker("coal")
+    objs = clutter_models(seed)
+    res = generate_state(objs, TABLE, checker, StateConfig())
+    facts, lengths, costs = reference_state(objs, TABLE, checker, StateConfig())
+    assert res.state.facts == facts
+    assert res.push_lengths == lengths
+    assert res.push_costs == costs
+
+
+def test_coal_and_fcl_give_identical_states_on_50_clutter_scenes():
+    coal, fcl = make_checker("coal"), make_checker("fcl")
+    cfg = StateConfig()
+    for seed in range(50):
+        objs = clutter_models(seed)
+        a = generate_state(objs, TABLE, coal, cfg)
+        b = generate_state(objs, TABLE, fcl, cfg)
+        assert a.state.facts == b.state.facts, seed
+        assert a.push_lengths == b.push_lengths, seed
+        assert a.exhausted == b.exhausted, seed
+        # Costs come from distance values, not only signs: equal on these scenes. FCL's libccd
+        # distance is up to ~60 um off (seed 32: 0.034200 vs coal's 0.034140, which a QP
+        # confirms), so d_min agrees to 0.1 mm only.
+        assert a.push_costs == b.push_costs, seed
+        for key, r in a.push_results.items():
+            other = b.push_results[key].d_min
+            if math.isfinite(r.d_min) and r.d_min > 0.0:
+                assert other == pytest.approx(r.d_min, abs=1e-4), (seed, key)

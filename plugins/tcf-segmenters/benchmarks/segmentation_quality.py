@@ -8,10 +8,14 @@ table fringe); the table is the plane z = 0 of ``world``. Every segmenter gets t
 points. Scored: per object with at least 30 visible points, the IoU of its best segment;
 the acceptance criterion is IoU >= 0.5 for at least 90% of the objects.
 
+With ``--pipeline`` the points come from the perception pipeline instead
+(:func:`tcf.perception.pipeline.perceive`: RANSAC table, prism, outlier filter), and the
+segmenters' ids are scored over the points the pipeline handed them.
+
 Prints one line per scene and segmenter, a summary, and as the last line a JSON object.
 
     .venv/bin/python plugins/tcf-segmenters/benchmarks/segmentation_quality.py [--scenes 20] [--first 0]
-        [--repeat 3] [--lccp key=value ...] [--euclidean key=value ...]
+        [--repeat 3] [--pipeline] [--lccp key=value ...] [--euclidean key=value ...]
 """
 
 from __future__ import annotations
@@ -43,11 +47,28 @@ def _overrides(pairs: list[str]) -> dict[str, object]:
     return out
 
 
+def _pipeline_points(capture, top, seed: int):  # type: ignore[no-untyped-def]
+    """The points the perception pipeline hands its segmenter, their ground truth and its table plane."""
+    from tcf.perception.pipeline import perceive
+
+    class _Keep:  # a segmenter that records its input and splits nothing
+        def segment(self, cloud, table):  # type: ignore[no-untyped-def]
+            self.cloud, self.table = cloud, table
+            return np.zeros(len(cloud), np.int32)
+
+    keep = _Keep()
+    result = perceive(capture.cloud, keep, seed=seed)  # type: ignore[arg-type]
+    truth = np.full(len(capture.cloud), -1, dtype=np.int64)
+    truth[top.pixels] = top.truth
+    return keep.cloud, truth[result.segment_indices], keep.table
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", type=int, default=20, help="number of scenes (seeds first..first+N-1)")
     parser.add_argument("--first", type=int, default=0, help="first scene seed")
     parser.add_argument("--repeat", type=int, default=3, help="timing repeats per frame (the minimum is kept)")
+    parser.add_argument("--pipeline", action="store_true", help="take the points from tcf.perception.perceive")
     parser.add_argument("--lccp", nargs="*", default=[], metavar="KEY=VALUE", help="LccpConfig overrides")
     parser.add_argument("--euclidean", nargs="*", default=[], metavar="KEY=VALUE", help="EuclideanConfig overrides")
     args = parser.parse_args(argv)
@@ -72,16 +93,20 @@ def main(argv: list[str] | None = None) -> dict:
             scene = quality_scene(seed)
             robot.load_scene(scene)
             sensor = registry.create("sensor", KinectConfig(), BuildContext(seed=seed))
-            top = tabletop_from_capture(sensor.capture(robot))
-            points.append(len(top.truth))
-            row = {"seed": seed, "objects": len(scene.objects), "points": len(top.truth)}
+            capture = sensor.capture(robot)
+            top = tabletop_from_capture(capture)
+            cloud, truth, plane = top.cloud, top.truth, table
+            if args.pipeline:
+                cloud, truth, plane = _pipeline_points(capture, top, seed)
+            points.append(len(truth))
+            row = {"seed": seed, "objects": len(scene.objects), "points": len(truth)}
             for name, seg in segmenters.items():
                 best = np.inf
                 for _ in range(max(1, args.repeat)):
                     t0 = time.perf_counter()
-                    labels = seg.segment(top.cloud, table)
+                    labels = seg.segment(cloud, plane)
                     best = min(best, time.perf_counter() - t0)
-                scores = object_ious(labels, top.truth)
+                scores = object_ious(labels, truth)
                 values = [s.iou for s in scores]
                 ious[name] += values
                 times[name].append(best)
@@ -90,12 +115,17 @@ def main(argv: list[str] | None = None) -> dict:
                              "mean_iou": float(np.mean(values)) if values else float("nan"), "ms": 1000 * best}
                 print(f"scene {seed:3d}  {name:9s} objects {len(values):2d}  segments {labels.max() + 1:3d}  "
                       f"IoU>=0.5 {passed:2d}/{len(values):2d}  mean IoU {row[name]['mean_iou']:.3f}  "
-                      f"{1000 * best:6.1f} ms  ({len(top.truth)} points)")
+                      f"{1000 * best:6.1f} ms  ({len(truth)} points)")
             scenes.append(row)
     finally:
         robot.close()
 
-    summary: dict[str, object] = {"scenes": args.scenes, "first_seed": args.first, "points_median": float(np.median(points))}
+    summary: dict[str, object] = {
+        "scenes": args.scenes,
+        "first_seed": args.first,
+        "points": "pipeline" if args.pipeline else "ground truth",
+        "points_median": float(np.median(points)),
+    }
     for name in segmenters:
         v = np.asarray(ious[name])
         t = 1000 * np.asarray(times[name])

@@ -1,8 +1,9 @@
 """tcf-segmenters: the ``euclidean`` and ``lccp`` segmenter backends of tcf.
 
 The entry point ``tcf_segmenters.plugin`` registers ``segmenter/euclidean`` and
-``segmenter/lccp``; open3d and scipy are imported only by :mod:`tcf_segmenters.euclidean`,
-:mod:`tcf_segmenters.lccp` and :mod:`tcf_segmenters.supervoxels`.
+``segmenter/lccp``; the heavy imports (open3d, scipy) happen only in the factory modules
+:mod:`tcf_segmenters.euclidean` and :mod:`tcf_segmenters.lccp` (and
+:mod:`tcf_segmenters.supervoxels`, which the latter imports).
 """
 
 from tcf_segmenters.config import EuclideanConfig, LccpConfig

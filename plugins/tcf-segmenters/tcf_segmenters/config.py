@@ -43,34 +43,43 @@ class EuclideanConfig:
 class LccpConfig:
     """VCCS supervoxels (Papon et al. 2013) + LCCP (Stein et al. 2014), see :mod:`tcf_segmenters.lccp`.
 
-    Defaults: the thesis's resolutions (Sec. 4.3.2 and its tos_supervoxels set-up: voxels
-    5-7.5 mm, seeds 2-3 cm, geometry only) and PCL's LCCP example values for the rest.
+    The defaults are tuned on simulated Kinect frames of the clutter generator's scenes
+    (boxes 3-7 cm wide, touching pairs, stacks; ``benchmarks/segmentation_quality.py``): the
+    voxel is in the thesis's 5-7.5 mm range, the seed a little under its 2-3 cm (our objects
+    are small: a 2 cm seed leaves one supervoxel across a stack's visible 1-2 cm rim), and the
+    segmentation is geometric only (colour weight 0), as in the thesis.
     """
 
     name: str = "lccp"
 
     # --- VCCS supervoxels -------------------------------------------------------------------
-    voxel_resolution: float = 0.0075  # voxel edge (m)
-    seed_resolution: float = 0.025  # seed grid edge (m): the supervoxels' size
+    voxel_resolution: float = 0.006  # voxel edge (m)
+    seed_resolution: float = 0.0175  # seed grid edge (m): the supervoxels' size
     spatial_importance: float = 1.0  # w_s of D = sqrt(w_c Dc^2 + w_s Ds^2 / (3 R_seed^2) + w_n Dn^2)
-    normal_importance: float = 4.0  # w_n (Dn = 1 - |n_voxel . n_supervoxel|)
+    normal_importance: float = 1.0  # w_n (Dn = 1 - |n_voxel . n_supervoxel|)
     color_importance: float = 0.0  # w_c (Dc = RGB distance, channels in [0, 1]); 0: geometry only (thesis)
-    normal_radius: float = 0.02  # voxel normals: open3d hybrid search radius over voxel centroids (m)
-    normal_max_nn: int = 30  # ... and at most this many neighbours
-    # The point normals are flipped towards (a side of) the sensor. PCL flips them towards the
-    # camera-frame origin; our cloud is in world without a sensor origin, so by default the
-    # viewing direction is estimated from the cloud (see supervoxels.orient_normals). Set the
-    # sensor position (m, frame of the cloud) to use it instead.
+    # Voxel normals: "moments" = plane fit to the raw points of the voxel's 3x3x3 block;
+    # "open3d" = open3d estimate_normals on the voxel centroids with the radius (m) / max-nn below.
+    normal_method: str = "moments"
+    normal_radius: float = 0.012
+    normal_max_nn: int = 30
+    # Normals are flipped towards the sensor. PCL flips them towards the camera-frame origin;
+    # our cloud is in world without a sensor origin, so by default the sensor's side is
+    # estimated from the cloud (supervoxels.orient_supervoxel_normals). Set the sensor
+    # position (m, frame of the cloud, e.g. the Kinect's sensor.position) to use it instead.
     viewpoint: Optional[List[float]] = None
 
     # --- LCCP ---------------------------------------------------------------------------------
-    concavity_tolerance_deg: float = 10.0  # concave connections with normals closer than this are merged (deg)
-    use_smoothness_check: bool = True  # a step between near-parallel patches cuts the connection
-    smoothness_threshold: float = 0.1  # step slack, in multiples of voxel_resolution
-    use_sanity_criterion: bool = True  # singular connections (along the planes' intersection line) are cut
-    sanity_angle_deg: float = 60.0  # ... when closer than this to it (deg; PCL's value), relaxed for near-parallel normals
+    concavity_tolerance_deg: float = 2.0  # concave connections with normals closer than this are merged (deg)
+    # Both patches must lie behind each other's tangent plane, within this angle (deg); None:
+    # LCCP's one-sided test only, which takes a top beside a neighbour's side face for a box edge.
+    strict_convexity_deg: Optional[float] = 10.0
     k_factor: int = 1  # extended convexity: a convex edge needs k common neighbours convex to both (0: off)
-    min_segment_size: int = 2  # segments of fewer supervoxels merge into their largest adjacent segment
+    use_sanity_criterion: bool = True  # singular connections (along the planes' intersection line) are cut
+    sanity_angle_deg: float = 60.0  # ... when closer than this to it (deg, PCL's), relaxed for near-parallel normals
+    use_smoothness_check: bool = True  # a step between near-parallel patches cuts the connection
+    smoothness_threshold: float = 0.2  # step slack, in multiples of voxel_resolution
+    min_segment_size: int = 6  # segments of fewer supervoxels merge into their largest adjacent segment
     min_points: int = 30  # final segments with fewer input points are left unassigned (-1)
 
     def __post_init__(self) -> None:
@@ -81,9 +90,15 @@ class LccpConfig:
             )
         if min(self.spatial_importance, self.normal_importance, self.color_importance) < 0.0:
             raise ValueError("segmenter.spatial_importance, normal_importance and color_importance must be >= 0")
+        if self.normal_method not in ("moments", "open3d"):
+            raise ValueError(f"segmenter.normal_method must be 'moments' or 'open3d', got {self.normal_method!r}")
         if self.normal_radius <= 0.0 or self.normal_max_nn < 3:
             raise ValueError("segmenter.normal_radius must be positive and normal_max_nn at least 3")
         if self.viewpoint is not None and len(self.viewpoint) != 3:
             raise ValueError(f"segmenter.viewpoint must be null or [x, y, z] (m), got {self.viewpoint}")
+        if self.strict_convexity_deg is not None and not 0.0 <= self.strict_convexity_deg <= 90.0:
+            raise ValueError(
+                f"segmenter.strict_convexity_deg must be null or in [0, 90], got {self.strict_convexity_deg}"
+            )
         if self.k_factor < 0 or self.min_segment_size < 0 or self.min_points < 1:
             raise ValueError("segmenter.k_factor, min_segment_size must be >= 0 and min_points >= 1")

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tcf.cloud import PointCloud
 from tcf.scenes.clutter import generate_clutter
 from tcf.scenes.spec import BinSpec, ClutterSpec, SceneSpec, TableSpec
 
@@ -76,7 +77,7 @@ class Tabletop:
         pixels: (N,) flat pixel index of each point in the organized capture.
     """
 
-    cloud: object
+    cloud: PointCloud
     truth: np.ndarray
     names: list[str]
     pixels: np.ndarray

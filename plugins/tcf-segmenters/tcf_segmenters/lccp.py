@@ -1,42 +1,53 @@
 """LCCP segmentation (Stein et al., CVPR 2014) on VCCS supervoxels -- the ``lccp`` segmenter.
 
 Why hand-written: the thesis (Sec. 4.3.2) uses PCL's ``LCCPSegmentation`` on PCL's
-``SupervoxelClustering``; no library available here provides either (open3d has neither and
-python-pcl does not build for Python 3.11), so both are written on numpy/scipy/open3d,
-vectorised over voxels, supervoxels and adjacency edges (:mod:`tcf_segmenters.supervoxels`
-for VCCS).
+``SupervoxelClustering``; no library available here provides either (open3d has neither,
+python-pcl does not build for Python 3.11), so both are written on numpy/scipy, vectorised
+over voxels, supervoxels and adjacency edges (VCCS: :mod:`tcf_segmenters.supervoxels`).
 
 References:
     J. Papon, A. Abramov, M. Schoeler, F. Woergoetter, "Voxel Cloud Connectivity
     Segmentation - Supervoxels for Point Clouds", CVPR 2013.
     S. C. Stein, M. Schoeler, J. Papon, F. Woergoetter, "Object Partitioning using Local
     Convexity", CVPR 2014.
-    PCL 1.8+ ``pcl/segmentation/impl/lccp_segmentation.hpp`` (the thresholds below are its).
+    PCL 1.8+ ``segmentation/impl/lccp_segmentation.hpp`` (the sanity threshold function and
+    the smoothness check are its).
 
-Algorithm, per adjacent supervoxel pair (i, j) with centroids x, outward unit normals n,
+For each adjacent supervoxel pair (i, j) with centroids x, outward unit normals n,
 ``d = (x_i - x_j) / |x_i - x_j|`` and normal angle ``beta``:
 
-* convexity: the connection is convex when ``(n_i - n_j) . d >= 0`` (Stein's
-  ``alpha_i <= alpha_j``); a concave one still counts as convex when ``beta`` is below
-  ``concavity_tolerance_deg`` (noise on flat surfaces);
+* basic convexity: the connection is convex when ``(n_i - n_j) . d >= 0`` (Stein's
+  ``alpha_i <= alpha_j``) -- and, unless ``strict_convexity_deg`` is None, both normals point
+  away from the other patch (``n_i . d >= -sin(s)``, ``n_j . d <= sin(s)``); a concave
+  connection still counts as convex when ``beta < concavity_tolerance_deg`` (noise on flat
+  surfaces);
+* extended convexity (``k_factor`` = k): a convex edge survives only if its supervoxels
+  have at least k common neighbours basically-convex (and smooth) to both -- triangles of
+  convex edges -- counted for all edges at once by a sparse matrix product;
 * sanity criterion: with ``s = n_i x n_j`` (the planes' intersection line), convexity is
-  undefined when ``d`` runs nearly along ``s`` -- a step seen edge-on (Stein's point D) --
-  so the edge is cut when ``angle(d, +-s) < 60 deg / (1 + exp(-0.25 (beta - 25 deg)))``;
+  undefined when ``d`` runs nearly along ``s`` (a step seen edge-on, Stein's point D), so the
+  edge is cut when ``angle(d, +-s) < sanity_angle_deg / (1 + exp(-0.25 (beta - 25 deg)))``;
 * smoothness check (PCL's): near-parallel patches whose planes are offset by more than
   ``|s| seed_resolution + smoothness_threshold voxel_resolution`` are a step, not a surface;
-* extended convexity (``k_factor`` = k): a convex edge survives only if its two supervoxels
-  have at least k common neighbours convexly connected to both (a triangle of convex
-  edges), counted for all edges at once with a sparse matrix product;
-* region growing over the convex edges: connected components (scipy's csgraph);
+* region growing over the surviving edges: connected components (scipy's csgraph);
 * small-segment merging: a segment of fewer than ``min_segment_size`` supervoxels joins its
-  largest (more supervoxels) adjacent segment, repeated until nothing changes (smoothed
-  normals at edges make small slivers, Stein's point G).
+  largest adjacent segment (smoothed normals at edges make slivers, Stein's point G).
 
-Labels go supervoxel -> voxel -> input point. Where this departs from PCL: the supervoxel
-normals are oriented by :func:`tcf_segmenters.supervoxels.orient_supervoxel_normals` (the
-cloud is in ``world``, not in the camera frame PCL flips normals towards); final segments
-with fewer than ``min_points`` input points and voxels no supervoxel reached are -1; the
-segment ids are renumbered largest first. Everything is deterministic (no randomness at all).
+Labels go supervoxel -> voxel -> input point. Departures from PCL, each measured on the
+simulated clutter of ``benchmarks/segmentation_quality.py``:
+
+* the extended convexity counts triangles of basically-convex (and smooth) edges, and is then
+  combined with the sanity criterion, as Stein et al. define it; PCL counts triangles of
+  already sanity-checked edges, which with 1.5-2 cm supervoxels cuts most of them at box edges;
+* the two-sided convexity test (``strict_convexity_deg``): LCCP's one-sided test takes the
+  top of one object and the side of its neighbour seen down a gap for a convex box edge;
+* the supervoxel normals are oriented by
+  :func:`tcf_segmenters.supervoxels.orient_supervoxel_normals` (the cloud is in ``world``,
+  not in the camera frame PCL flips normals towards);
+* final segments with fewer than ``min_points`` input points, and voxels no supervoxel
+  reached, are -1; ids are renumbered largest segment first.
+
+Everything is deterministic: there is no randomness at all.
 """
 
 from __future__ import annotations
@@ -72,22 +83,24 @@ class EdgeCriteria:
 
 
 def edge_criteria(sv: Supervoxels, cfg: LccpConfig) -> EdgeCriteria:
-    """Evaluate the convexity, sanity and smoothness criteria on every adjacency edge of ``sv``."""
+    """Evaluate the convexity, sanity and smoothness criteria on every adjacency edge of ``sv``.
+
+    Only ``sv.edges``, ``sv.centroid`` (m) and ``sv.normal`` (unit, outward) are used.
+    """
     if len(sv.edges) == 0:
         empty = np.zeros(0, bool)
         return EdgeCriteria(empty, empty, empty)
     i, j = sv.edges[:, 0], sv.edges[:, 1]
     ni, nj = sv.normal[i], sv.normal[j]
     vec = sv.centroid[i] - sv.centroid[j]  # PCL's vec_t_to_s with i the source
-    dist = np.maximum(np.linalg.norm(vec, axis=1), 1e-12)
-    d = vec / dist[:, None]
+    d = vec / np.maximum(np.linalg.norm(vec, axis=1), 1e-12)[:, None]
     beta = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", ni, nj), -1.0, 1.0)))
+    ni_d, nj_d = np.einsum("ij,ij->i", ni, d), np.einsum("ij,ij->i", nj, d)
 
-    convex = np.einsum("ij,ij->i", ni - nj, d) >= 0.0
-    if STRICT is not None:
-        # Both patches behind the other's tangent plane (each normal points away from the other).
-        slack = np.sin(np.radians(STRICT))
-        convex &= (np.einsum("ij,ij->i", ni, d) >= -slack) & (np.einsum("ij,ij->i", nj, d) <= slack)
+    convex = ni_d - nj_d >= 0.0
+    if cfg.strict_convexity_deg is not None:
+        slack = np.sin(np.radians(cfg.strict_convexity_deg))
+        convex &= (ni_d >= -slack) & (nj_d <= slack)
     convex |= beta < cfg.concavity_tolerance_deg
 
     cross = np.cross(ni, nj)
@@ -97,32 +110,13 @@ def edge_criteria(sv: Supervoxels, cfg: LccpConfig) -> EdgeCriteria:
         cos_sd = np.abs(np.einsum("ij,ij->i", cross, d)) / np.maximum(cross_norm, 1e-12)
         # A zero cross product (parallel normals) has no intersection line: PCL's angle is then 90 deg.
         theta = np.where(cross_norm > 1e-9, np.degrees(np.arccos(np.clip(cos_sd, 0.0, 1.0))), 90.0)
-        threshold = cfg.sanity_angle_deg / (1.0 + np.exp(-0.25 * (beta - 25.0)))
-        sane = theta >= threshold
+        sane = theta >= cfg.sanity_angle_deg / (1.0 + np.exp(-0.25 * (beta - 25.0)))
 
     smooth = np.ones(len(i), bool)
     if cfg.use_smoothness_check:
-        expected = cross_norm * cfg.seed_resolution
         step = np.minimum(np.abs(np.einsum("ij,ij->i", vec, ni)), np.abs(np.einsum("ij,ij->i", vec, nj)))
-        smooth = step <= expected + cfg.smoothness_threshold * cfg.voxel_resolution
+        smooth = step <= cross_norm * cfg.seed_resolution + cfg.smoothness_threshold * cfg.voxel_resolution
     return EdgeCriteria(convex, sane, smooth)
-
-
-def convex_connections(sv: Supervoxels, cfg: LccpConfig) -> np.ndarray:
-    """(A,) bool: the edges LCCP grows segments over (extended convexity, sanity and smoothness).
-
-    As in Stein et al.: the extended (k-)convexity is evaluated on the basic convexity,
-    then combined with the sanity criterion (and PCL's smoothness check).
-    """
-    c = edge_criteria(sv, cfg)
-    if EXT_ON_BASIC:
-        return k_convexity(len(sv), sv.edges, c.convex & (c.smooth if SMOOTH_IN_BASIC else True), cfg.k_factor) & c.sane & c.smooth
-    return k_convexity(len(sv), sv.edges, c.convex & c.sane & c.smooth, cfg.k_factor)
-
-
-EXT_ON_BASIC = True
-STRICT = None
-SMOOTH_IN_BASIC = True
 
 
 def k_convexity(num: int, edges: np.ndarray, convex: np.ndarray, k: int) -> np.ndarray:
@@ -138,13 +132,24 @@ def k_convexity(num: int, edges: np.ndarray, convex: np.ndarray, k: int) -> np.n
     return out
 
 
+def convex_connections(sv: Supervoxels, cfg: LccpConfig) -> np.ndarray:
+    """(A,) bool: the adjacency edges LCCP grows segments over.
+
+    Extended (k-)convexity over the basic convexity, then the sanity criterion and the
+    smoothness check (Stein et al.'s combination; see the module docstring).
+    """
+    c = edge_criteria(sv, cfg)
+    return k_convexity(len(sv), sv.edges, c.convex & c.smooth, cfg.k_factor) & c.sane & c.smooth
+
+
 def merge_small_segments(seg: np.ndarray, edges: np.ndarray, min_size: int) -> np.ndarray:
     """Merge segments of fewer than ``min_size`` supervoxels into their largest adjacent segment.
 
     ``seg`` (S,) segment per supervoxel, ``edges`` (A, 2) supervoxel adjacency. As PCL's
     ``mergeSmallSegments``: a small segment joins the adjacent segment with the most
     supervoxels if that one is at least as large (ties: the lower id), sizes are updated
-    after each merge, and passes repeat until nothing changes. Smallest segments go first.
+    after each merge, and passes repeat until nothing changes; smallest segments go first.
+    The loop runs over the small segments only (tens), each step vectorised over the edges.
     Returns the segment per supervoxel with ids renumbered 0..K-1.
     """
     seg = np.asarray(seg, dtype=np.int64).copy()
@@ -186,25 +191,24 @@ class LccpSegmenter:
         self.last: dict[str, float] = {}
 
     def supervoxels(self, xyz: np.ndarray, rgb: np.ndarray | None, up: np.ndarray) -> Supervoxels:
-        """The VCCS supervoxels of finite points ``xyz`` (N, 3) (m), ``up`` the table normal."""
+        """The VCCS supervoxels of finite points ``xyz`` (N, 3) (m), ``up`` the unit table normal."""
         c = self.cfg
         return compute_supervoxels(
             xyz, rgb, up,
             voxel_resolution=c.voxel_resolution, seed_resolution=c.seed_resolution,
             spatial_importance=c.spatial_importance, normal_importance=c.normal_importance,
-            color_importance=c.color_importance, normal_radius=c.normal_radius, normal_max_nn=c.normal_max_nn,
-            viewpoint=c.viewpoint,
+            color_importance=c.color_importance, normal_method=c.normal_method,
+            normal_radius=c.normal_radius, normal_max_nn=c.normal_max_nn, viewpoint=c.viewpoint,
         )  # fmt: skip
 
     def segment_supervoxels(self, sv: Supervoxels) -> np.ndarray:
         """(S,) segment id per supervoxel: convex region growing, then small-segment merging."""
         if len(sv) == 0:
             return np.zeros(0, np.int64)
-        convex = convex_connections(sv, self.cfg)
-        e = sv.edges[convex]
+        e = sv.edges[convex_connections(sv, self.cfg)]
         graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(len(sv), len(sv)))
         _, seg = connected_components(graph, directed=False)
-        return merge_small_segments(seg.astype(np.int64), sv.edges, self.cfg.min_segment_size)
+        return merge_small_segments(seg, sv.edges, self.cfg.min_segment_size)
 
     def segment(self, cloud: PointCloud, table: Plane) -> np.ndarray:
         """(N,) int32 segment ids 0..K-1 (largest first) for ``cloud`` (m, frame of ``table``); -1 unassigned."""
@@ -216,13 +220,14 @@ class LccpSegmenter:
         xyz = cloud.xyz[finite]
         rgb = None if cloud.rgb is None or self.cfg.color_importance == 0.0 else cloud.rgb[finite]
         up = table.normal
-        if np.median(table.signed_distance(xyz)) < 0.0:  # the objects are on the other side of this plane
+        if np.median(table.signed_distance(xyz)) < 0.0:  # the plane's normal points away from the objects
             up = -up
         sv = self.supervoxels(xyz, rgb, up)
         t1 = time.perf_counter()
         seg = self.segment_supervoxels(sv)
         point_sv = sv.point_label
-        labels[finite] = np.where(point_sv >= 0, seg[np.maximum(point_sv, 0)] if len(seg) else -1, -1)
+        if len(seg):
+            labels[finite] = np.where(point_sv >= 0, seg[np.maximum(point_sv, 0)], -1)
         out = compact_labels(labels, self.cfg.min_points)
         t2 = time.perf_counter()
         self.last = {
@@ -238,7 +243,10 @@ class LccpSegmenter:
 
     def __repr__(self) -> str:
         c = self.cfg
-        return f"LccpSegmenter(voxel={c.voxel_resolution} m, seed={c.seed_resolution} m, concavity={c.concavity_tolerance_deg} deg)"
+        return (
+            f"LccpSegmenter(voxel={c.voxel_resolution} m, seed={c.seed_resolution} m, "
+            f"concavity={c.concavity_tolerance_deg} deg, k={c.k_factor})"
+        )
 
 
 def create(cfg: LccpConfig, ctx: BuildContext | None = None) -> LccpSegmenter:

@@ -11,11 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# The 13 offsets of one half of the 26-neighbourhood: each undirected voxel edge is found once.
-HALF_26 = np.array(
-    [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1) if (dx, dy, dz) > (0, 0, 0)],
+#: The 26 neighbour offsets, in lexicographic order (so offset c and offset 25 - c are opposite).
+OFFSETS_26 = np.array(
+    [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1) if (dx, dy, dz) != (0, 0, 0)],
     dtype=np.int64,
 )
+# The 13 offsets of one half (lexicographically positive): each undirected edge is found once.
+_HALF_COLUMNS = np.array([c for c, off in enumerate(OFFSETS_26) if tuple(off) > (0, 0, 0)])
 
 
 @dataclass
@@ -57,14 +59,24 @@ class VoxelGrid:
         pos = np.minimum(np.searchsorted(self.keys, keys), len(self.keys) - 1)
         return np.where(inside & (self.keys[pos] == keys), pos, -1)
 
-    def adjacency(self) -> np.ndarray:
-        """(E, 2) int64 undirected edges between 26-adjacent occupied voxels, i < j not implied."""
-        edges = []
-        for off in HALF_26:
-            nb = self.lookup(self.ijk + off)
-            ok = nb >= 0
-            edges.append(np.stack([np.nonzero(ok)[0], nb[ok]], axis=1))
-        return np.concatenate(edges) if edges else np.empty((0, 2), np.int64)
+    def neighbours(self) -> np.ndarray:
+        """(V, 26) int64: each voxel's 26-neighbourhood, occupied neighbours' indices, else -1.
+
+        Columns follow :data:`OFFSETS_26`; column ``c`` and column ``25 - c`` are opposite offsets.
+        """
+        if len(self) == 0:
+            return np.empty((0, 26), np.int64)
+        return np.stack([self.lookup(self.ijk + off) for off in OFFSETS_26], axis=1)
+
+    def adjacency(self, neighbours: np.ndarray | None = None) -> np.ndarray:
+        """(E, 2) int64 undirected edges between 26-adjacent occupied voxels, each edge once.
+
+        ``neighbours`` (from :meth:`neighbours`) avoids recomputing the lookups.
+        """
+        nb = self.neighbours() if neighbours is None else neighbours
+        half = nb[:, _HALF_COLUMNS]
+        src, col = np.nonzero(half >= 0)
+        return np.stack([src, half[src, col]], axis=1).astype(np.int64)
 
 
 def _linear(ijk: np.ndarray, dims: np.ndarray) -> np.ndarray:
@@ -75,12 +87,14 @@ def voxelize(xyz: np.ndarray, size: float) -> VoxelGrid:
     """Bin finite (N, 3) points (m) into cubes of edge ``size`` (m)."""
     xyz = np.asarray(xyz, dtype=np.float64)
     if len(xyz) == 0:
-        empty = np.empty((0, 3), np.int64)
-        return VoxelGrid(size, empty, np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 3)), np.empty(0), np.ones(3, np.int64))
+        none = np.empty(0, np.int64)
+        return VoxelGrid(size, np.empty((0, 3), np.int64), none, none, np.empty((0, 3)), np.empty(0), np.ones(3, np.int64))
     # One voxel of border so that neighbour offsets never wrap around the linear key.
     ijk = np.floor((xyz - xyz.min(axis=0)) / size).astype(np.int64) + 1
     dims = ijk.max(axis=0) + 2
-    keys, first, inverse, count = np.unique(_linear(ijk, dims), return_index=True, return_inverse=True, return_counts=True)
+    keys, first, inverse, count = np.unique(
+        _linear(ijk, dims), return_index=True, return_inverse=True, return_counts=True
+    )
     inverse = inverse.reshape(-1)
     centroid = np.stack([np.bincount(inverse, xyz[:, k], len(keys)) for k in range(3)], axis=1) / count[:, None]
     return VoxelGrid(size, ijk[first], keys, inverse, centroid, count.astype(np.float64), dims)

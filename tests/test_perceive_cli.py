@@ -124,3 +124,25 @@ def test_millimetre_cloud_is_detected(tmp_path, tcf_cli):
     path = write_ply(tmp_path / "mm.ply", table_grid() * 1000.0)
     line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
     assert "millimetre" in line.lower()
+
+
+@pytest.mark.parametrize("suffix", [".pcd", ".xyz", ".npz"])
+def test_file_formats_keep_the_point_order(captured, tmp_path, tcf_cli, suffix):
+    """Every supported format gives one label per point of the file, NaN points included."""
+    pc = o3d.io.read_point_cloud(str(captured / "cloud.ply"), remove_nan_points=False)
+    xyz = np.asarray(pc.points)
+    path = tmp_path / f"cloud{suffix}"
+    if suffix == ".npz":
+        np.savez(path, xyz=xyz.reshape(480, 640, 3), rgb=np.asarray(pc.colors).reshape(480, 640, 3))
+    elif suffix == ".xyz":
+        finite = xyz[np.isfinite(xyz).all(axis=1)]
+        xyz = finite
+        np.savetxt(path, finite, fmt="%.6f")
+    else:
+        assert o3d.io.write_point_cloud(str(path), pc)
+    out = tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}")
+    assert out.returncode == 0, out.stderr
+    labels = np.load(tmp_path / "out" / "labels.npy")
+    assert labels.shape == (len(xyz),)
+    assert (labels[~np.isfinite(xyz).all(axis=1)] == -1).all()
+    assert out.result["objects"] >= 3

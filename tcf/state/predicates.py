@@ -32,6 +32,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from tcf.objects import DIRECTIONS, ObjectModel
+from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
 from tcf.pose import Pose
 from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes
@@ -72,11 +73,7 @@ class OnResult:
 
 def table_basis(table: Plane) -> np.ndarray:
     """(3, 2) orthonormal in-plane axes (u, v) with u x v = n: ``points @ basis`` gives plane coordinates."""
-    n = table.normal
-    seed = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = seed - (seed @ n) * n
-    u /= np.linalg.norm(u)
-    return np.column_stack([u, np.cross(n, u)])
+    return plane_basis(table.normal).T
 
 
 def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> OnResult:

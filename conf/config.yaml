@@ -5,8 +5,8 @@ defaults:
   - sensor: kinect
   - segmenter: lccp
   - collision: coal
-  - planner: null
-  - reachability: null
+  - planner: native
+  - reachability: ik
   - robot: pybullet
   - scene: default
   - override hydra/job_logging: tcf

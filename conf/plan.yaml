@@ -2,7 +2,7 @@
 # `tcf-plan state=FILE.json [planner=NAME] [planner.KEY=VALUE]`; the planners' structured
 # configs come from the registry (`tcf-plugins` lists them), presets from conf/planner/.
 defaults:
-  - planner: fast_downward
+  - planner: native
   - override hydra/job_logging: tcf
   - override hydra/hydra_logging: tcf
   - _self_

@@ -15,6 +15,7 @@ from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 
+from tcf.errors import ConfigError
 from tcf.perception.config import PerceptionConfig
 from tcf.registry import KIND_NAMES, Registry
 from tcf.scenes.spec import SceneConfig
@@ -32,6 +33,53 @@ class OutputConfig:
 
 
 @dataclass
+class LoopConfig:
+    """The decision loop (``tcf``): stop rules, backtracking and execution speeds (SI units).
+
+    An episode stops when the table is clear, after ``max_steps_factor`` x the initial object
+    count iterations, after ``max_failed_iterations`` consecutive iterations without a
+    feasible action, or after ``episode_time_limit`` s of wall clock.
+    """
+
+    max_steps_factor: int = 3  # iteration limit = this x the scene's initial object count
+    max_iterations: Optional[int] = None  # hard cap on iterations (e.g. 1: capture, decide, act once)
+    max_backtracks: int = 20  # infeasible first actions per iteration before giving up on it
+    # No plan and nobody out of reach: keep in the goal only the objects a plan can remove on their
+    # own, so a deadlocked cluster does not stop the rest (the thesis's sub-goals, Sec. 1.3). False:
+    # the thesis's rule only (drop objects whose five actions are unreachable, Sec. 3.5).
+    relational_subgoals: bool = True
+    max_failed_iterations: int = 2  # consecutive iterations without a feasible action end the episode
+    episode_time_limit: float = 900.0  # wall-clock seconds
+    joint_speed: float = 0.8  # free moves: peak joint speed (rad/s)
+    contact_joint_speed: float = 0.25  # approach -> grasp, lift and pushing moves (rad/s)
+    carry_joint_speed: float = 0.4  # carrying a grasped object to the bin (rad/s)
+    move_duration: float = 0.5  # shortest duration of one motion segment (s)
+    drop_height: float = 0.25  # tool origin above the bin rim when releasing a grasped object (m)
+    release_time: float = 0.7  # simulated time for a released object to fall into the bin (s)
+    shake: float = 0.6  # wrist tilt (rad) to free an object that stays wedged between the open fingers; 0: off
+    release_retries: int = 1  # after releasing, close to check the hand is empty; re-squeeze/open/tilt this often
+    # A grasp is rejected (like an unreachable one, so the planner pushes instead) when the object is
+    # wider across the closing direction than the gripper's opening minus this (m): such a box jams
+    # between the fingers and stays in the hand. Width: 2nd-98th percentile span of the segment.
+    grasp_width_margin: float = 0.004
+    images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
+
+    def __post_init__(self) -> None:
+        if self.max_steps_factor < 1 or self.max_backtracks < 1 or self.max_failed_iterations < 1:
+            raise ConfigError(
+                f"loop.max_steps_factor ({self.max_steps_factor}), max_backtracks ({self.max_backtracks}) and "
+                f"max_failed_iterations ({self.max_failed_iterations}) must be >= 1",
+                "give whole numbers >= 1, e.g. loop.max_steps_factor=3",
+            )
+        if self.max_iterations is not None and self.max_iterations < 1:
+            raise ConfigError(f"loop.max_iterations must be >= 1 or null, got {self.max_iterations}",
+                              "give loop.max_iterations=N (N >= 1) or loop.max_iterations=null")
+        if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
+            raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",
+                              "give positive values (rad/s, s)")
+
+
+@dataclass
 class TcfConfig:
     """The top-level config: the seed every random choice derives from, and one node per group."""
 
@@ -46,6 +94,7 @@ class TcfConfig:
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     state: StateConfig = field(default_factory=StateConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    loop: LoopConfig = field(default_factory=LoopConfig)
     bench: Any = None  # tcf-bench: the benchmark's parameters (its config group)
 
 

@@ -23,13 +23,20 @@ def one_error_line(out) -> str:
     return lines[0]
 
 
+# One iteration (capture, perceive, plan, act once) keeps these tests short; whole episodes
+# are tested in tests/test_loop.py.
+ONE = "loop.max_iterations=1"
+
+
 def test_default_run_writes_its_files(tmp_path, tcf_cli):
     run_dir = tmp_path / "run"
-    out = tcf_cli("tcf", f"hydra.run.dir={run_dir}")
+    out = tcf_cli("tcf", ONE, f"hydra.run.dir={run_dir}")
     assert out.returncode == 0, out.stderr
     result = out.result
     assert result["run_dir"] == str(run_dir.resolve())
-    for name in ("scene.yaml", "cloud.ply", "rgb.png", "depth.png", "capture.json", "config.yaml"):
+    assert result["iterations"] == 1 and result["stop_reason"] in ("iteration_cap", "table_clear", "no_feasible_action")
+    for name in ("scene.yaml", "cloud.ply", "rgb.png", "depth.png", "capture.json", "config.yaml",
+                 "trace.json", "summary.json", "iter_00.png"):
         assert (run_dir / name).is_file(), name
     capture = json.loads((run_dir / "capture.json").read_text())
     assert capture["points"] == 640 * 480 and capture["valid_points"] > 0.5 * 640 * 480
@@ -45,11 +52,11 @@ def test_default_run_writes_its_files(tmp_path, tcf_cli):
 
 
 def test_clutter_with_overrides(tmp_path, tcf_cli):
-    out = tcf_cli("tcf", "scene=clutter", "scene.num_objects=7", "seed=3", f"hydra.run.dir={tmp_path}")
+    out = tcf_cli("tcf", "scene=clutter", "scene.num_objects=7", "seed=3", ONE, f"hydra.run.dir={tmp_path}")
     assert out.returncode == 0, out.stderr
     assert out.result["objects"] == 7
     # the resolved scene is a file `scene.file=` loads back: same objects
-    again = tcf_cli("tcf", f"scene.file={tmp_path / 'scene.yaml'}", f"hydra.run.dir={tmp_path / 'again'}")
+    again = tcf_cli("tcf", f"scene.file={tmp_path / 'scene.yaml'}", ONE, f"hydra.run.dir={tmp_path / 'again'}")
     assert again.returncode == 0, again.stderr
     assert again.result["objects"] == 7
 
@@ -103,12 +110,13 @@ def test_third_party_plugin_is_listed_and_selectable(third_party_site, tmp_path,
     rows = {(r["kind"], r["name"]): r for r in listed.result["plugins"]}
     assert rows[("sensor", "ideal_depth")]["distribution"] == "tcf-example-plugin"
     assert rows[("sensor", "ideal_depth")]["available"]
-    out = tcf_cli("tcf", "sensor=ideal_depth", "sensor.width=160", "sensor.height=120",
+    out = tcf_cli("tcf", "sensor=ideal_depth", "sensor.width=160", "sensor.height=120", ONE,
                   f"hydra.run.dir={tmp_path}", env=env)
     assert out.returncode == 0, out.stderr
-    assert out.result["sensor"] == "ideal_depth" and out.result["points"] == 160 * 120
+    assert out.result["sensor"] == "ideal_depth"
+    assert json.loads((tmp_path / "capture.json").read_text())["points"] == 160 * 120
     # without the plugin on the path the same selection is a clear error listing what exists
-    line = one_error_line(tcf_cli("tcf", "sensor=ideal_depth", f"hydra.run.dir={tmp_path}"))
+    line = one_error_line(tcf_cli("tcf", "sensor=ideal_depth", ONE, f"hydra.run.dir={tmp_path}"))
     assert "ideal_depth" in line and "kinect" in line
 
 

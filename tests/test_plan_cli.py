@@ -42,9 +42,16 @@ def check_solved(out, run_dir: Path, planner: str) -> dict:  # type: ignore[no-u
     return result
 
 
-def test_plan_with_fast_downward(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
+def test_plan_with_the_default_native_planner(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
+    pytest.importorskip("tcf_native_planner")
     run_dir = tmp_path / "run"
     out = tcf_cli("tcf-plan", f"state={STATE}", f"hydra.run.dir={run_dir}", cwd=tmp_path)
+    check_solved(out, run_dir, "native")
+
+
+def test_plan_with_fast_downward(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
+    run_dir = tmp_path / "run"
+    out = tcf_cli("tcf-plan", f"state={STATE}", "planner=fast_downward", f"hydra.run.dir={run_dir}", cwd=tmp_path)
     result = check_solved(out, run_dir, "fast_downward")
     assert {"translate", "search", "subprocess", "python"} <= set(result["timings"])
     assert "(push-cost ?o ?d)" in (run_dir / "domain.pddl").read_text()  # the lifted domain by default
@@ -68,7 +75,7 @@ def test_presets_and_relative_state_path(tmp_path: Path, tcf_cli) -> None:  # ty
     check_solved(out, run_dir, "fast_downward")
     assert "forall" not in (run_dir / "domain.pddl").read_text()
     out = tcf_cli(
-        "tcf-plan", "state=s.json", "planner.grounded=true", "planner.search=\"astar(hmax())\"",
+        "tcf-plan", "state=s.json", "planner=fast_downward", "planner.grounded=true", "planner.search=\"astar(hmax())\"",
         f"hydra.run.dir={tmp_path / 'run2'}", cwd=tmp_path,
     )  # fmt: skip
     check_solved(out, tmp_path / "run2", "fast_downward")
@@ -119,12 +126,12 @@ def test_config_errors(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-unty
     assert "unknown planner 'nope'" in line and "fast_downward" in line
     line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner.time_limit=0", cwd=tmp_path))
     assert "time_limit must be positive" in line
-    line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner.bogus=1", cwd=tmp_path))
+    line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner=fast_downward", "planner.bogus=1", cwd=tmp_path))
     assert "bogus" in line and "valid keys are name, search, grounded" in line
 
 
 def test_planner_error_is_one_line_with_the_fix(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
-    out = tcf_cli("tcf-plan", f"state={STATE}", 'planner.search="astar(lmcut())"', cwd=tmp_path)
+    out = tcf_cli("tcf-plan", f"state={STATE}", "planner=fast_downward", 'planner.search="astar(lmcut())"', cwd=tmp_path)
     assert out.returncode != 0
     line = out.stderr.strip().splitlines()[-1]
     assert "planner fast_downward failed" in line and "planner.strips=true" in line and "planner.log" in line

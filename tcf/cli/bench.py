@@ -1,4 +1,4 @@
-"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``).
+"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -24,6 +24,7 @@ log = logging.getLogger("tcf")
 BENCHES = {
     "state": "tcf.bench.state:StateBenchConfig",
     "perception": "tcf.bench.perception:PerceptionBenchConfig",
+    "planning": "tcf.bench.planning:PlanningBenchConfig",
 }
 
 
@@ -46,7 +47,7 @@ def bench_task(cfg: DictConfig) -> dict:
     if name not in BENCHES:
         raise ConfigError(f"unknown benchmark {name!r}", f"use bench=one of {', '.join(BENCHES)}")
     run_dir = run_dir_of_job()
-    module = importlib.import_module(BENCHES[name].split(":")[0].rsplit(".", 0)[0])
+    module = importlib.import_module(BENCHES[name].split(":")[0])
     t0 = time.perf_counter()
     out = module.run(cfg, to_dataclass(cfg.bench, _schema(name)))
     seconds = time.perf_counter() - t0

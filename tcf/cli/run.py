@@ -1,9 +1,12 @@
-"""``tcf``: the main Hydra app.
+"""``tcf``: the main Hydra app, one table-clearing episode (thesis Alg. 1).
 
-It resolves the configured scene, loads it into the configured robot backend, captures it
-with the configured sensor and writes ``scene.yaml``, ``cloud.ply``, ``rgb.png``,
-``depth.png`` and ``capture.json`` into the Hydra run directory. The last stdout line is
-a JSON object with the key results and the run directory.
+It resolves the configured scene, loads it into the configured robot backend and runs the
+decision loop (:func:`tcf.loop.run_episode`): capture, perceive, plan with backtracking,
+execute, until the table is clear or a stop rule fires. It writes into the Hydra run
+directory ``scene.yaml``, ``config.yaml``, the first capture (``cloud.ply``, ``rgb.png``,
+``depth.png``, ``capture.json``), ``trace.json``, ``summary.json``, ``iter_NN.png`` and the
+planner files ``iter_NN/plan_KK/``. The last stdout line is a JSON object with the summary
+and the run directory.
 """
 
 from __future__ import annotations
@@ -16,7 +19,6 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from tcf.cli.app import emit_result, hydra_app
-from tcf.pipeline import make_world, write_capture, write_resolved
 
 log = logging.getLogger("tcf")
 
@@ -26,32 +28,20 @@ def run_dir_of_job() -> Path:
     return Path(HydraConfig.get().runtime.output_dir)
 
 
-def capture_task(cfg: DictConfig) -> dict:
-    """Capture the configured scene once and write the run's files."""
+def episode_task(cfg: DictConfig) -> dict:
+    """Run one episode on the configured scene and print its summary."""
+    from tcf.loop import run_episode
+
     t_start = time.perf_counter()
     run_dir = run_dir_of_job()
-    world = make_world(cfg, run_dir)
-    try:
-        write_resolved(cfg, world.scene, run_dir)
-        capture = world.sensor.capture(world.robot)
-        log.info(
-            "sensor %s: %d valid points of %d in %.2f s",
-            cfg.sensor.name,
-            capture.cloud.num_valid,
-            len(capture.cloud),
-            sum(capture.timings.values()),
-        )
-        record = write_capture(capture, run_dir, cfg.output.images, cfg.output.cloud)
-    finally:
-        world.close()
+    summary = run_episode(cfg, run_dir)
     result = {
         "command": "tcf",
-        "scene": world.scene.name,
-        "objects": len(world.scene.objects),
+        "scene": cfg.scene.name,
+        "objects": summary.objects_initial,
         "robot": cfg.robot.name,
         "sensor": cfg.sensor.name,
-        "points": record["points"],
-        "valid_points": record["valid_points"],
+        **{k: v for k, v in summary.to_dict().items() if k not in ("run_dir", "times")},
         "seconds": round(time.perf_counter() - t_start, 3),
         "run_dir": str(run_dir.resolve()),
     }
@@ -60,7 +50,7 @@ def capture_task(cfg: DictConfig) -> dict:
     return result
 
 
-main = hydra_app(capture_task, config_name="config", prog="tcf")
+main = hydra_app(episode_task, config_name="config", prog="tcf")
 
 
 if __name__ == "__main__":

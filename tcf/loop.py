@@ -1,0 +1,421 @@
+"""The decision loop (thesis Alg. 1, Sec. 3.6): capture, perceive, plan with backtracking, act, repeat.
+
+:func:`run_episode` builds the configured backends, then per iteration ``NN``:
+
+1. captures the scene (the arm is home, out of the view) and perceives it (objects ``o0..``
+   labelled afresh, Sec. 3.6); no object on the table: the episode is done;
+2. generates the symbolic state and plans with backtracking and sub-goals
+   (:func:`tcf.planning.backtracking.plan_with_backtracking`; planner files in
+   ``iter_NN/plan_KK/``);
+3. executes the first action (:class:`tcf.execution.Executor`) and records its outcome.
+
+It stops when the table is clear, after ``loop.max_steps_factor`` x the initial object
+count iterations, after ``loop.max_failed_iterations`` consecutive iterations without a
+feasible action, or at ``loop.episode_time_limit``. Objects that leave the table (ground
+truth) are reported as lost; perception no longer sees them, so they are not retried.
+
+Outputs in ``run_dir``: ``trace.json`` (rewritten after every iteration, and in a
+``finally`` when an exception ends the episode), ``summary.json``, ``iter_NN.png``. Frames:
+``world``; units SI; times wall-clock seconds unless called ``sim_time``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig
+
+from tcf.config import LoopConfig
+from tcf.execution import ExecutionParams, Executor, Outcome, classify
+from tcf.planning.backtracking import FEASIBLE, Decision, plan_with_backtracking
+from tcf.registry import BuildContext, to_dataclass
+from tcf.symbolic import format_fact
+from tcf.trace import EpisodeTrace, write_json_atomic
+
+log = logging.getLogger("tcf")
+
+SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "execution")
+
+
+@dataclass
+class EpisodeSummary:
+    """The result of one episode (``summary.json``).
+
+    Attributes:
+        cleared: no object is left on the table (ground truth) at the end.
+        stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
+            ``iteration_cap`` or ``error: ...``.
+        objects_initial: objects of the scene.
+        objects_removed: objects in the bin at the end (ground truth).
+        objects_lost: objects that left the table without reaching the bin.
+        objects_left: objects still on the table.
+        iterations: iterations run; actions: executed actions by type; grasps_in_bin: grasps
+            that put their object in the bin.
+        backtracks: infeasible first actions over the episode; replans: planner calls beyond
+            the first of each iteration; dropped: objects dropped from a goal (sub-goals).
+        times: wall-clock seconds per subsystem (``capture``, ``perception``, ``state``,
+            ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s.
+        run_dir: the output folder.
+    """
+
+    cleared: bool = False
+    stop_reason: str = ""
+    objects_initial: int = 0
+    objects_removed: int = 0
+    objects_lost: list[str] = field(default_factory=list)
+    objects_left: list[str] = field(default_factory=list)
+    iterations: int = 0
+    actions: dict[str, int] = field(default_factory=lambda: {"grasp": 0, "push": 0})
+    grasps_in_bin: int = 0
+    backtracks: int = 0
+    replans: int = 0
+    dropped: int = 0
+    times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
+    sim_time: float = 0.0
+    run_dir: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly form."""
+        out = dict(self.__dict__)
+        out["times"] = {k: round(v, 4) for k, v in self.times.items()}
+        out["sim_time"] = round(self.sim_time, 3)
+        return out
+
+
+class GraspWidthGuard:
+    """A reachability checker that first rejects grasps of objects as wide as the open gripper.
+
+    Why: the clutter scenes hold boxes up to 7 cm across their principal axis, the gripper
+    opens 7 cm, and a box that fits with a millimetre to spare jams diagonally between the
+    fingers and stays in the hand when they open (it then spoils every later grasp). The
+    object's extent along the grasp's closing direction (tool y, m) comes from its hull.
+    Rejected grasps become ``(ik_unfeasible_grasp o)`` like unreachable ones (Sec. 3.5), so
+    the planner pushes the object instead (which also separates two objects merged into one
+    wide segment).
+    """
+
+    def __init__(self, inner: Any, max_width: float) -> None:
+        self.inner = inner
+        self.max_width = float(max_width)
+        self.points: dict[str, np.ndarray] = {}
+
+    def width(self, action: Any) -> float | None:
+        """The object's extent (m) along the grasp's closing direction: the 2nd-98th percentile
+        span of its segment points (the hull's span grows with every flying pixel)."""
+        pts = self.points.get(action.obj)
+        pose = dict(action.waypoints).get("grasp")
+        if pts is None or pose is None or len(pts) < 10:
+            return None
+        lo, hi = np.percentile(pts @ pose.rotation[:, 1], [2.0, 98.0])
+        return float(hi - lo)
+
+    def too_wide(self, action: Any) -> str | None:
+        """Why ``action`` (a grasp) cannot take its object, or None."""
+        width = self.width(action) if action.kind == "grasp" and self.max_width > 0 else None
+        if width is None or width <= self.max_width:
+            return None
+        return (f"{action.obj} is {width * 100:.1f} cm across the closing direction; the open gripper takes "
+                f"{self.max_width * 100:.1f} cm (loop.grasp_width_margin)")
+
+    def check(self, action: Any, q_start: np.ndarray) -> Any:
+        """The inner checker's answer, unless the grasped object is wider than ``max_width``."""
+        from tcf.interfaces.reachability import ReachabilityResult
+
+        why = self.too_wide(action)
+        if why is not None:
+            return ReachabilityResult(False, failed_waypoint="grasp", reason=why)
+        return self.inner.check(action, q_start)
+
+
+def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> bool:
+    """Whether ``point`` (m, world) lies over the bin's outline (grown by ``margin``, m).
+
+    Why: the default bin's rim is level with the table top, so its rim points join the table
+    plane and objects piled in the bin show up as segments "on the table".
+    """
+    b = robot.scene.bin
+    return bool(abs(point[0] - b.center[0]) < b.size[0] / 2 + margin and abs(point[1] - b.center[1]) < b.size[1] / 2 + margin)
+
+
+def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfig) -> list[dict[str, Any]]:
+    """Remove the segments over the bin from ``scene_state`` (relabel ``o0..``, regenerate the state).
+
+    The robot knows where its bin is, as it knows the table. Returns what was removed (for
+    the trace); the state generation time is added to ``scene_state.timings["state"]``.
+    """
+    import dataclasses
+
+    from tcf.state.config import StateConfig
+    from tcf.state.generator import generate_state
+
+    perception = scene_state.perception
+    keep = [o for o in perception.objects if not in_bin_footprint(robot, np.asarray(o.centroid, float))]
+    if len(keep) == len(perception.objects):
+        return []
+    removed = [{"id": o.name, "centroid": [round(float(v), 4) for v in o.centroid], "points": int(len(o.points))}
+               for o in perception.objects if o not in keep]
+    # Relabel o0..oK-1 in the old order; the per-point labels follow (dropped ones become -1).
+    old_index = {o.name: k + 1 for k, o in enumerate(perception.objects)}
+    renamed = [dataclasses.replace(o, name=f"o{k}") for k, o in enumerate(keep)]
+    lut = np.full(len(perception.objects) + 1, -1, np.int32)
+    lut[0] = 0
+    for k, o in enumerate(keep):
+        lut[old_index[o.name]] = k + 1
+    labels = np.asarray(perception.labels)
+    perception.labels = np.where(labels > 0, lut[np.clip(labels, 0, None)], labels).astype(np.int32)
+    perception.objects = renamed
+    t0 = time.perf_counter()
+    scfg = to_dataclass(cfg.state, StateConfig)
+    scene_state.state = generate_state(renamed, perception.plane, checker, scfg)
+    scene_state.timings["state"] += time.perf_counter() - t0
+    return removed
+
+
+def _object_record(obj: Any, perception: Any) -> dict[str, Any]:
+    return {
+        "id": obj.name,
+        "points": int(len(obj.points)),
+        "centroid": [round(float(v), 4) for v in obj.centroid],
+        "box_dims": [round(float(v), 4) for v in obj.box_dims],
+        "top_height": round(float(obj.top_height), 4),
+        "hull_vertices": int(len(obj.hull_vertices)),
+    }
+
+
+def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> EpisodeSummary:
+    """Clear the table of the configured scene; writes ``trace.json``, ``summary.json``, ``iter_NN.png``.
+
+    Args:
+        cfg: the composed tcf config (robot, sensor, segmenter, collision, planner,
+            reachability, scene, perception, state, loop).
+        run_dir: output folder (created).
+        registry: the plugin registry (the discovered one when None).
+
+    Raises:
+        The typed errors of the backends (after writing the trace and the summary).
+    """
+    from tcf.pipeline import build, make_world, perceive_state, write_capture, write_resolved
+
+    t_start = time.perf_counter()
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    lcfg: LoopConfig = to_dataclass(cfg.loop, LoopConfig) if cfg.get("loop") is not None else LoopConfig()
+    summary = EpisodeSummary(run_dir=str(run_dir.resolve()))
+    trace = EpisodeTrace(run_dir / "trace.json")
+    world = make_world(cfg, run_dir, registry)
+    try:
+        robot = world.robot
+        write_resolved(cfg, world.scene, run_dir)
+        n0 = len(world.scene.objects)
+        summary.objects_initial = n0
+        max_iter = lcfg.max_steps_factor * max(n0, 1)
+        if lcfg.max_iterations is not None:
+            max_iter = min(max_iter, lcfg.max_iterations)
+        trace.meta = {
+            "scene": world.scene.name, "seed": int(cfg.seed), "objects_initial": n0,
+            "scene_objects": [o.name for o in world.scene.objects],
+            "backends": {k: (cfg[k].name if cfg.get(k) is not None else None) for k in ("robot", "sensor", "segmenter", "collision", "planner", "reachability")},
+            "max_iterations": max_iter, "loop": dict(lcfg.__dict__),
+        }
+        trace.flush()  # before the backends are built: a failing build still leaves the trace
+        ctx = BuildContext(seed=int(cfg.seed), run_dir=run_dir, robot=robot)
+        segmenter = build("segmenter", cfg, ctx, registry)
+        checker = build("collision", cfg, ctx, registry)
+        planner = build("planner", cfg, ctx, registry)
+        reach = build("reachability", cfg, ctx, registry)
+        guard = GraspWidthGuard(reach, robot.arm.gripper.opening_width - lcfg.grasp_width_margin)
+        executor = Executor(robot, reach, ExecutionParams(
+            joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
+            carry_joint_speed=lcfg.carry_joint_speed,
+            move_duration=lcfg.move_duration, drop_height=lcfg.drop_height, release_time=lcfg.release_time,
+            shake=lcfg.shake, release_retries=lcfg.release_retries))
+        failed_in_row = 0
+        it = 0
+        while True:
+            if it >= max_iter:
+                summary.stop_reason = "iteration_cap" if lcfg.max_iterations is not None and it >= lcfg.max_iterations else "step_limit"
+                break
+            if time.perf_counter() - t_start > lcfg.episode_time_limit:
+                summary.stop_reason = "time_limit"
+                break
+            record = _iteration(it, cfg, lcfg, world, segmenter, checker, planner, guard, executor, run_dir,
+                                summary, perceive_state, write_capture)
+            summary.iterations = it + 1
+            trace.add(record)
+            log.info(
+                "iter %02d: %d objects, %s%s, %d backtracks -> %s",
+                it, len(record["objects"]), record["action"] or "no action",
+                f" ({record['outcome']['result']})" if record.get("outcome") else "",
+                len(record["decision"]["backtracks"]) if record.get("decision") else 0,
+                record["status"],
+            )
+            it += 1
+            if record["status"] == "clear":
+                summary.stop_reason = "table_clear"
+                break
+            failed_in_row = 0 if record["status"] == "acted" else failed_in_row + 1
+            if failed_in_row >= lcfg.max_failed_iterations:
+                summary.stop_reason = "no_feasible_action"
+                break
+    except BaseException as exc:
+        summary.stop_reason = f"error: {type(exc).__name__}: {exc}"
+        raise
+    finally:
+        try:
+            places = classify(world.robot) if world.robot.scene is not None else {}
+            summary.objects_removed = sum(1 for w in places.values() if w == "bin")
+            summary.objects_lost = sorted(n for n, w in places.items() if w == "lost")
+            summary.objects_left = sorted(n for n, w in places.items() if w == "table")
+            summary.cleared = bool(places) and not summary.objects_left
+            summary.sim_time = float(world.robot.sim_time)
+        except Exception as exc:  # the robot died with the error: keep what we have
+            log.warning("could not read the final ground truth: %s", exc)
+        summary.times["total"] = time.perf_counter() - t_start
+        trace.meta["summary"] = summary.to_dict()
+        trace.flush()
+        write_json_atomic(run_dir / "summary.json", summary.to_dict())
+        world.close()
+    log.info(
+        "episode: %s, %d/%d objects in the bin, %d lost, %d iterations, %d grasps, %d pushes, %d backtracks, %.1f s (%s)",
+        "cleared" if summary.cleared else "NOT cleared", summary.objects_removed, summary.objects_initial,
+        len(summary.objects_lost), summary.iterations, summary.actions["grasp"], summary.actions["push"],
+        summary.backtracks, summary.times["total"], summary.stop_reason,
+    )
+    return summary
+
+
+def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter: Any, checker: Any,
+               planner: Any, reach: Any, executor: Executor, run_dir: Path, summary: EpisodeSummary,
+               perceive_state: Any, write_capture: Any) -> dict[str, Any]:
+    """One iteration of Alg. 1; returns its trace record (``status``: clear / acted / no_action)."""
+    robot = world.robot
+    times = summary.times
+    t0 = time.perf_counter()
+    capture = world.sensor.capture(robot)
+    times["capture"] += time.perf_counter() - t0
+    if it == 0:
+        write_capture(capture, run_dir, cfg.output.images, cfg.output.cloud)
+    scene_state = perceive_state(capture.cloud, segmenter, checker, cfg)
+    in_bin_segments = drop_bin_segments(scene_state, robot, checker, cfg)
+    if in_bin_segments:
+        log.info("iter %02d: ignored %d segment(s) over the bin", it, len(in_bin_segments))
+    times["perception"] += scene_state.timings["perception"]
+    times["state"] += scene_state.timings["state"]
+    perception, state = scene_state.perception, scene_state.state
+    truth = {n: [round(float(v), 4) for v in p.translation] for n, p in robot.object_poses().items()}
+    record: dict[str, Any] = {
+        "iteration": it,
+        "objects": [_object_record(o, perception) for o in perception.objects],
+        "truth": {"positions": truth, "places": classify(robot)},
+        "ignored_over_bin": in_bin_segments,
+        "facts": sorted(format_fact(f) for f in state.state.facts) if state is not None else [],
+        "push_costs": {f"{o} {d}": int(c) for (o, d), c in sorted(state.push_costs.items())} if state else {},
+        "push_lengths": {f"{o} {d}": round(float(v), 4) for (o, d), v in sorted(state.push_lengths.items())} if state else {},
+        "plan": None, "decision": None, "action": None, "outcome": None,
+        "timings": {"capture": sum(capture.timings.values()), **scene_state.timings,
+                    "perception_stages": dict(perception.timings), "state_stages": dict(state.timings) if state else {}},
+    }
+    if not perception.objects:
+        record["status"] = "clear"
+        _draw(run_dir, it, capture, perception, None, lcfg)
+        return record
+
+    inner = reach.inner if isinstance(reach, GraspWidthGuard) else reach
+    if hasattr(inner, "set_obstacles"):
+        inner.set_obstacles([np.asarray(o.hull_vertices, float) for o in perception.objects])
+    if isinstance(reach, GraspWidthGuard):
+        # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
+        # and pushing it (the planner's answer to the rejected grasp) separates them.
+        reach.points = {o.name: np.asarray(o.points, float) for o in perception.objects}
+    decision = plan_with_backtracking(state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}",
+                                      lcfg.max_backtracks, relational_subgoals=lcfg.relational_subgoals)
+    times["planning"] += decision.timings["planning"]
+    times["reachability"] += decision.timings["reachability"]
+    summary.backtracks += len(decision.backtracks)
+    summary.replans += decision.replans
+    summary.dropped += len(decision.dropped)
+    record["decision"] = decision.to_dict()
+    record["plan"] = decision.plan
+    record["timings"].update(decision.timings)
+    _draw(run_dir, it, capture, perception, decision, lcfg)
+    if decision.status != FEASIBLE or decision.action is None or decision.reachability is None:
+        record["status"] = "no_action"
+        log.info("iter %02d: no feasible action (%s: %s)", it, decision.status, decision.message)
+        return record
+
+    action = decision.action
+    obj = next(o for o in perception.objects if o.name == action.obj)
+    t0 = time.perf_counter()
+    inside = np.asarray(obj.top_centroid, float) - 0.01 * np.asarray(obj.normal, float)
+    outcome: Outcome = executor.execute(action, decision.reachability, inside)
+    times["execution"] += time.perf_counter() - t0
+    summary.actions[action.kind] += 1
+    if outcome.result == "in_bin":
+        summary.grasps_in_bin += 1
+    record["action"] = action.pddl
+    record["outcome"] = outcome.to_dict()
+    record["timings"]["execution"] = outcome.time
+    record["status"] = "acted"
+    return record
+
+
+def _draw(run_dir: Path, it: int, capture: Any, perception: Any, decision: Decision | None, lcfg: LoopConfig) -> None:
+    """``iter_NN.png``: the camera RGB, objects tinted by label, names, dir1..dir4 and the chosen action."""
+    if not lcfg.images:
+        return
+    import cv2
+
+    from tcf.drawing import PALETTE
+    from tcf.objects import DIRECTIONS
+
+    img = cv2.cvtColor(np.ascontiguousarray(capture.rgb), cv2.COLOR_RGB2BGR)
+    h, w = img.shape[:2]
+    labels = np.asarray(perception.labels)
+    if labels.size == h * w:  # organized cloud: one label per pixel
+        lab = labels.reshape(h, w)
+        tint = np.zeros_like(img)
+        for k in range(1, int(lab.max(initial=0)) + 1):
+            tint[lab == k] = PALETTE[(k - 1) % len(PALETTE)][::-1]
+        mask = lab > 0
+        img[mask] = (0.5 * img[mask] + 0.5 * tint[mask]).astype(np.uint8)
+    k_ = capture.intrinsics
+    cam_T_world = capture.pose.inverse()
+
+    def px(points: np.ndarray) -> np.ndarray:
+        pc = cam_T_world.apply(np.atleast_2d(np.asarray(points, float)))
+        z = np.maximum(pc[:, 2], 1e-6)
+        return np.column_stack([k_.fx * pc[:, 0] / z + k_.cx, k_.fy * pc[:, 1] / z + k_.cy]).round().astype(int)
+
+    for obj in perception.objects:
+        c = np.asarray(obj.centroid, float)
+        tips = px(np.array([c + 0.05 * obj.direction(d) for d in DIRECTIONS]))
+        pc = tuple(px(c)[0])
+        for d, tip in zip(DIRECTIONS, tips):
+            cv2.arrowedLine(img, pc, tuple(tip), (255, 255, 255), 1, tipLength=0.25)
+            cv2.putText(img, d[-1], tuple(tip + 2), cv2.FONT_HERSHEY_SIMPLEX, 0.35, (255, 255, 255), 1)
+        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3)
+        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    text = f"iter {it:02d}: {len(perception.objects)} objects"
+    if decision is not None:
+        action = decision.action
+        if action is not None:
+            poses = dict(action.waypoints)
+            if action.kind == "grasp":
+                g = px(poses["grasp"].translation)[0]
+                cv2.circle(img, tuple(g), 9, (0, 0, 255), 2)
+            else:
+                a, b = px(np.array([poses["pushing"].translation, poses["end"].translation]))
+                cv2.arrowedLine(img, tuple(a), tuple(b), (0, 0, 255), 3, tipLength=0.25)
+            text += f", action {action.pddl}"
+        else:
+            text += f", no action ({decision.status})"
+        text += f", {len(decision.backtracks)} backtracks"
+    (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)
+    cv2.rectangle(img, (0, 0), (min(tw + 16, w - 1), th + 14), (40, 40, 40), -1)
+    cv2.putText(img, text, (8, th + 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+    cv2.imwrite(str(run_dir / f"iter_{it:02d}.png"), img)

@@ -1,0 +1,302 @@
+"""Planning with backtracking and sub-goals (thesis Alg. 1 lines 9-24, Alg. 2, Sec. 3.5).
+
+:func:`plan_with_backtracking` plans from the symbolic state without reachability limits,
+checks the reachability of the plan's *first* action only and, when it is infeasible, adds
+``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` and replans. When no plan exists,
+the objects the robot provably cannot interact with (their grasp and all four pushes are
+unreachable) are dropped from the goal (sub-goals) and it replans with the rest; it stops
+when a feasible first action is found, the goal is empty, or nothing more can be dropped.
+
+Reachability is lazy as in the thesis: an action's IK is solved only when a plan starts with
+it, or (sub-goals) when an object already has an unreachable action and the goal is not
+achievable, to decide whether the object is out of reach altogether. Joint values are rad,
+times wall-clock seconds.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tcf.actions import Action, GraspAction, PushAction
+from tcf.interfaces.planner import SymbolicPlanner
+from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
+from tcf.objects import DIRECTIONS
+from tcf.planning.errors import PlanningError
+from tcf.symbolic import PlanResult, SymbolicState, format_fact
+
+log = logging.getLogger("tcf.planning")
+
+# Decision.status values.
+FEASIBLE = "feasible"  # a plan whose first action is reachable
+GOAL_EMPTY = "goal_empty"  # every goal object was dropped (or there was none)
+NO_PLAN = "no_plan"  # unsolvable and no object can be dropped from the goal
+BACKTRACK_LIMIT = "backtrack_limit"  # max_backtracks infeasible first actions
+PLANNER_FAILED = "planner_failed"  # the planner timed out or failed
+
+
+@dataclass
+class Decision:
+    """The outcome of one planning step with backtracking.
+
+    Attributes:
+        status: one of ``feasible``, ``goal_empty``, ``no_plan``, ``backtrack_limit``,
+            ``planner_failed``.
+        action: the first action of ``plan`` (reachable), or None.
+        plan: the last plan found (PDDL strings), or None.
+        backtracks: one record per infeasible first action: ``action`` (PDDL),
+            ``failed_waypoint``, ``reason``, ``fact`` (the ``ik_unfeasible_*`` fact added).
+        lazy_checks: reachability checks made to decide the sub-goals (same record form,
+            ``feasible`` added).
+        goal: the goal objects after the sub-goal updates.
+        dropped: objects removed from the goal, in order; ``drop_reasons`` says why.
+        plans: every planner call: ``plan``, ``status``, ``cost``, ``time`` (s), ``workdir``.
+        reachability: the check of ``action`` (joint path to execute), or None.
+        state: the final symbolic state (with the ``ik_unfeasible_*`` facts and the goal).
+        timings: wall-clock seconds: ``planning`` (all planner calls), ``reachability`` (all checks).
+        message: why no action was chosen (empty when ``feasible``).
+    """
+
+    status: str
+    action: Action | None
+    plan: list[str] | None
+    backtracks: list[dict[str, Any]]
+    lazy_checks: list[dict[str, Any]]
+    goal: list[str]
+    dropped: list[str]
+    plans: list[dict[str, Any]]
+    reachability: ReachabilityResult | None
+    state: SymbolicState
+    timings: dict[str, float] = field(default_factory=dict)
+    message: str = ""
+    drop_reasons: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def replans(self) -> int:
+        """Planner calls after the first one."""
+        return max(len(self.plans) - 1, 0)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly record for the trace (no joint paths)."""
+        reach = self.reachability
+        return {
+            "status": self.status,
+            "action": self.action.pddl if self.action is not None else None,
+            "plan": self.plan,
+            "backtracks": self.backtracks,
+            "lazy_checks": self.lazy_checks,
+            "goal": self.goal,
+            "dropped": self.dropped,
+            "drop_reasons": self.drop_reasons,
+            "plans": self.plans,
+            "reachability": None
+            if reach is None
+            else {"feasible": reach.feasible, "labels": list(reach.labels), "time": reach.time},
+            "ik_facts": sorted(format_fact(f) for f in self.state.facts if f[0].startswith("ik_unfeasible")),
+            "timings": dict(self.timings),
+            "message": self.message,
+        }
+
+
+def ik_fact(action: Action) -> tuple[str, ...]:
+    """The ``ik_unfeasible_*`` fact that marks ``action`` unreachable."""
+    if isinstance(action, PushAction):
+        return ("ik_unfeasible_dir", action.obj, action.direction)
+    return ("ik_unfeasible_grasp", action.obj)
+
+
+def action_of(step: str, grasps: dict[str, GraspAction], pushes: dict[tuple[str, str], PushAction]) -> Action:
+    """The geometric action of a plan step ``"(grasp o1)"`` / ``"(push o1 dir2)"``."""
+    parts = step.strip().strip("()").split()
+    try:
+        if parts[0] == "grasp" and len(parts) == 2:
+            return grasps[parts[1]]
+        if parts[0] == "push" and len(parts) == 3:
+            return pushes[(parts[1], parts[2])]
+    except KeyError:
+        pass
+    raise PlanningError(
+        f"plan step {step!r} names no action of the state (objects {sorted(grasps)})",
+        "plan from the state the actions were generated with",
+    )
+
+
+def _actions_of(obj: str, grasps: dict, pushes: dict) -> list[Action]:
+    """The five actions of ``obj``: its grasp and its pushes dir1..dir4 (those that exist)."""
+    out: list[Action] = [grasps[obj]] if obj in grasps else []
+    return out + [pushes[(obj, d)] for d in DIRECTIONS if (obj, d) in pushes]
+
+
+def _unreachable(state: SymbolicState, obj: str) -> list[bool]:
+    """Known-unreachable flags of ``obj``'s grasp and pushes dir1..dir4."""
+    return [("ik_unfeasible_grasp", obj) in state.facts] + [
+        ("ik_unfeasible_dir", obj, d) in state.facts for d in DIRECTIONS
+    ]
+
+
+def plan_with_backtracking(
+    state_result: Any,
+    planner: SymbolicPlanner,
+    reachability: ReachabilityChecker,
+    q_start: np.ndarray,
+    workdir: Path | None = None,
+    max_backtracks: int = 20,
+    max_plans: int = 60,
+    relational_subgoals: bool = True,
+    exclude: dict[str, str] | None = None,
+) -> Decision:
+    """Find a plan whose first action is reachable from ``q_start`` (rad), or say why there is none.
+
+    Args:
+        state_result: a :class:`tcf.state.generator.StateResult` (``state``, ``grasps``,
+            ``pushes``); its state is not modified (a copy is planned on).
+        planner: the symbolic planner.
+        reachability: checks an action's waypoints (tool poses in ``world``) from ``q_start``.
+        q_start: the arm's joints when the action starts (rad), e.g. home.
+        workdir: planner files go to ``workdir/plan_KK/`` for the k-th call (none when None).
+        max_backtracks: stop after this many infeasible first actions.
+        max_plans: stop after this many planner calls (a guard; each call adds a fact or
+            drops an object, so 5 x objects + 1 calls always suffice).
+        relational_subgoals: when no plan exists and no object is out of reach, keep in the
+            goal only the objects that can be removed on their own (one planner call each),
+            so a deadlocked cluster (objects blocking each other's grasps and pushes) does
+            not stop the rest of the table from being cleared. The thesis proposes such
+            sub-goals (Sec. 1.3) but drops objects only for reachability (Sec. 3.5); False
+            is that rule alone.
+        exclude: objects to leave out of the goal from the start, with the reason (e.g. too
+            wide for the gripper); recorded in ``dropped`` / ``drop_reasons``.
+
+    Returns:
+        A :class:`Decision`; ``status == "feasible"`` iff ``action`` is set.
+    """
+    base: SymbolicState = state_result.state
+    grasps, pushes = state_result.grasps, state_result.pushes
+    state = SymbolicState(list(base.objects), set(base.facts), dict(base.push_costs), list(base.goal_objects))
+    backtracks: list[dict[str, Any]] = []
+    lazy: list[dict[str, Any]] = []
+    plans: list[dict[str, Any]] = []
+    dropped: list[str] = []
+    reasons: dict[str, str] = {}
+    for obj, why in (exclude or {}).items():
+        if obj in state.goal_objects:
+            dropped.append(obj)
+            reasons[obj] = why
+    state.goal = [o for o in state.goal_objects if o not in reasons]
+    timings = {"planning": 0.0, "reachability": 0.0}
+    checked: dict[str, ReachabilityResult] = {}
+
+    def check(action: Action) -> ReachabilityResult:
+        t0 = time.perf_counter()
+        result = reachability.check(action, q_start)
+        timings["reachability"] += time.perf_counter() - t0
+        checked[action.pddl] = result
+        return result
+
+    def done(status: str, plan: list[str] | None = None, action: Action | None = None,
+             reach: ReachabilityResult | None = None, message: str = "") -> Decision:
+        return Decision(status, action, plan, backtracks, lazy, list(state.goal_objects), dropped, plans,
+                        reach, state, timings, message, reasons)
+
+    plan: list[str] | None = None
+    relational_done = False
+    while True:
+        if not state.goal_objects:
+            return done(GOAL_EMPTY, plan, message="no object left in the goal")
+        if len(plans) >= max_plans:
+            return done(PLANNER_FAILED, plan, message=f"{max_plans} planner calls without a decision")
+        call_dir = None if workdir is None else Path(workdir) / f"plan_{len(plans):02d}"
+        if call_dir is not None:
+            call_dir.mkdir(parents=True, exist_ok=True)
+        t0 = time.perf_counter()
+        result: PlanResult = planner.plan(state, call_dir)
+        timings["planning"] += time.perf_counter() - t0
+        plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
+                      "goal": list(state.goal_objects),
+                      "workdir": None if call_dir is None else str(call_dir)})
+        if result.solved:
+            plan = list(result.plan or [])
+            if not plan:  # the goal already holds (cannot happen for fresh objects): nothing to do
+                return done(GOAL_EMPTY, plan, message="the planner returned an empty plan")
+            action = action_of(plan[0], grasps, pushes)
+            reach = checked.get(action.pddl) or check(action)
+            if reach.feasible:
+                return done(FEASIBLE, plan, action, reach)
+            fact = ik_fact(action)
+            state.facts.add(fact)
+            backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
+                               "reason": reach.reason, "fact": format_fact(fact)})
+            log.info("backtrack: %s unreachable at %s -> %s", action.pddl, reach.failed_waypoint, format_fact(fact))
+            if len(backtracks) >= max_backtracks:
+                return done(BACKTRACK_LIMIT, plan, message=f"{max_backtracks} infeasible first actions (loop.max_backtracks)")
+            continue
+        if result.status != "unsolvable":
+            return done(PLANNER_FAILED, None, message=f"planner {result.planner}: {result.status}")
+        plan = None
+        drop = _sub_goal(state, grasps, pushes, checked, check, lazy)
+        why = "grasp and pushes unreachable"
+        note = ""
+        if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
+            relational_done = True  # once per decision: the singles' answers do not change
+            drop, removable = _relational_sub_goal(state, planner, workdir, plans, timings)
+            why = "relationally blocked: no plan removes it on its own"
+            note = (" and no goal object can be removed on its own (a deadlock)" if not removable
+                    else " although each goal object alone can be removed")
+        if not drop:
+            return done(NO_PLAN, None, message="no plan, no goal object is out of reach" + note)
+        dropped.extend(drop)
+        reasons.update({o: why for o in drop})
+        state.goal = [o for o in state.goal_objects if o not in drop]
+        log.info("sub-goal: dropped %s (%s); goal %s", ", ".join(drop), why, state.goal)
+
+
+def _sub_goal(state: SymbolicState, grasps: dict, pushes: dict, checked: dict, check: Any,
+              lazy: list[dict[str, Any]]) -> list[str]:
+    """The goal objects whose five actions are all unreachable (updateGoal of Alg. 1).
+
+    Candidates are goal objects with at least one known unreachable action; their unknown
+    actions are checked now (stopping at the first reachable one), and the facts are added.
+    """
+    drop = []
+    for obj in state.goal_objects:
+        flags = _unreachable(state, obj)
+        if not any(flags):
+            continue
+        for action, known in zip(_actions_of(obj, grasps, pushes), flags):
+            if known:
+                continue
+            reach = checked.get(action.pddl) or check(action)
+            lazy.append({"action": action.pddl, "feasible": reach.feasible, "failed_waypoint": reach.failed_waypoint,
+                         "reason": reach.reason, "fact": None if reach.feasible else format_fact(ik_fact(action))})
+            if reach.feasible:
+                break
+            state.facts.add(ik_fact(action))
+        if all(_unreachable(state, obj)):
+            drop.append(obj)
+    return drop
+
+
+def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir: Path | None,
+                         plans: list[dict[str, Any]], timings: dict[str, float]) -> tuple[list[str], list[str]]:
+    """(objects to drop, objects removable on their own), planning for each goal object alone.
+
+    Nothing is dropped when every object alone is removable (the conflict is between goals)
+    or when none is (nothing would be left to plan for).
+    """
+    keep, drop = [], []
+    for obj in state.goal_objects:
+        single = SymbolicState(list(state.objects), set(state.facts), dict(state.push_costs), [obj])
+        call_dir = None if workdir is None else Path(workdir) / f"plan_{len(plans):02d}_{obj}"
+        if call_dir is not None:
+            call_dir.mkdir(parents=True, exist_ok=True)
+        t0 = time.perf_counter()
+        result = planner.plan(single, call_dir)
+        timings["planning"] += time.perf_counter() - t0
+        plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
+                      "goal": [obj], "workdir": None if call_dir is None else str(call_dir)})
+        (keep if result.solved else drop).append(obj)
+    return (drop if keep and drop else []), keep

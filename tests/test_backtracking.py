@@ -1,0 +1,153 @@
+"""Backtracking and sub-goals (thesis Alg. 1-2, Sec. 3.5) with the real planner and IK on the Panda.
+
+The states are constructed by hand: facts, costs, and grasp/push waypoints (tool poses in
+``world``, m) for objects at chosen places, one of them out of the arm's reach (x = 1.2 m).
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from tcf.actions import GraspAction, PushAction
+from tcf.objects import DIRECTIONS
+from tcf.planning.backtracking import FEASIBLE, GOAL_EMPTY, NO_PLAN, plan_with_backtracking
+from tcf.pose import Pose
+from tcf.registry import BuildContext, get_registry
+from tcf.symbolic import SymbolicState
+
+pytestmark = [pytest.mark.pybullet, pytest.mark.ik, pytest.mark.planner]
+
+DOWN = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+UNIT = {"dir1": (1.0, 0.0), "dir2": (-1.0, 0.0), "dir3": (0.0, 1.0), "dir4": (0.0, -1.0)}
+
+
+def tool(xyz, rotation=DOWN) -> Pose:
+    return Pose(rotation, np.asarray(xyz, float), "world", "tool")
+
+
+def grasp(obj: str, x: float, y: float, z: float = 0.03) -> GraspAction:
+    """Top-down grasp at (x, y, z) with post-grasp 30 cm and approach 10 cm above."""
+    return GraspAction(obj, [("post_grasp", tool((x, y, z + 0.3))), ("approach", tool((x, y, z + 0.1))),
+                             ("grasp", tool((x, y, z)))])
+
+
+def push(obj: str, d: str, x: float, y: float, length: float = 0.06, z: float = 0.03) -> PushAction:
+    """Push the object at (x, y) along dir ``d`` (world +-x, +-y) from 8 cm behind it, wide pose (Eq. 5.1.1)."""
+    u = np.array([*UNIT[d], 0.0])
+    n = np.array([0.0, 0.0, 1.0])
+    rot = np.array([-u, np.cross(n, u), -n]).T
+    start = np.array([x, y, z]) - 0.08 * u
+    end = start + (0.05 + length) * u
+    moved = np.array([x, y, z]) + length * u
+    return PushAction(
+        obj,
+        [("pre_push", tool(start + 0.3 * n, rot)), ("pushing", tool(start, rot)),
+         ("midway", tool((start + end) / 2, rot)), ("end", tool(end, rot)), ("post_push", tool(end + 0.3 * n, rot))],
+        direction=d, length=length, cost=1,
+        predicted_grasp=[("approach", tool(moved + 0.1 * n)), ("grasp", tool(moved))],
+    )
+
+
+def state_result(objects: dict[str, tuple[float, float]], facts: set, costs: dict[str, int],
+                 grasp_at: dict[str, tuple[float, float]] | None = None) -> SimpleNamespace:
+    """A StateResult-like object: the symbolic state and the actions of objects at (x, y) (m)."""
+    grasp_at = {**objects, **(grasp_at or {})}
+    grasps = {o: grasp(o, *grasp_at[o]) for o in objects}
+    pushes = {(o, d): push(o, d, *xy) for o, xy in objects.items() for d in DIRECTIONS}
+    push_costs = {(o, d): costs[o] for o in objects for d in DIRECTIONS}
+    return SimpleNamespace(state=SymbolicState(list(objects), set(facts), push_costs), grasps=grasps, pushes=pushes)
+
+
+@pytest.fixture(scope="module")
+def backends():
+    registry = get_registry()
+    robot = registry.create("robot", {"name": "pybullet"}, BuildContext())
+    ik = registry.create("reachability", {"name": "ik"}, BuildContext(seed=0, robot=robot))
+    planner = registry.create("planner", {"name": "fast_downward"}, BuildContext())
+    yield robot, ik, planner
+    robot.close()
+
+
+def test_unreachable_object_gets_ik_facts_and_the_rest_is_planned(backends, tmp_path) -> None:
+    """o1 at x = 1.2 m blocks o0's grasp: all five o1 actions fail IK, then o0 is pushed first.
+
+    The domain (Listing 3.1) deletes every ik_unfeasible fact after any action, so a plan
+    that acts on o0 first and grasps o1 later still exists: o1 stays in the goal here.
+    """
+    robot, ik, planner = backends
+    sr = state_result({"o0": (0.5, 0.0), "o1": (1.2, 0.0)}, {("block_grasp", "o1", "o0")}, {"o0": 5, "o1": 1})
+    decision = plan_with_backtracking(sr, planner, ik, robot.arm.home, tmp_path, max_backtracks=20)
+    assert decision.status == FEASIBLE, decision.message
+    facts = decision.state.facts
+    assert ("ik_unfeasible_grasp", "o1") in facts
+    assert all(("ik_unfeasible_dir", "o1", d) in facts for d in DIRECTIONS)
+    assert not any(f[0].startswith("ik_unfeasible") and f[1] == "o0" for f in facts)
+    assert [b["fact"] for b in decision.backtracks] == ["(ik_unfeasible_grasp o1)"] + [
+        f"(ik_unfeasible_dir o1 {d})" for d in DIRECTIONS
+    ]
+    assert all(b["failed_waypoint"] for b in decision.backtracks)
+    assert decision.action is not None and decision.action.obj == "o0" and decision.action.kind == "push"
+    assert decision.reachability is not None and decision.reachability.feasible
+    assert decision.plan[0] == decision.action.pddl and "(grasp o0)" in decision.plan
+    assert (tmp_path / "plan_00" / "problem.pddl").is_file() and (tmp_path / "plan_05" / "problem.pddl").is_file()
+    assert sr.state.facts == {("block_grasp", "o1", "o0")}  # the caller's state is not modified
+
+
+def test_sub_goal_drops_the_unreachable_object(backends, tmp_path) -> None:
+    """The next iteration: o0 is gone, o1 is alone and out of reach -> five backtracks, no plan,
+    o1 leaves the goal and the goal is empty (Alg. 1 lines 22-24): nothing to execute."""
+    robot, ik, planner = backends
+    sr = state_result({"o1": (1.2, 0.0)}, set(), {"o1": 1})
+    decision = plan_with_backtracking(sr, planner, ik, robot.arm.home, tmp_path)
+    assert len(decision.backtracks) == 5 and decision.plans[-1]["status"] == "unsolvable"
+    assert decision.dropped == ["o1"] and decision.goal == []
+    assert decision.status == GOAL_EMPTY and decision.action is None
+
+
+def test_sub_goal_checks_the_unknown_actions_lazily(backends, tmp_path) -> None:
+    """No plan after one backtrack: o1's four pushes are checked now; o1 is dropped, reachable o0 is not."""
+    robot, ik, planner = backends
+    facts = {("block_grasp", "o1", "o0")}
+    facts |= {("block_push", "o1", "o0", d) for d in DIRECTIONS} | {("block_push", "o0", "o1", d) for d in DIRECTIONS}
+    sr = state_result({"o0": (0.5, 0.0), "o1": (1.2, 0.0)}, facts, {"o0": 1, "o1": 1})
+    decision = plan_with_backtracking(sr, planner, ik, robot.arm.home, tmp_path)
+    assert [b["action"] for b in decision.backtracks] == ["(grasp o1)"]
+    assert sorted(c["action"] for c in decision.lazy_checks) == [f"(push o1 {d})" for d in DIRECTIONS]
+    assert not any(c["feasible"] for c in decision.lazy_checks)
+    assert decision.dropped == ["o1"]
+    # o0 stays blocked by o1, which is still on the table: no plan, and o0 is not dropped
+    assert decision.status == NO_PLAN and decision.action is None and decision.goal == ["o0"]
+
+
+def test_infeasible_first_action_once_then_replan_succeeds(backends, tmp_path) -> None:
+    """o1's grasp waypoints are out of reach but its pushes are not: one backtrack, then (push o1 d)."""
+    robot, ik, planner = backends
+    sr = state_result({"o0": (0.5, 0.0), "o1": (0.5, 0.15)}, {("block_grasp", "o1", "o0")}, {"o0": 5, "o1": 1},
+                      grasp_at={"o1": (1.2, 0.15)})
+    decision = plan_with_backtracking(sr, planner, ik, robot.arm.home, tmp_path)
+    assert decision.status == FEASIBLE
+    assert decision.backtracks == [{"action": "(grasp o1)", "failed_waypoint": "post_grasp",
+                                    "reason": decision.backtracks[0]["reason"], "fact": "(ik_unfeasible_grasp o1)"}]
+    assert len(decision.plans) == 2 and decision.replans == 1
+    assert decision.action is not None and decision.action.kind == "push" and decision.action.obj == "o1"
+    assert decision.goal == ["o0", "o1"] and decision.dropped == []
+    record = decision.to_dict()
+    assert record["ik_facts"] == ["(ik_unfeasible_grasp o1)"] and record["action"] == decision.action.pddl
+
+
+def test_relational_sub_goal_keeps_the_removable_objects(backends, tmp_path) -> None:
+    """o0 and o1 block each other's grasps and pushes (a deadlock); o2 is free: without the
+    relational sub-goal there is no plan, with it the goal is {o2} and o2 is grasped."""
+    robot, ik, planner = backends
+    facts = {("block_grasp", "o0", "o1"), ("block_grasp", "o1", "o0")}
+    facts |= {("block_push", a, b, d) for a, b in (("o0", "o1"), ("o1", "o0")) for d in DIRECTIONS}
+    sr = state_result({"o0": (0.45, -0.1), "o1": (0.45, -0.04), "o2": (0.5, 0.15)}, facts, {"o0": 1, "o1": 1, "o2": 1})
+    strict = plan_with_backtracking(sr, planner, ik, robot.arm.home, None, relational_subgoals=False)
+    assert strict.status == NO_PLAN and strict.action is None and strict.backtracks == []
+    decision = plan_with_backtracking(sr, planner, ik, robot.arm.home, tmp_path)
+    assert decision.status == FEASIBLE and decision.action.pddl == "(grasp o2)"
+    assert sorted(decision.dropped) == ["o0", "o1"] and decision.goal == ["o2"]
+    assert decision.backtracks == [] and decision.lazy_checks == []

@@ -105,7 +105,9 @@ def run(cfg: DictConfig, bench: PlanningBenchConfig) -> dict[str, Any]:
                 f"speedup_vs_{bench.baseline}": ratio,
             }
             figures.append(entry)
-            rows.append([name, size, f"{len(done)}/{len(states)}",
+            skipped = name not in IN_PROCESS and size > bench.subprocess_max_objects
+            entry["finished"] = None if skipped else entry["finished"]
+            rows.append([name, size, "skipped" if skipped else f"{len(done)}/{len(states)}",
                          "-" if entry["median_s"] is None else entry["median_s"] * 1000,
                          "-" if entry["nodes_expanded_median"] is None else entry["nodes_expanded_median"],
                          "-" if ratio is None else f"{ratio:.0f}x"])

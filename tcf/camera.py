@@ -8,7 +8,7 @@ sensor returns nothing.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -72,6 +72,8 @@ class RenderedFrame:
         segmentation: (H, W) int32 body ids: -1 background, otherwise ids of ``body_names``.
         body_names: id -> scene name ("table", "bin", "robot", or an object's name).
         camera: the camera that rendered the frame.
+        body_materials: id -> the scene's material tag ("diffuse", "transparent", "specular")
+            of every body in ``body_names``; sensors use it for material effects (Sec. 4.2).
     """
 
     rgb: np.ndarray
@@ -79,6 +81,7 @@ class RenderedFrame:
     segmentation: np.ndarray
     body_names: dict[int, str]
     camera: CameraSpec
+    body_materials: dict[int, str] = field(default_factory=dict)
 
 
 def depth_to_points(depth: np.ndarray, intrinsics: Intrinsics) -> np.ndarray:

@@ -43,7 +43,8 @@ def small_scene() -> SceneSpec:
         bin=BinSpec(),
         objects=[
             ObjectSpec("o0", "box", [0.06, 0.06, 0.04], [0.50, -0.10, 0.02], color=[0.8, 0.2, 0.2, 1.0]),
-            ObjectSpec("o1", "cylinder", [0.06, 0.06, 0.10], [0.55, 0.12, 0.05], color=[0.2, 0.7, 0.2, 1.0]),
+            ObjectSpec("o1", "cylinder", [0.06, 0.06, 0.10], [0.55, 0.12, 0.05], color=[0.2, 0.7, 0.2, 1.0],
+                       material="transparent"),
             ObjectSpec("o2", "box", [0.04, 0.04, 0.03], [0.50, -0.10, 0.055], color=[0.2, 0.3, 0.8, 1.0]),
         ],
     )
@@ -234,6 +235,10 @@ class RobotContract:
         assert ids <= set(frame.body_names) | {-1}, "segmentation holds ids missing from body_names"
         names = {o.name for o in scene.objects}
         assert set(frame.body_names.values()) <= names | RESERVED_NAMES
+        materials = {o.name: o.material for o in scene.objects} | {"table": scene.table.material}
+        for body_id, name in frame.body_names.items():
+            if name in materials:
+                assert frame.body_materials.get(body_id) == materials[name], f"material tag of {name} lost"
         visible = {frame.body_names[i] for i in ids if i != -1}
         assert "table" in visible
         assert {"o1", "o2"} <= visible, f"unoccluded objects missing from the picture: {visible}"

@@ -113,6 +113,7 @@ class PybulletRobot:
         self._scene: SceneSpec | None = None
         self._objects: dict[str, int] = {}
         self._body_names: dict[int, str] = {}
+        self._body_materials: dict[int, str] = {}
         self._steps = 0
         self._grasp_constraint: int | None = None
         self._arm_model: ArmModel | None = None
@@ -135,6 +136,7 @@ class PybulletRobot:
         p.setGravity(*self.cfg.gravity, **c)
         self._objects = {}
         self._body_names = {}
+        self._body_materials = {}
         self._grasp_constraint = None
         self._steps = 0
 
@@ -302,6 +304,7 @@ class PybulletRobot:
         table = p.createMultiBody(0.0, col, vis, [t.center[0], t.center[1], t.height - t.thickness / 2], **c)
         p.changeDynamics(table, -1, lateralFriction=t.friction, **c)
         self._body_names[table] = "table"
+        self._body_materials[table] = t.material
         self._body_names[self._make_bin(scene)] = "bin"
 
         for obj in scene.objects:
@@ -311,6 +314,7 @@ class PybulletRobot:
             body = self._make_object(obj)
             self._objects[obj.name] = body
             self._body_names[body] = obj.name
+            self._body_materials[body] = obj.material
 
     def _make_bin(self, scene: SceneSpec) -> int:
         """A static open box: a floor and four walls, rim at ``rim_height`` (one body)."""
@@ -455,6 +459,7 @@ class PybulletRobot:
                 p.removeBody(body, **self._c)
                 del self._objects[name]
                 del self._body_names[body]
+                self._body_materials.pop(body, None)
 
     def step(self, duration: float) -> None:
         """Advance the simulation by ``duration`` s (rounded to whole steps) with the current commands."""
@@ -713,7 +718,8 @@ class PybulletRobot:
         depth = linearize_depth(zbuf, near, far)
         depth[(seg < 0) | (zbuf >= 1.0)] = np.nan
         names = {int(b): self._body_names[int(b)] for b in np.unique(seg) if int(b) in self._body_names}
-        return RenderedFrame(rgb, depth.astype(np.float32), seg, names, camera)
+        materials = {b: self._body_materials.get(b, "diffuse") for b in names}
+        return RenderedFrame(rgb, depth.astype(np.float32), seg, names, camera, materials)
 
     # ------------------------------------------------------------------------------------
     # life cycle

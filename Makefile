@@ -26,7 +26,7 @@ $(BIN)/python:
 
 $(STAMP): pyproject.toml $(addsuffix pyproject.toml,$(PLUGIN_DIRS)) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --upgrade "pip>=24" "setuptools>=68" wheel
-	$(BIN)/python -m pip install --quiet -e ".[test]" $(addprefix -e ,$(PLUGIN_DIRS))
+	$(BIN)/python -m pip install --quiet -e ".[test,sweeps]" $(addprefix -e ,$(PLUGIN_DIRS))
 	touch $@
 
 run: setup

@@ -8,6 +8,7 @@ defaults:
   - planner: native
   - reachability: ik
   - robot: pybullet
+  - strategy: symbolic
   - scene: default
   - override hydra/job_logging: tcf
   - override hydra/hydra_logging: tcf

@@ -90,6 +90,7 @@ class TcfConfig:
     planner: Any = None
     reachability: Any = None
     robot: Any = None
+    strategy: Any = None  # the decision strategy (symbolic, grasp_only, reactive, or a plugin's)
     scene: SceneConfig = field(default_factory=SceneConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     state: StateConfig = field(default_factory=StateConfig)

@@ -1,4 +1,4 @@
-"""The six swappable parts of tcf, one ``typing.Protocol`` per kind.
+"""The seven swappable parts of tcf, one ``typing.Protocol`` per kind.
 
 A plugin's factory returns an object that satisfies the protocol of its kind; the core
 only calls the methods documented here. ``KINDS`` is the list of kinds the registry
@@ -11,6 +11,7 @@ from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
 from tcf.interfaces.robot import ArmModel, RobotBackend, TrajectoryResult
 from tcf.interfaces.segmenter import Segmenter
 from tcf.interfaces.sensor import Capture, DepthSensor
+from tcf.interfaces.strategy import DecisionProblem, DecisionStrategy
 
 KINDS: dict[str, type] = {
     "sensor": DepthSensor,
@@ -19,6 +20,7 @@ KINDS: dict[str, type] = {
     "planner": SymbolicPlanner,
     "reachability": ReachabilityChecker,
     "robot": RobotBackend,
+    "strategy": DecisionStrategy,
 }
 
 __all__ = [
@@ -26,6 +28,8 @@ __all__ = [
     "ArmModel",
     "Capture",
     "CollisionChecker",
+    "DecisionProblem",
+    "DecisionStrategy",
     "DepthSensor",
     "ReachabilityChecker",
     "ReachabilityResult",

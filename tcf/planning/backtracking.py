@@ -60,6 +60,7 @@ class Decision:
         state: the final symbolic state (with the ``ik_unfeasible_*`` facts and the goal).
         timings: wall-clock seconds: ``planning`` (all planner calls), ``reachability`` (all checks).
         message: why no action was chosen (empty when ``feasible``).
+        info: strategy-specific notes for the trace (e.g. the reactive strategy's target).
     """
 
     status: str
@@ -75,6 +76,7 @@ class Decision:
     timings: dict[str, float] = field(default_factory=dict)
     message: str = ""
     drop_reasons: dict[str, str] = field(default_factory=dict)
+    info: dict[str, Any] = field(default_factory=dict)
 
     @property
     def replans(self) -> int:
@@ -100,6 +102,7 @@ class Decision:
             "ik_facts": sorted(format_fact(f) for f in self.state.facts if f[0].startswith("ik_unfeasible")),
             "timings": dict(self.timings),
             "message": self.message,
+            **({"info": self.info} if self.info else {}),
         }
 
 
@@ -149,6 +152,7 @@ def plan_with_backtracking(
     max_plans: int = 60,
     relational_subgoals: bool = True,
     exclude: dict[str, str] | None = None,
+    allow_push: bool = True,
 ) -> Decision:
     """Find a plan whose first action is reachable from ``q_start`` (rad), or say why there is none.
 
@@ -170,6 +174,11 @@ def plan_with_backtracking(
             is that rule alone.
         exclude: objects to leave out of the goal from the start, with the reason (e.g. too
             wide for the gripper); recorded in ``dropped`` / ``drop_reasons``.
+        allow_push: False plans grasps only (the ``grasp_only`` baseline): every push costs
+            ``len(objects) + 1``, more than any grasp-only plan (at most one grasp per
+            object), so the optimal plan has a push only when no grasp-only plan exists, and
+            such a plan counts as unsolvable (status ``needs_push`` in ``plans``). Exact with
+            any optimal planner; with a satisficing one it may miss a grasp-only plan.
 
     Returns:
         A :class:`Decision`; ``status == "feasible"`` iff ``action`` is set.
@@ -177,6 +186,8 @@ def plan_with_backtracking(
     base: SymbolicState = state_result.state
     grasps, pushes = state_result.grasps, state_result.pushes
     state = SymbolicState(list(base.objects), set(base.facts), dict(base.push_costs), list(base.goal_objects))
+    if not allow_push:
+        state.push_costs = {(o, d): len(state.objects) + 1 for o in state.objects for d in DIRECTIONS}
     backtracks: list[dict[str, Any]] = []
     lazy: list[dict[str, Any]] = []
     plans: list[dict[str, Any]] = []
@@ -213,7 +224,7 @@ def plan_with_backtracking(
         if call_dir is not None:
             call_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        result: PlanResult = planner.plan(state, call_dir)
+        result: PlanResult = _without_pushes(planner.plan(state, call_dir), allow_push)
         timings["planning"] += time.perf_counter() - t0
         plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
                       "goal": list(state.goal_objects),
@@ -234,7 +245,7 @@ def plan_with_backtracking(
             if len(backtracks) >= max_backtracks:
                 return done(BACKTRACK_LIMIT, plan, message=f"{max_backtracks} infeasible first actions (loop.max_backtracks)")
             continue
-        if result.status != "unsolvable":
+        if result.status not in ("unsolvable", "needs_push"):
             return done(PLANNER_FAILED, None, message=f"planner {result.planner}: {result.status}")
         plan = None
         drop = _sub_goal(state, grasps, pushes, checked, check, lazy)
@@ -242,7 +253,7 @@ def plan_with_backtracking(
         note = ""
         if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
             relational_done = True  # once per decision: the singles' answers do not change
-            drop, removable = _relational_sub_goal(state, planner, workdir, plans, timings)
+            drop, removable = _relational_sub_goal(state, planner, workdir, plans, timings, allow_push)
             why = "relationally blocked: no plan removes it on its own"
             note = (" and no goal object can be removed on its own (a deadlock)" if not removable
                     else " although each goal object alone can be removed")
@@ -280,8 +291,16 @@ def _sub_goal(state: SymbolicState, grasps: dict, pushes: dict, checked: dict, c
     return drop
 
 
+def _without_pushes(result: PlanResult, allow_push: bool) -> PlanResult:
+    """``result``, or (``allow_push`` False and its plan pushes) the same answer as unsolvable."""
+    if allow_push or not result.solved or not any(step.strip("( ").startswith("push") for step in result.plan or []):
+        return result
+    return PlanResult(None, None, "needs_push", result.planner, result.time, result.output, dict(result.timings))
+
+
 def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir: Path | None,
-                         plans: list[dict[str, Any]], timings: dict[str, float]) -> tuple[list[str], list[str]]:
+                         plans: list[dict[str, Any]], timings: dict[str, float],
+                         allow_push: bool = True) -> tuple[list[str], list[str]]:
     """(objects to drop, objects removable on their own), planning for each goal object alone.
 
     Nothing is dropped when every object alone is removable (the conflict is between goals)
@@ -294,7 +313,7 @@ def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir
         if call_dir is not None:
             call_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        result = planner.plan(single, call_dir)
+        result = _without_pushes(planner.plan(single, call_dir), allow_push)
         timings["planning"] += time.perf_counter() - t0
         plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
                       "goal": [obj], "workdir": None if call_dir is None else str(call_dir)})

@@ -32,7 +32,8 @@ from omegaconf import DictConfig
 
 from tcf.config import LoopConfig
 from tcf.execution import ExecutionParams, Executor, Outcome, classify
-from tcf.planning.backtracking import FEASIBLE, Decision, plan_with_backtracking
+from tcf.interfaces.strategy import DecisionProblem
+from tcf.planning.backtracking import FEASIBLE, Decision
 from tcf.registry import BuildContext, to_dataclass
 from tcf.symbolic import format_fact
 from tcf.trace import EpisodeTrace, write_json_atomic
@@ -44,9 +45,10 @@ SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "exe
 
 @dataclass
 class EpisodeSummary:
-    """The result of one episode (``summary.json``).
+    """The result of one episode (``summary.json``; the metrics are defined in the README).
 
     Attributes:
+        strategy: the decision strategy (``strategy=...``).
         cleared: no object is left on the table (ground truth) at the end.
         stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
             ``iteration_cap`` or ``error: ...``.
@@ -54,21 +56,33 @@ class EpisodeSummary:
         objects_removed: objects in the bin at the end (ground truth).
         objects_lost: objects that left the table without reaching the bin.
         objects_left: objects still on the table.
+        out_of_reach: how many objects the last decision dropped from its goal because their
+            grasp and pushes are unreachable (they are among ``objects_left``).
         iterations: iterations run; actions: executed actions by type; grasps_in_bin: grasps
             that put their object in the bin.
         backtracks: infeasible first actions over the episode; replans: planner calls beyond
             the first of each iteration; dropped: objects dropped from a goal (sub-goals).
         times: wall-clock seconds per subsystem (``capture``, ``perception``, ``state``,
-            ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s.
+            ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s;
+            ``sim_times``: simulated seconds per subsystem (only ``execution`` advances the
+            simulation; perception, state generation, planning and reachability take none).
         run_dir: the output folder.
+
+    ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
+    stop rules), ``objects_removed``, ``actions`` (total), ``grasps``, ``pushes``,
+    ``grasp_success_rate`` (grasps that put their object in the bin / grasp attempts; None
+    without grasps), ``action_efficiency`` (objects removed / actions; None without actions),
+    ``backtracks``, ``replans``, ``objects_lost`` (fell off the table + out of reach).
     """
 
+    strategy: str = "symbolic"
     cleared: bool = False
     stop_reason: str = ""
     objects_initial: int = 0
     objects_removed: int = 0
     objects_lost: list[str] = field(default_factory=list)
     objects_left: list[str] = field(default_factory=list)
+    out_of_reach: int = 0
     iterations: int = 0
     actions: dict[str, int] = field(default_factory=lambda: {"grasp": 0, "push": 0})
     grasps_in_bin: int = 0
@@ -77,13 +91,30 @@ class EpisodeSummary:
     dropped: int = 0
     times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
     sim_time: float = 0.0
+    sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
     run_dir: str = ""
 
+    def metrics(self) -> dict[str, Any]:
+        """The per-episode metrics of the README (see the class docstring)."""
+        grasps, pushes = self.actions.get("grasp", 0), self.actions.get("push", 0)
+        total = grasps + pushes
+        return {
+            "completion": bool(self.objects_initial > 0 and self.objects_removed == self.objects_initial),
+            "objects_removed": self.objects_removed,
+            "actions": total, "grasps": grasps, "pushes": pushes,
+            "grasp_success_rate": round(self.grasps_in_bin / grasps, 4) if grasps else None,
+            "action_efficiency": round(self.objects_removed / total, 4) if total else None,
+            "backtracks": self.backtracks, "replans": self.replans,
+            "objects_lost": len(self.objects_lost) + self.out_of_reach,
+        }
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-friendly form."""
+        """JSON-friendly form, with ``metrics``."""
         out = dict(self.__dict__)
         out["times"] = {k: round(v, 4) for k, v in self.times.items()}
         out["sim_time"] = round(self.sim_time, 3)
+        out["sim_times"] = {k: round(v, 4) for k, v in self.sim_times.items()}
+        out["metrics"] = self.metrics()
         return out
 
 
@@ -228,6 +259,8 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         checker = build("collision", cfg, ctx, registry)
         planner = build("planner", cfg, ctx, registry)
         reach = build("reachability", cfg, ctx, registry)
+        strategy = build("strategy", cfg, ctx, registry)
+        summary.strategy = str(cfg.strategy.name)
         guard = GraspWidthGuard(reach, robot.arm.gripper.opening_width - lcfg.grasp_width_margin)
         executor = Executor(robot, reach, ExecutionParams(
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
@@ -244,7 +277,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
                 summary.stop_reason = "time_limit"
                 break
             record = _iteration(it, cfg, lcfg, world, segmenter, checker, planner, guard, executor, run_dir,
-                                summary, perceive_state, write_capture)
+                                summary, perceive_state, write_capture, strategy)
             summary.iterations = it + 1
             trace.add(record)
             log.info(
@@ -291,7 +324,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
 
 def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter: Any, checker: Any,
                planner: Any, reach: Any, executor: Executor, run_dir: Path, summary: EpisodeSummary,
-               perceive_state: Any, write_capture: Any) -> dict[str, Any]:
+               perceive_state: Any, write_capture: Any, strategy: Any) -> dict[str, Any]:
     """One iteration of Alg. 1; returns its trace record (``status``: clear / acted / no_action)."""
     robot = world.robot
     times = summary.times
@@ -332,13 +365,15 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
         # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
         # and pushing it (the planner's answer to the rejected grasp) separates them.
         reach.points = {o.name: np.asarray(o.points, float) for o in perception.objects}
-    decision = plan_with_backtracking(state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}",
-                                      lcfg.max_backtracks, relational_subgoals=lcfg.relational_subgoals)
+    decision: Decision = strategy.decide(DecisionProblem(
+        state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
+        lcfg.relational_subgoals))
     times["planning"] += decision.timings["planning"]
     times["reachability"] += decision.timings["reachability"]
     summary.backtracks += len(decision.backtracks)
     summary.replans += decision.replans
     summary.dropped += len(decision.dropped)
+    summary.out_of_reach = sum(1 for why in decision.drop_reasons.values() if "unreachable" in why)
     record["decision"] = decision.to_dict()
     record["plan"] = decision.plan
     record["timings"].update(decision.timings)
@@ -355,6 +390,7 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     outcome: Outcome = executor.execute(action, decision.reachability, inside)
     times["execution"] += time.perf_counter() - t0
     summary.actions[action.kind] += 1
+    summary.sim_times["execution"] += outcome.sim_time
     if outcome.result == "in_bin":
         summary.grasps_in_bin += 1
     record["action"] = action.pddl

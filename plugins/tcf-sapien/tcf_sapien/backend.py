@@ -1,0 +1,816 @@
+"""The SAPIEN robot backend: a Franka Panda (7-DoF arm + parallel gripper) at a table.
+
+Frames and units: every pose is in ``world``, the robot base frame (z up); metres,
+radians, seconds, kilograms. Physics is PhysX 5 on the CPU (``sapien.physx.PhysxCpuSystem``),
+fixed-step; every ``load_scene`` builds a fresh PhysX scene, so the same scene and
+commands replay bit-identically (enhanced determinism, no worker threads). PhysX has no
+random element: the run's seed (``BuildContext.seed``) changes nothing in the physics.
+
+The arm is the one the PyBullet backend loads, ``franka_panda/panda.urdf`` of
+pybullet_data, so reachability plugins compute the same kinematics. Its :class:`ArmModel`
+is measured the same way, from the collision hulls of the hand and fingers (in
+``panda_hand``): the tool frame has the orientation of ``panda_hand`` (z the approach, y
+the closing direction) and its origin at the closing point, midway between the finger
+pads at mid-pad height (translation (0, 0, 0.1034) m); the gripper's dimensions come
+from the same hulls.
+
+Control: the arm links are gravity-compensated (as the real Panda's controller does) and
+every joint is a PhysX joint drive (stiffness, damping, ``joint_forces`` torque limits)
+following a minimum-jerk joint-space trajectory with velocity feed-forward. The fingers
+are coupled (q1 = q2) by the fixed tendon SAPIEN builds from the URDF's mimic joint; each
+is driven with the force limit ``gripper_force`` and its travel is limited so that the
+pads open to ``opening_width`` (7 cm) at most. Grasps are held by friction only.
+
+Rendering uses SAPIEN's Vulkan rasterizer (on the CPU through Mesa's lavapipe where there
+is no GPU). Cameras are OpenCV pinholes (x right, y down, z forward); depth is the
+z coordinate in the camera frame (m), NaN on the background; the segmentation holds the
+backend's body ids (robot 0, table 1, bin 2, objects 3.. in scene order), -1 background.
+"""
+
+from __future__ import annotations
+
+import glob
+import logging
+import math
+import os
+from typing import Any
+
+import numpy as np
+import pybullet_data
+import sapien
+
+from tcf.camera import CameraSpec, RenderedFrame
+from tcf.errors import RobotError, SceneError
+from tcf.gripper import GripperParams
+from tcf.interfaces.robot import ArmModel, TrajectoryResult
+from tcf.pose import Pose
+from tcf.registry import BuildContext
+from tcf.scenes.spec import ObjectSpec, SceneSpec
+from tcf_sapien.config import SapienConfig
+
+log = logging.getLogger(__name__)
+
+ARM_JOINTS = [f"panda_joint{i}" for i in range(1, 8)]
+FINGER_JOINTS = ["panda_finger_joint1", "panda_finger_joint2"]  # +y (left) and -y (right) in panda_hand
+FINGER_LINKS = ["panda_leftfinger", "panda_rightfinger"]
+HAND_LINK = "panda_hand"
+PAD_TOLERANCE = 1e-3  # hull vertices this close to a finger's inner face belong to its pad (m)
+ROBOT_ID, TABLE_ID, BIN_ID, FIRST_OBJECT_ID = 0, 1, 2, 3  # body ids of RenderedFrame.segmentation
+RESERVED = ("table", "bin", "robot")
+SELF_COLLISION_BIT = 1 << 29  # collision-group word 2 bit shared by all arm shapes (no self-collision)
+
+# Rotation (OpenCV camera <- SAPIEN camera): SAPIEN's camera entity looks along its x axis,
+# y left, z up; OpenCV's looks along z, x right, y down.
+_CV_R_SAPIEN = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+_CV_T_SAPIEN = Pose(_CV_R_SAPIEN, np.zeros(3), "", "")
+_VULKAN_FIX = (
+    "install a Vulkan driver with VK_KHR_external_semaphore_fd: Mesa lavapipe >= 24.3 "
+    "(Debian 12: `apt-get install -t bookworm-backports mesa-vulkan-drivers`; or run `make system`), "
+    "or set robot.render=false to simulate without a camera"
+)
+
+
+class SceneLoadError(RobotError, SceneError):
+    """A scene object cannot be built (bad shape, missing mesh): both a robot and a scene error."""
+
+
+def create(cfg: SapienConfig, ctx: BuildContext | None = None) -> SapienRobot:
+    """Registry factory: a SAPIEN world with the Panda at home and no scene yet."""
+    return SapienRobot(cfg, ctx)
+
+
+def _resolve_urdf(urdf: str) -> str:
+    """Absolute path of the arm's URDF: absolute as given, else inside pybullet_data."""
+    path = urdf if os.path.isabs(urdf) else os.path.join(pybullet_data.getDataPath(), urdf)
+    path = os.path.abspath(path)
+    if not os.path.isfile(path):
+        raise RobotError(
+            f"sapien robot: URDF {path!r} does not exist",
+            "set robot.urdf to a file inside pybullet_data (e.g. franka_panda/panda.urdf) or an absolute path",
+        )
+    return path
+
+
+def vulkan_icd_files() -> list[str]:
+    """The Vulkan ICD manifests (driver description files) the Vulkan loader can find here."""
+    dirs = ["/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/local/share/vulkan/icd.d"]
+    found = [f for d in dirs for f in sorted(glob.glob(os.path.join(d, "*.json")))]
+    extra = os.environ.get("VK_ICD_FILENAMES") or os.environ.get("VK_DRIVER_FILES")
+    return found + ([f"$VK_ICD_FILENAMES={extra}"] if extra else [])
+
+
+def _render_system() -> Any:
+    """A SAPIEN RenderSystem, or a RobotError naming the Vulkan drivers found and the fix."""
+    try:
+        return sapien.render.RenderSystem()
+    except RuntimeError as exc:
+        icds = vulkan_icd_files()
+        raise RobotError(
+            f"sapien robot: the renderer cannot start ({exc}); Vulkan ICD files found: "
+            + (", ".join(icds) if icds else "none"),
+            _VULKAN_FIX,
+        ) from exc
+
+
+def _urdf_joint_limits(path: str) -> dict[str, tuple[float, float]]:
+    """(lower, upper) of every joint with a ``<limit>`` element in the URDF file (rad or m)."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise RobotError(f"sapien robot: cannot read URDF {path!r}: {exc}", "use a valid URDF file") from exc
+    out = {}
+    for joint in root.iter("joint"):
+        lim = joint.find("limit")
+        if lim is not None and "lower" in lim.attrib and "upper" in lim.attrib:
+            out[joint.attrib.get("name", "")] = (float(lim.attrib["lower"]), float(lim.attrib["upper"]))
+    return out
+
+
+def _min_jerk(tau: float) -> tuple[float, float]:
+    """Minimum-jerk time scaling s(tau) in [0, 1] and ds/dtau for tau in [0, 1]."""
+    tau = min(max(tau, 0.0), 1.0)
+    s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau * tau)
+    ds = 30.0 * tau * tau * (1.0 - tau) ** 2
+    return s, ds
+
+
+def _to_pose(sp: sapien.Pose, frame: str = "world", child: str = "") -> Pose:
+    """tcf Pose of a SAPIEN pose (SAPIEN quaternions are w, x, y, z)."""
+    w, x, y, z = (float(v) for v in sp.q)
+    return Pose.from_quat(np.asarray(sp.p, float), [x, y, z, w], frame, child)
+
+
+def _to_sapien(pose: Pose) -> sapien.Pose:
+    """SAPIEN pose of a tcf Pose (same frames, m)."""
+    x, y, z, w = (float(v) for v in pose.quat_xyzw)
+    return sapien.Pose([float(v) for v in pose.translation], [w, x, y, z])
+
+
+def _shape_vertices(shape: Any) -> np.ndarray:
+    """(N, 3) vertices (m) of a convex PhysX collision shape in its link's frame."""
+    verts = np.asarray(shape.get_vertices(), float) * np.asarray(shape.get_scale(), float)
+    return _to_pose(shape.get_local_pose()).apply(verts)
+
+
+class SapienRobot:
+    """A Franka Panda, a table, a bin and the scene's objects in a SAPIEN (PhysX CPU) world.
+
+    Implements :class:`tcf.interfaces.robot.RobotBackend`. Poses are in ``world`` (the robot
+    base frame), joint values in rad, widths in m, times in simulated seconds.
+    """
+
+    arm: ArmModel
+
+    def __init__(self, cfg: SapienConfig, ctx: BuildContext | None = None) -> None:
+        self.cfg = cfg
+        self.ctx = ctx or BuildContext()
+        self._urdf = _resolve_urdf(cfg.urdf)
+        self._closed = False
+        self._scene_spec: SceneSpec | None = None
+        self._world: Any = None
+        self._objects: dict[str, Any] = {}  # name -> entity
+        self._object_ids: dict[str, int] = {}  # name -> body id
+        self._body_names: dict[int, str] = {}
+        self._body_materials: dict[int, str] = {}
+        self._cameras: dict[tuple[int, int], Any] = {}
+        self._steps = 0
+        self._finger_target = 0.0
+        self._arm_model: ArmModel | None = None
+        if cfg.render:
+            _render_system()  # fail now, with the fix, rather than at the first picture
+        self._reset_world()
+
+    # ------------------------------------------------------------------------------------
+    # world construction
+    # ------------------------------------------------------------------------------------
+    def _new_scene(self) -> Any:
+        """A fresh SAPIEN scene: PhysX CPU physics (+ the renderer when cfg.render)."""
+        c = self.cfg
+        sapien.physx.set_scene_config(
+            gravity=np.asarray(c.gravity, np.float32),
+            enable_enhanced_determinism=c.enhanced_determinism,
+            cpu_workers=int(c.cpu_workers),
+        )
+        sapien.physx.set_body_config(
+            solver_position_iterations=int(c.solver_position_iterations),
+            solver_velocity_iterations=int(c.solver_velocity_iterations),
+        )
+        sapien.physx.set_shape_config(contact_offset=float(c.contact_offset), rest_offset=0.0)
+        systems: list[Any] = [sapien.physx.PhysxCpuSystem()]
+        if c.render:
+            systems.append(_render_system())
+        scene = sapien.Scene(systems)
+        scene.timestep = float(c.time_step)
+        if c.render:
+            scene.render_system.ambient_light = np.asarray(c.ambient_light, np.float32)
+            light = sapien.Entity()
+            sun = sapien.render.RenderDirectionalLightComponent()
+            sun.color = np.asarray(c.light_color, np.float32)
+            light.add_component(sun)
+            d = np.asarray(c.light_direction, float)
+            light.pose = _to_sapien(Pose.look_at(np.zeros(3) - d, np.zeros(3)) @ _CV_T_SAPIEN)
+            scene.add_entity(light)
+        return scene
+
+    def _reset_world(self) -> None:
+        """A new, empty world with the arm at home (gripper open); sim_time restarts at 0."""
+        self._world = None
+        self._cameras = {}
+        self._objects, self._object_ids = {}, {}
+        self._body_names, self._body_materials = {}, {}
+        self._entity_body: dict[int, int] = {}  # SAPIEN per-scene entity id -> body id
+        self._steps = 0
+        scene = self._new_scene()
+        self._world = scene
+
+        loader = scene.create_urdf_loader()
+        loader.fix_root_link = True
+        try:
+            builders, actors, _ = loader.parse(self._urdf)
+        except Exception as exc:  # the loader raises plain exceptions on bad files
+            raise RobotError(f"sapien robot: loading {self._urdf!r} failed: {exc}") from exc
+        if len(builders) != 1 or actors:
+            raise RobotError(f"sapien robot: {self._urdf!r} must hold exactly one articulation (the arm)",
+                             "use a Franka Panda URDF (pybullet_data franka_panda/panda.urdf)")
+        if not self.cfg.render:  # physics only: no render system to hold the visual meshes
+            for link_builder in builders[0].link_builders:
+                link_builder.visual_records = []
+        robot = builders[0].build()  # with the fixed tendon of the fingers' mimic joint
+        robot.set_root_pose(_to_sapien(Pose.from_rpy(self.cfg.base_position, self.cfg.base_rpy)))
+        self._robot = robot
+        joints = {j.name: j for j in robot.get_active_joints()}
+        links = {lk.name: lk for lk in robot.get_links()}
+        missing = [n for n in ARM_JOINTS + FINGER_JOINTS if n not in joints] + [
+            n for n in [HAND_LINK, *FINGER_LINKS] if n not in links
+        ]
+        if missing:
+            raise RobotError(f"sapien robot: {self._urdf!r} has no joint/link {', '.join(missing)}",
+                             "use a Franka Panda URDF (pybullet_data franka_panda/panda.urdf)")
+        active = [j.name for j in robot.get_active_joints()]
+        self._arm_q = [active.index(n) for n in ARM_JOINTS]
+        self._finger_q_idx = [active.index(n) for n in FINGER_JOINTS]
+        self._arm_joints = [joints[n] for n in ARM_JOINTS]
+        self._finger_joints = [joints[n] for n in FINGER_JOINTS]
+        self._hand = links[HAND_LINK]
+        self._finger_links = [links[n] for n in FINGER_LINKS]
+        for lk in robot.get_links():
+            lk.disable_gravity = True  # gravity compensation, like the Panda's own controller
+            # No self-collision (as in the PyBullet backend): at home the folded fingers touch
+            # links 1-2 and the hand overlaps link 7, and planning keeps the arm clear. Shapes
+            # sharing a bit in collision group word 2 ignore each other in SAPIEN.
+            for shape in lk.collision_shapes:
+                groups = list(shape.get_collision_groups())
+                groups[2] |= SELF_COLLISION_BIT
+                shape.set_collision_groups(groups)
+        self._body_names[ROBOT_ID] = "robot"
+        self._robot_entity_ids = [lk.entity.per_scene_id for lk in robot.get_links()]
+        self._body_materials[ROBOT_ID] = "diffuse"
+
+        if self._arm_model is None:  # geometry is measured once, from the freshly loaded URDF
+            robot.set_qpos(np.zeros(len(active)))
+            self._arm_model = self._measure_arm(joints)
+            self.arm = self._arm_model
+
+        pad = sapien.physx.PhysxMaterial(self.cfg.finger_friction, self.cfg.finger_friction, 0.0)
+        for lk in self._finger_links:
+            for shape in lk.collision_shapes:
+                shape.set_physical_material(pad)
+        finger_upper = self._finger_q(self.cfg.opening_width)
+        for j in self._finger_joints:
+            j.set_limits([[0.0, finger_upper]])
+            j.set_drive_properties(self.cfg.gripper_stiffness, self.cfg.gripper_damping,
+                                   self.cfg.gripper_force, "force")
+        for j, effort in zip(self._arm_joints, self.cfg.joint_forces):
+            j.set_drive_properties(self.cfg.joint_stiffness, self.cfg.joint_damping, float(effort), "force")
+            j.set_friction(0.0)
+        home = np.asarray(self.cfg.home, float)
+        qpos = np.zeros(len(active))
+        qpos[self._arm_q] = home
+        qpos[self._finger_q_idx] = finger_upper
+        robot.set_qpos(qpos)
+        robot.set_qvel(np.zeros(len(active)))
+        self._command_arm(home, np.zeros(7))
+        self._finger_target = finger_upper
+        self._command_fingers(finger_upper)
+
+    def _measure_arm(self, joints: dict[str, Any]) -> ArmModel:
+        """Build the ArmModel: limits from the URDF, tool frame and gripper from the finger/hand hulls.
+
+        The same measurement as the PyBullet backend's, on SAPIEN's (PhysX) convex hulls of
+        the same collision meshes, at the zero configuration.
+        """
+        # Limits as the URDF writes them (float64, as PyBullet and pinocchio read them);
+        # PhysX keeps float32 copies (within 1e-7 rad).
+        urdf_limits = _urdf_joint_limits(self._urdf)
+        limits = np.array([urdf_limits.get(n, joints[n].get_limits()[0]) for n in ARM_JOINTS], float)
+        lower, upper = limits[:, 0].copy(), limits[:, 1].copy()
+        home = np.asarray(self.cfg.home, float)
+        if np.any(home < lower) or np.any(home > upper):
+            raise RobotError(
+                f"sapien robot: home {home.tolist()} is outside the joint limits "
+                f"[{lower.round(4).tolist()}, {upper.round(4).tolist()}]",
+                "fix robot.home",
+            )
+        hand_T_world = _to_pose(self._hand.entity_pose).inverse()
+
+        def hull(link: Any) -> np.ndarray:
+            world = _to_pose(link.entity_pose)
+            pts = [world.apply(_shape_vertices(s)) for s in link.collision_shapes]
+            return hand_T_world.apply(np.vstack(pts))
+
+        left, right = (hull(lk) for lk in self._finger_links)
+        palm = hull(self._hand)
+        q_left = q_right = 0.0  # measured at the zero configuration
+
+        # The inner faces: the left finger (+y) faces -y, the right finger faces +y.
+        y_in_left, y_in_right = left[:, 1].min(), right[:, 1].max()
+        pad_l = left[left[:, 1] < y_in_left + PAD_TOLERANCE]
+        pad_r = right[right[:, 1] > y_in_right - PAD_TOLERANCE]
+        z_lo = max(pad_l[:, 2].min(), pad_r[:, 2].min())
+        z_hi = min(pad_l[:, 2].max(), pad_r[:, 2].max())
+        closing_point = np.array(
+            [
+                0.5 * (0.5 * (pad_l[:, 0].min() + pad_l[:, 0].max()) + 0.5 * (pad_r[:, 0].min() + pad_r[:, 0].max())),
+                0.5 * (y_in_left + y_in_right),
+                0.5 * (z_lo + z_hi),
+            ]
+        )
+        # Width between the pads = q_left + q_right + this (-0.27 mm for the stock Panda).
+        self._width_offset = float((y_in_left - y_in_right) - (q_left + q_right))
+        self._tool_offset = Pose(np.eye(3), closing_point, HAND_LINK, "tool")
+        tip = np.vstack([left, right])[:, 2].max()
+        self._pad_span = (float(z_lo), float(z_hi))
+        gripper = GripperParams(
+            opening_width=self.cfg.opening_width,
+            closing_width=self.cfg.closing_width,
+            finger_width=float(np.ptp(left[:, 0])),
+            finger_thickness=float(np.ptp(left[:, 1])),
+            finger_height=float(tip - palm[:, 2].max()),
+            closing_point_to_tip=float(tip - closing_point[2]),
+            palm_width=float(np.ptp(palm[:, 1])),
+            palm_height=float(np.ptp(palm[:, 2])),
+            palm_depth=float(np.ptp(palm[:, 0])),
+        )
+        return ArmModel(
+            urdf_path=self._urdf,
+            joint_names=list(ARM_JOINTS),
+            lower=lower,
+            upper=upper,
+            home=home.copy(),
+            ee_link=HAND_LINK,
+            tool_offset=self._tool_offset,
+            gripper=gripper,
+        )
+
+    def load_scene(self, scene: SceneSpec) -> None:
+        """Build the table, the bin and the objects of ``scene`` (world frame) in a fresh
+        PhysX scene, with the arm at home and the gripper open; the objects then settle for
+        ``load_settle_time`` s of simulated time and ``sim_time`` restarts at 0.
+
+        On an error (:class:`RobotError`, naming the object and the fix) the world is left
+        empty (arm at home, no scene), never half built.
+        """
+        self._check_open()
+        self._scene_spec = None
+        try:
+            self._reset_world()
+            self._build_scene(scene)
+        except BaseException:
+            self._scene_spec = None
+            self._reset_world()
+            raise
+        self._scene_spec = scene
+        self._step_n(int(round(self.cfg.load_settle_time / self.cfg.time_step)))
+        self._steps = 0
+
+    def _material(self, friction: float) -> Any:
+        """A PhysX material with equal static and dynamic friction and no restitution."""
+        return sapien.physx.PhysxMaterial(float(friction), float(friction), 0.0)
+
+    def _render_material(self, rgba: list[float]) -> Any:
+        return sapien.render.RenderMaterial(base_color=[float(v) for v in rgba])
+
+    def _build_scene(self, scene: SceneSpec) -> None:
+        """Create the table, bin and object bodies of ``scene`` in the (empty) world."""
+        t = scene.table
+        if len(t.size) != 2 or len(t.center) != 2 or min(t.size) <= 0 or t.thickness <= 0:
+            raise SceneLoadError(f"scene {scene.name!r}: table size {t.size}, center {t.center}, "
+                                 f"thickness {t.thickness} are not a valid block", "use positive sizes in m")
+        half = [t.size[0] / 2, t.size[1] / 2, t.thickness / 2]
+        b = self._world.create_actor_builder()
+        b.add_box_collision(half_size=half, material=self._material(t.friction))
+        if self.cfg.render:
+            b.add_box_visual(half_size=half, material=self._render_material(list(t.color)))
+        b.set_physx_body_type("static")
+        b.set_initial_pose(sapien.Pose([t.center[0], t.center[1], t.height - t.thickness / 2]))
+        table = b.build(name="table")
+        self._register(table, TABLE_ID, "table", t.material)
+        self._register(self._make_bin(scene), BIN_ID, "bin", "diffuse")
+
+        for k, obj in enumerate(scene.objects):
+            if obj.name in self._objects or obj.name in RESERVED:
+                raise SceneLoadError(f"scene {scene.name!r}: object name {obj.name!r} is used twice or reserved",
+                                     "give every object a unique name")
+            entity = self._make_object(obj)
+            self._objects[obj.name] = entity
+            self._object_ids[obj.name] = FIRST_OBJECT_ID + k
+            self._register(entity, FIRST_OBJECT_ID + k, obj.name, obj.material)
+
+    def _register(self, entity: Any, body_id: int, name: str, material: str) -> None:
+        """Record a body's id, scene name and material tag (for segmentation and materials)."""
+        self._body_names[body_id] = name
+        self._body_materials[body_id] = material
+        entity.name = name
+        self._entity_body[entity.per_scene_id] = body_id
+
+    def _make_bin(self, scene: SceneSpec) -> Any:
+        """A static open box: a floor and four walls, rim at ``rim_height`` (one body)."""
+        bs = scene.bin
+        sx, sy, depth = bs.size
+        w = bs.wall
+        if w <= 0 or sx <= 2 * w or sy <= 2 * w or depth <= w:
+            raise SceneLoadError(f"scene {scene.name!r}: bin size {bs.size} with wall {w} m is not an open box")
+        h = depth - w  # wall height above the floor
+        zc = bs.rim_height - h / 2
+        halves = [
+            [sx / 2, sy / 2, w / 2],  # floor
+            [w / 2, sy / 2, h / 2],  # -x / +x walls
+            [w / 2, sy / 2, h / 2],
+            [sx / 2 - w, w / 2, h / 2],  # -y / +y walls (between the x walls)
+            [sx / 2 - w, w / 2, h / 2],
+        ]
+        centres = [
+            [0, 0, bs.rim_height - depth + w / 2],
+            [-(sx - w) / 2, 0, zc],
+            [(sx - w) / 2, 0, zc],
+            [0, -(sy - w) / 2, zc],
+            [0, (sy - w) / 2, zc],
+        ]
+        b = self._world.create_actor_builder()
+        mat = self._material(0.6)
+        vis = self._render_material(list(bs.color)) if self.cfg.render else None
+        for half, centre in zip(halves, centres):
+            pose = sapien.Pose([float(v) for v in centre])
+            b.add_box_collision(pose=pose, half_size=half, material=mat)
+            if vis is not None:
+                b.add_box_visual(pose=pose, half_size=half, material=vis)
+        b.set_physx_body_type("static")
+        b.set_initial_pose(sapien.Pose([bs.center[0], bs.center[1], 0.0]))
+        return b.build(name="bin")
+
+    def _make_object(self, obj: ObjectSpec) -> Any:
+        """One dynamic body from an ObjectSpec; its frame is the centre of its bounding box."""
+        size = [float(s) for s in obj.size]
+        if len(size) != 3 or min(size) <= 0:
+            raise SceneLoadError(f"object {obj.name!r}: size {obj.size} must be 3 positive lengths (m)")
+        if obj.mass <= 0:
+            raise SceneLoadError(f"object {obj.name!r}: mass {obj.mass} kg must be positive")
+        b = self._world.create_actor_builder()
+        mat = self._material(obj.friction)
+        vis = self._render_material(list(obj.color)) if self.cfg.render else None
+        try:
+            if obj.shape == "box":
+                half = [s / 2 for s in size]
+                b.add_box_collision(half_size=half, material=mat)
+                if vis is not None:
+                    b.add_box_visual(half_size=half, material=vis)
+            elif obj.shape == "cylinder":
+                if abs(size[0] - size[1]) > 1e-9:
+                    raise SceneLoadError(
+                        f"object {obj.name!r}: a cylinder's size is (diameter, diameter, height), got {obj.size}",
+                        "give the same diameter twice",
+                    )
+                # SAPIEN's cylinders lie along their x axis: turn x onto z.
+                axis = sapien.Pose(q=[math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0])
+                b.add_cylinder_collision(pose=axis, radius=size[0] / 2, half_length=size[2] / 2, material=mat)
+                if vis is not None:
+                    b.add_cylinder_visual(pose=axis, radius=size[0] / 2, half_length=size[2] / 2, material=vis)
+            elif obj.shape == "mesh":
+                path = os.path.abspath(obj.mesh) if obj.mesh else ""
+                if not obj.mesh or not os.path.isfile(path):
+                    raise SceneLoadError(
+                        f"object {obj.name!r}: mesh file {obj.mesh!r} does not exist"
+                        + (f" (resolved to {path})" if obj.mesh else ""),
+                        "set the object's `mesh` to an existing .obj/.stl file",
+                    )
+                # Centre the body frame on the scaled hull's bounding box (the spec's `position`).
+                probe = sapien.physx.PhysxCollisionShapeConvexMesh(path, size, mat)
+                verts = np.asarray(probe.get_vertices(), float) * np.asarray(size)
+                offset = sapien.Pose([float(-(a + c) / 2) for a, c in zip(verts.min(0), verts.max(0))])
+                b.add_convex_collision_from_file(path, pose=offset, scale=size, material=mat)
+                if vis is not None:
+                    b.add_visual_from_file(path, pose=offset, scale=size, material=vis)
+            else:
+                raise SceneLoadError(f"object {obj.name!r}: unknown shape {obj.shape!r}", "use box, cylinder or mesh")
+            b.set_physx_body_type("dynamic")
+            b.set_initial_pose(_to_sapien(Pose.from_rpy(obj.position, obj.rpy)))
+            entity = b.build(name=obj.name)
+        except SceneLoadError:
+            raise
+        except Exception as exc:  # SAPIEN raises RuntimeError for unreadable meshes
+            raise SceneLoadError(f"object {obj.name!r}: SAPIEN could not build its {obj.shape} shape: {exc}",
+                                 "check the object's shape, size and mesh file") from exc
+        body = self._rigid(entity)
+        # The spec gives the mass: scale PhysX's density-based mass and inertia to it.
+        ratio = obj.mass / body.mass
+        body.set_mass(float(obj.mass))
+        body.set_inertia(np.asarray(body.inertia, float) * ratio)
+        return entity
+
+    @staticmethod
+    def _rigid(entity: Any) -> Any:
+        return entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+
+    # ------------------------------------------------------------------------------------
+    # control and stepping
+    # ------------------------------------------------------------------------------------
+    def _command_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
+        """Drive the 7 arm joints towards ``q`` (rad) with feed-forward velocity ``qd`` (rad/s)."""
+        for j, qi, vi in zip(self._arm_joints, q, qd):
+            j.set_drive_target(float(qi))
+            j.set_drive_velocity_target(float(vi))
+
+    def _command_fingers(self, q_finger: float) -> None:
+        """Drive both finger joints to ``q_finger`` (m each) with the gripper force limit."""
+        for j in self._finger_joints:
+            j.set_drive_target(float(q_finger))
+
+    def _step_n(self, n: int) -> None:
+        """``n`` physics steps; the finger target ramps towards its goal at gripper_velocity."""
+        for _ in range(max(int(n), 0)):
+            self._world.step()
+        self._steps += max(int(n), 0)
+        self._drop_fallen()
+
+    def _drop_fallen(self) -> None:
+        """Remove objects that fell off the table (they are no longer in the scene)."""
+        if self._scene_spec is None:
+            return
+        floor = self._scene_spec.table.height - self.cfg.remove_below
+        for name, entity in list(self._objects.items()):
+            if float(entity.pose.p[2]) < floor:
+                log.info("object %s fell below z=%.3f m and leaves the scene", name, floor)
+                self._world.remove_entity(entity)
+                del self._objects[name]
+                body_id = self._object_ids.pop(name)
+                self._body_names.pop(body_id, None)
+                self._body_materials.pop(body_id, None)
+
+    def step(self, duration: float) -> None:
+        """Advance the simulation by ``duration`` s (rounded to whole steps) with the current commands."""
+        self._check_open()
+        self._step_n(int(round(max(duration, 0.0) / self.cfg.time_step)))
+
+    @property
+    def sim_time(self) -> float:
+        """Simulated seconds since the last ``load_scene`` (or since start-up)."""
+        return self._steps * self.cfg.time_step
+
+    def _qpos(self) -> np.ndarray:
+        return np.asarray(self._robot.get_qpos(), float)
+
+    def joint_positions(self) -> np.ndarray:
+        """Current arm joint values (rad), in ``arm.joint_names`` order, shape (7,)."""
+        self._check_open()
+        return self._qpos()[self._arm_q]
+
+    def tool_pose(self) -> Pose:
+        """Current tool-frame pose (``world`` <- ``tool``): hand link frame composed with ``arm.tool_offset``."""
+        self._check_open()
+        return _to_pose(self._hand.entity_pose, "world", HAND_LINK) @ self._tool_offset
+
+    def execute_trajectory(self, waypoints: np.ndarray, duration: float) -> TrajectoryResult:
+        """Follow (K, 7) joint waypoints (rad) from the current configuration over ``duration`` s.
+
+        The path is piecewise linear in joint space through the waypoints, timed by one
+        minimum-jerk profile over its whole length (smooth start and stop, no stop at the
+        waypoints); the joint drives track it with velocity feed-forward. When ``duration``
+        would exceed ``max_joint_velocity`` it is lengthened (said in ``message``). After the
+        nominal time the last waypoint is held for at most ``settle_timeout`` s until the
+        error is within ``reach_tolerance``. The gripper keeps its command; objects react
+        physically. ``final_error`` is max |q - q_goal| (rad) and ``duration`` the simulated
+        time used (s).
+        """
+        self._check_open()
+        wp = np.asarray(waypoints, dtype=float)
+        if wp.ndim == 1:
+            wp = wp[None, :]
+        if wp.ndim != 2 or wp.shape[1] != 7 or wp.shape[0] == 0:
+            raise RobotError(f"sapien robot: waypoints must be (K, 7) joint values in rad, got shape {wp.shape}")
+        if not np.all(np.isfinite(wp)):
+            raise RobotError("sapien robot: waypoints contain NaN or inf")
+        lo, hi = self.arm.lower, self.arm.upper
+        bad = np.argwhere((wp < lo - 1e-3) | (wp > hi + 1e-3))
+        if bad.size:
+            k, j = bad[0]
+            raise RobotError(
+                f"sapien robot: waypoint {k} joint {ARM_JOINTS[j]} = {wp[k, j]:.4f} rad is outside "
+                f"[{lo[j]:.4f}, {hi[j]:.4f}]",
+                "plan within the joint limits of arm.lower/arm.upper",
+            )
+        wp = np.clip(wp, lo, hi)
+        q0 = self.joint_positions()
+        path = np.vstack([q0, wp])
+        seg = np.abs(np.diff(path, axis=0)).max(axis=1)  # inf-norm length of each segment (rad)
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+        length = float(cum[-1])
+        dt = self.cfg.time_step
+        message = ""
+        # Peak speed of a minimum-jerk profile is 1.875 * length / T.
+        t_min = 1.875 * length / self.cfg.max_joint_velocity
+        total = float(duration)
+        if total < t_min:
+            message = f"duration {duration:.3f} s lengthened to {t_min:.3f} s (max_joint_velocity)"
+            total = t_min
+        start = self._steps
+        n = int(math.ceil(total / dt - 1e-9)) if length > 0 else int(round(max(total, 0.0) / dt))
+        for k in range(1, n + 1):
+            if length > 0:
+                s, ds = _min_jerk(k * dt / total)
+                arc = s * length
+                i = min(int(np.searchsorted(cum, arc, side="right")) - 1, len(seg) - 1)
+                while i > 0 and seg[i] == 0.0:
+                    i -= 1
+                frac = 0.0 if seg[i] == 0.0 else (arc - cum[i]) / seg[i]
+                direction = (path[i + 1] - path[i]) / seg[i] if seg[i] > 0 else np.zeros(7)
+                q = path[i] + frac * (path[i + 1] - path[i])
+                qd = direction * ds * length / total
+            else:
+                q, qd = path[-1], np.zeros(7)
+            self._command_arm(q, qd)
+            self._step_n(1)
+        goal = path[-1]
+        self._command_arm(goal, np.zeros(7))
+        err = float(np.abs(self.joint_positions() - goal).max())
+        settle_steps = int(round(self.cfg.settle_timeout / dt))
+        while err > self.cfg.reach_tolerance and settle_steps > 0:
+            self._step_n(1)
+            settle_steps -= 1
+            err = float(np.abs(self.joint_positions() - goal).max())
+        reached = err <= self.cfg.reach_tolerance
+        if not reached:
+            message = (message + "; " if message else "") + (
+                f"joint error {err:.4f} rad above reach_tolerance {self.cfg.reach_tolerance} (blocked or too heavy?)"
+            )
+        return TrajectoryResult(reached, err, (self._steps - start) * dt, message)
+
+    # ------------------------------------------------------------------------------------
+    # gripper
+    # ------------------------------------------------------------------------------------
+    def _finger_q(self, width: float) -> float:
+        """Finger joint value (m, each finger) that puts the pads ``width`` (m) apart."""
+        return float(max((width - self._width_offset) / 2.0, 0.0))
+
+    def gripper_width(self) -> float:
+        """Current distance between the finger pads (m)."""
+        self._check_open()
+        q = self._qpos()[self._finger_q_idx]
+        return float(q[0] + q[1] + self._width_offset)
+
+    def set_gripper(self, width: float) -> float:
+        """Move the fingers towards ``width`` (m, clipped to [0, opening_width]); return the width reached.
+
+        Each finger's drive target ramps towards the goal at ``gripper_velocity`` and the
+        drive pushes with at most ``gripper_force``; physics steps until the fingers stop or
+        ``gripper_timeout``. Closing on an object stops at the object, so the width returned
+        is then larger than the one asked. The arm holds its last command meanwhile.
+        """
+        self._check_open()
+        target = float(np.clip(width, 0.0, self.cfg.opening_width))
+        goal_q = self._finger_q(target)
+        dt = self.cfg.time_step
+        max_steps = int(round(self.cfg.gripper_timeout / dt))
+        ramp = self.cfg.gripper_velocity * dt
+        q_cmd = float(np.mean(self._qpos()[self._finger_q_idx]))
+        still, prev = 0, self.gripper_width()
+        for k in range(max_steps):
+            q_cmd = q_cmd + float(np.clip(goal_q - q_cmd, -ramp, ramp))
+            self._command_fingers(q_cmd)
+            self._step_n(1)
+            w = self.gripper_width()
+            # Settled: within 0.1 mm of the target, or not moving (blocked by an object) for 50 ms.
+            still = still + 1 if abs(w - prev) < 2e-5 else 0
+            prev = w
+            if k > 10 and q_cmd == goal_q and (abs(w - target) < 1e-4 or still * dt >= 0.05):
+                break
+        self._finger_target = goal_q
+        return self.gripper_width()
+
+    # ------------------------------------------------------------------------------------
+    # state and rendering
+    # ------------------------------------------------------------------------------------
+    @property
+    def scene(self) -> SceneSpec | None:
+        """The loaded scene spec (materials, sizes, ...), or None before ``load_scene``."""
+        return self._scene_spec
+
+    @property
+    def sapien_scene(self) -> Any:
+        """The current ``sapien.Scene`` (for engine-level tools and tests; replaced by load_scene)."""
+        self._check_open()
+        return self._world
+
+    @property
+    def articulation(self) -> Any:
+        """The arm's ``sapien.physx.PhysxArticulation`` in the current scene."""
+        self._check_open()
+        return self._robot
+
+    def object_entity(self, name: str) -> Any:
+        """The ``sapien.Entity`` of the scene object ``name``."""
+        try:
+            return self._objects[name]
+        except KeyError:
+            raise RobotError(f"sapien robot: no object {name!r} in the scene; objects: {sorted(self._objects)}") from None
+
+    def object_specs(self) -> dict[str, ObjectSpec]:
+        """The specs (shape, size, ``material`` tag, ...) of the objects still in the scene, by name."""
+        if self._scene_spec is None:
+            return {}
+        return {o.name: o for o in self._scene_spec.objects if o.name in self._objects}
+
+    def object_poses(self) -> dict[str, Pose]:
+        """Ground-truth poses (``world`` <- object, child = object name) of the objects still in the scene."""
+        self._check_open()
+        return {name: _to_pose(e.pose, "world", name) for name, e in self._objects.items()}
+
+    def _camera(self, width: int, height: int) -> Any:
+        """The scene's camera component of that image size (created once per scene and size)."""
+        key = (width, height)
+        if key not in self._cameras:
+            mount = sapien.Entity()
+            cam = sapien.render.RenderCameraComponent(width, height)
+            mount.add_component(cam)
+            mount.name = f"camera_{width}x{height}"
+            self._world.add_entity(mount)
+            self._cameras[key] = (mount, cam)
+        return self._cameras[key]
+
+    def render(self, camera: CameraSpec) -> RenderedFrame:
+        """Render RGB (H, W, 3) uint8, z-depth (H, W) float32 m (NaN on background) and body-id
+        segmentation (H, W) int32 for a pinhole OpenCV camera posed in ``world``."""
+        self._check_open()
+        if not self.cfg.render:
+            raise RobotError("sapien robot: rendering is off (robot.render=false)", "set robot.render=true")
+        k = camera.intrinsics
+        w, h = int(k.width), int(k.height)
+        near, far = float(camera.near), float(camera.far)
+        mount, cam = self._camera(w, h)
+        cam.set_perspective_parameters(near, far, float(k.fx), float(k.fy), float(k.cx), float(k.cy), 0.0)
+        mount.pose = _to_sapien(camera.pose @ _CV_T_SAPIEN)
+        try:
+            self._world.update_render()
+            cam.take_picture()
+            color = cam.get_picture("Color")  # (H, W, 4) float32 in [0, 1]
+            position = cam.get_picture("Position")  # (H, W, 4) float32: OpenGL camera xyz, depth-buffer w
+            seg = cam.get_picture("Segmentation")  # (H, W, 4) uint32: mesh id, entity id
+        except RuntimeError as exc:
+            raise RobotError(f"sapien robot: rendering camera {camera.name!r} failed: {exc}", _VULKAN_FIX) from exc
+        rgb = np.clip(np.asarray(color[..., :3]) * 255.0 + 0.5, 0, 255).astype(np.uint8)
+        lut = self._segmentation_lut()
+        entity = np.asarray(seg[..., 1], np.int64)
+        labels = np.where(entity < len(lut), lut[np.minimum(entity, len(lut) - 1)], -1).astype(np.int32)
+        depth = (-np.asarray(position[..., 2], np.float64)).astype(np.float32)
+        miss = (labels < 0) | (np.asarray(position[..., 3]) >= 1.0) | (depth < near) | (depth > far)
+        depth[miss] = np.nan
+        labels[miss] = -1
+        names = {int(b): self._body_names[int(b)] for b in np.unique(labels) if int(b) in self._body_names}
+        materials = {b: self._body_materials.get(b, "diffuse") for b in names}
+        return RenderedFrame(rgb, depth, labels, names, camera, materials)
+
+    def _segmentation_lut(self) -> np.ndarray:
+        """Entity id (SAPIEN per-scene id) -> body id of this backend, -1 for none."""
+        ids = dict(self._entity_body)
+        live = {e.per_scene_id for e in self._objects.values()} | {
+            eid for eid, b in ids.items() if b < FIRST_OBJECT_ID
+        }
+        ids = {eid: b for eid, b in ids.items() if eid in live}
+        for eid in self._robot_entity_ids:
+            ids[eid] = ROBOT_ID
+        lut = np.full(max(ids, default=0) + 1, -1, np.int64)
+        for eid, b in ids.items():
+            lut[eid] = b
+        return lut
+
+    # ------------------------------------------------------------------------------------
+    # life cycle
+    # ------------------------------------------------------------------------------------
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RobotError("sapien robot: the backend is closed", "create a new one")
+
+    def close(self) -> None:
+        """Release the SAPIEN scene (idempotent)."""
+        self._closed = True
+        self._cameras = {}
+        self._objects = {}
+        self._world = None
+        self._robot = None
+
+    def __enter__(self) -> SapienRobot:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -87,3 +87,28 @@ class KinectConfig:
     # as on the Kinect v1, which leaves shadows left of objects) or -x (projector_side = -1).
     projector_shadow: bool = True
     projector_side: int = 1
+
+    # --- material effects (tcf_kinect.materials), from RenderedFrame.body_materials ----------
+    # materials=False turns every material effect off (the output is then that of a scene whose
+    # bodies are all diffuse). They act whether or not `noise` is on: they are the sensor's
+    # physics, not its noise.
+    materials: bool = True
+    # Transparent bodies: "see_through" (the IR passes through, the Kinect measures the surface
+    # behind: thesis Fig. 4.3, 4.20c-d), "invalid" (no depth) or "opaque" (no effect).
+    transparent_mode: str = "see_through"
+    # In see_through mode, the fraction of transparent pixels that read nothing instead (both
+    # outcomes are reported by Lysenkov et al. 2012); empirical, not a measured value.
+    transparent_invalid_prob: float = 0.2
+    # The second render for the depth behind a transparent body puts the near clip plane this
+    # far (m) behind the body's bounding box; a mesh body (no box size) uses its nearest visible
+    # depth + transparent_mesh_depth (m) instead.
+    transparent_clip_margin: float = 0.002
+    transparent_mesh_depth: float = 0.3
+    # Specular bodies lose depth where the IR camera is within specular_lobe_deg of the mirror
+    # direction of the projector's ray (saturated highlight), and where the viewing ray meets
+    # the surface beyond specular_max_incidence_deg (too little diffuse return; the thesis's
+    # "circular edges are missed" on the metallic jar, Fig. 4.21c-d). 90 disables the latter.
+    # Empirical values: no literature measures them for the Kinect v1.
+    specular: bool = True
+    specular_lobe_deg: float = 10.0
+    specular_max_incidence_deg: float = 70.0

@@ -39,9 +39,10 @@ length in pixels). The model, applied by :func:`apply_kinect_noise` in this orde
 (f) Range. NaN outside [min_range, max_range] = [0.5, 4.0] m (Kinect v1 default mode,
     Khoshelham & Oude Elberink 2012) and wherever the renderer hit nothing.
 
-Not modelled: the incidence-angle growth of sigma_z and sigma_L beyond 60 deg, material
-effects (transparent and specular surfaces; the renderer does not report materials), the
-IR/RGB camera offset (the RGB image is registered to the depth), the 1 mm output rounding.
+Material effects (transparent and specular surfaces) are in :mod:`tcf_kinect.materials`; they
+change the true depth this model gets (see-through) and invalidate pixels after it.
+Not modelled: the incidence-angle growth of sigma_z and sigma_L beyond 60 deg, the IR/RGB
+camera offset (the RGB image is registered to the depth), the 1 mm output rounding.
 Cost: about 11 ms for a 640x480 frame on a 2-core CPU (``benchmarks/bench_kinect.py``).
 """
 

@@ -101,7 +101,7 @@ def test_noise_free_capture_is_exact() -> None:
     table = [i for i, n in truth.body_names.items() if n == "table"][0]
     on_table = (truth.segmentation.reshape(-1) == table) & capture.cloud.finite_mask()
     np.testing.assert_allclose(capture.cloud.xyz[on_table, 2], 0.0, atol=2e-6)
-    assert set(capture.timings) == {"render", "noise", "cloud"}
+    assert set(capture.timings) == {"render", "materials", "noise", "cloud"}
 
 
 # --- the contract on the analytic renderer ---------------------------------------------------

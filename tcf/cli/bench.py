@@ -1,4 +1,4 @@
-"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``).
+"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``clearing``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -25,6 +25,7 @@ BENCHES = {
     "state": "tcf.bench.state:StateBenchConfig",
     "perception": "tcf.bench.perception:PerceptionBenchConfig",
     "planning": "tcf.bench.planning:PlanningBenchConfig",
+    "clearing": "tcf.bench.clearing:ClearingBenchConfig",
 }
 
 

@@ -27,6 +27,16 @@ $(BIN)/python:
 $(STAMP): pyproject.toml $(addsuffix pyproject.toml,$(PLUGIN_DIRS)) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --upgrade "pip>=24" "setuptools>=68" wheel
 	$(BIN)/python -m pip install --quiet -e ".[test,sweeps]" $(addprefix -e ,$(PLUGIN_DIRS))
+	@# sapien (tcf-sapien) pulls in opencv-python, the GUI build; both it and our
+	@# opencv-python-headless provide cv2. Keep headless: drop the GUI build and restore the
+	@# headless files it overwrote, at the headless version already installed. Idempotent.
+	@if $(BIN)/python -m pip show opencv-python >/dev/null 2>&1; then \
+	  v=$$($(BIN)/python -m pip show opencv-python-headless 2>/dev/null | sed -n 's/^Version: //p'); \
+	  echo "opencv: removing opencv-python (pulled in by sapien), keeping opencv-python-headless $$v"; \
+	  $(BIN)/python -m pip uninstall --quiet -y opencv-python; \
+	  $(BIN)/python -m pip install --quiet --force-reinstall --no-deps "opencv-python-headless$${v:+==$$v}"; \
+	fi
+	$(BIN)/python -c "import cv2" || { echo "cv2 does not import after the opencv fix-up" >&2; exit 1; }
 	touch $@
 
 run: setup

@@ -25,6 +25,7 @@ BENCHES = {
     "state": "tcf.bench.state:StateBenchConfig",
     "perception": "tcf.bench.perception:PerceptionBenchConfig",
     "planning": "tcf.bench.planning:PlanningBenchConfig",
+    "sensors": "tcf.bench.sensors:SensorsBenchConfig",
     "clearing": "tcf.bench.clearing:ClearingBenchConfig",
 }
 

@@ -10,6 +10,7 @@ defaults:
 bench:
   experiment: thesis_fig_7_8
   scene_set: scene
+  target_object: yellow
 
 hydra:
   sweep:

@@ -78,6 +78,9 @@ class ClearingBenchConfig:
     aggregate: Optional[str] = None  # only aggregate this sweep folder (no episode)
     reference: Optional[str] = None  # thesis_table_7_1: the thesis's numbers beside ours in results.md
     plots: bool = True
+    # A scene object's name (ground truth, e.g. `yellow` in thesis_fig_7_8): also report the actions
+    # executed before it reached the bin (`actions_to_target`; empty when it never did).
+    target_object: Optional[str] = None
 
 
 # --- one job -----------------------------------------------------------------------------------
@@ -155,6 +158,22 @@ def _iteration_times(trace_path: Path) -> list[dict[str, float]]:
     return out
 
 
+def actions_to_target(trace_path: Path, target: str | None) -> int | None:
+    """Actions executed before the scene object ``target`` was first seen in the bin (ground truth), or None."""
+    if not target:
+        return None
+    try:
+        iterations = json.loads(trace_path.read_text()).get("iterations", [])
+    except (OSError, ValueError):
+        return None
+    acted = 0
+    for rec in iterations:
+        if rec.get("truth", {}).get("places", {}).get(target) == "bin":
+            return acted
+        acted += 1 if rec.get("action") else 0
+    return None
+
+
 def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     """One episode (or, with ``bench.aggregate``, the aggregation of a sweep folder)."""
     from tcf.cli.run import run_dir_of_job
@@ -178,7 +197,9 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
             return _job_output(previous, skipped=True)
     summary = run_episode(episode_cfg, run_dir).to_dict()
     record = {"params": params, "scene": _scene_name(run_dir), "summary": summary,
-              "iterations": _iteration_times(run_dir / "trace.json")}
+              "iterations": _iteration_times(run_dir / "trace.json"),
+              "target_object": bcfg.target_object,
+              "actions_to_target": actions_to_target(run_dir / "trace.json", bcfg.target_object)}
     write_json_atomic(job_path, record)
     done = len(list(run_dir.parent.glob(f"*/{JOB_FILE}")))
     log.info("clearing: job finished (%d finished in %s)", done, run_dir.parent)
@@ -215,7 +236,8 @@ def row_of(record: dict[str, Any], job_dir: Path) -> dict[str, Any]:
     row: dict[str, Any] = {**p, "scene": record.get("scene", ""), "objects": s["objects_initial"]}
     row.update({k: m[k] for k in ("completion", "objects_removed", "actions", "grasps", "pushes", "grasp_success_rate",
                                    "action_efficiency", "backtracks", "replans", "objects_lost")})
-    row.update(stop_reason=s["stop_reason"], iterations=s["iterations"])
+    row.update(stop_reason=s["stop_reason"], iterations=s["iterations"],
+               actions_to_target=record.get("actions_to_target"))
     for k in SUBSYSTEMS:
         row[f"time_{k}"] = float(t.get(k, 0.0))
     row["time_total"] = float(t.get("total", 0.0))
@@ -268,7 +290,8 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         entry: dict[str, Any] = {"strategy": key[0], "planner": key[1], "robot": key[2], "objects": key[3],
                                  "episodes": len(g), "completion_rate": sum(bool(r["completion"]) for r in g) / len(g)}
         for k in ("objects_removed", "actions", "grasps", "pushes", "grasp_success_rate", "action_efficiency",
-                  "backtracks", "replans", "objects_lost", "iterations", "time_total", "sim_execution"):
+                  "backtracks", "replans", "objects_lost", "iterations", "time_total", "sim_execution",
+                  "actions_to_target"):
             entry[k] = mean_std([r[k] for r in g])
         for k in SUBSYSTEMS:
             entry[f"time_{k}"] = mean_std([r[f"time_{k}"] for r in g])
@@ -299,13 +322,16 @@ def markdown(summary: list[dict[str, Any]], reference: str | None, sweep_dir: Pa
              f"{sum(e['episodes'] for e in summary)} episodes. Mean ± sample std over the episodes of each row; "
              "times are wall-clock seconds, `sim exec` simulated seconds. Metrics are defined in the README.", ""]
     head = ["objects", "strategy", *extra, "episodes", "completion", "removed", "actions", "grasps", "pushes",
-            "grasp success", "efficiency", "backtracks", "replans", "lost", "total [s]"]
+            "grasp success", "efficiency", "backtracks", "replans", "lost", "total [s]",
+            *(["actions to target"] if any(not math.isnan(e["actions_to_target"][0]) for e in summary) else [])]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for e in summary:
         cells = [str(e["objects"]), e["strategy"], *[str(e[k]) for k in extra], str(e["episodes"]),
                  f"{100 * e['completion_rate']:.0f}%", fmt(e["objects_removed"]), fmt(e["actions"]), fmt(e["grasps"]),
                  fmt(e["pushes"]), fmt(e["grasp_success_rate"]), fmt(e["action_efficiency"]), fmt(e["backtracks"]),
                  fmt(e["replans"]), fmt(e["objects_lost"]), fmt(e["time_total"], 1)]
+        if head[-1] == "actions to target":
+            cells.append(fmt(e["actions_to_target"]))
         lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "## Table 7.1 (episodes that finished correctly: every object in the bin)", "",
               "Thesis subsystems: perception = capture + perception + state generation; planning = planning + "
@@ -419,7 +445,9 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
     written = plot(rows, records, summary, sweep_dir) if plots else []
     groups = [{"strategy": e["strategy"], "planner": e["planner"], "robot": e["robot"], "objects": e["objects"],
                "episodes": e["episodes"], "completion_rate": round(e["completion_rate"], 4),
-               "actions_mean": round(e["actions"][0], 3)} for e in summary]
+               "actions_mean": round(e["actions"][0], 3),
+               **({} if math.isnan(e["actions_to_target"][0]) else
+                  {"actions_to_target_mean": round(e["actions_to_target"][0], 3)})} for e in summary]
     return {"table": md, "episodes": len(rows), "results_csv": str(csv_path), "results_md": str(md_path),
             "plots": [str(sweep_dir / p) for p in written], "groups": groups}
 

@@ -43,7 +43,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from tcf.bench.common import format_table
 from tcf.config import CONF_DIR
-from tcf.errors import ConfigError, PluginError, TcfError
+from tcf.errors import ConfigError, PluginError, PluginUnavailableError, TcfError
 from tcf.interfaces.sensor import Capture
 from tcf.pipeline import build, make_world, perceive_state
 from tcf.registry import BuildContext
@@ -212,7 +212,13 @@ def score(capture: Capture, scene: SceneSpec, cfg: DictConfig, bench: SensorsBen
           segmenter: Any, checker: Any, m: Measurement) -> Any:
     """Fill ``m`` with the depth, segmentation and ``on`` figures of ``capture``; returns the
     :class:`tcf.pipeline.SceneState` (None when perception failed, with ``m.reason``)."""
-    from tcf_segmenters.evaluation import object_ious
+    try:  # the segmenters' own scoring (bench=perception's IoU), not a copy of it
+        from tcf_segmenters.evaluation import object_ious
+    except ImportError as exc:
+        raise PluginUnavailableError(
+            f"bench=sensors scores segmentation with tcf_segmenters.evaluation, which failed to import: {exc}",
+            "install the tcf-segmenters plugin (`make setup`)",
+        ) from exc
 
     gt, names = object_pixels(capture, scene)
     if gt.shape != np.shape(capture.depth):
@@ -289,12 +295,12 @@ def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]]
     fig, axes = plt.subplots(len(rows), 3, figsize=(13, 3.4 * len(rows)), squeeze=False)
     for r, (label, cap) in enumerate(rows):
         axes[r, 0].imshow(cap.rgb)
-        axes[r, 0].set_title(f"{label}: RGB")
+        axes[r, 0].set_title(f"{label}: RGB", fontsize=9)
         depth = np.ma.masked_invalid(np.asarray(cap.depth))
         cmap = plt.get_cmap("viridis").copy()
         cmap.set_bad("black")
         im = axes[r, 1].imshow(depth, cmap=cmap, vmin=dmin, vmax=dmax)
-        axes[r, 1].set_title(f"{label}: depth (m), black = none")
+        axes[r, 1].set_title(f"{label}: depth (m), black = none", fontsize=9)
         fig.colorbar(im, ax=axes[r, 1], fraction=0.046)
         for ax in axes[r, :2]:
             ax.set_xticks([])
@@ -312,7 +318,7 @@ def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]]
         axes[r, 2].set_aspect("equal")
         axes[r, 2].set_xlabel("world x (m)")
         axes[r, 2].set_ylabel("world z (m)")
-        axes[r, 2].set_title(f"{label}: cloud from the side ({len(pts)} points)")
+        axes[r, 2].set_title(f"{label}: cloud from the side ({len(pts)} points)", fontsize=9)
     fig.suptitle(f"scene {scene.name}")
     fig.tight_layout()
     fig.savefig(path, dpi=80)
@@ -401,7 +407,9 @@ def run(cfg: DictConfig, bench: SensorsBenchConfig, run_dir: Path | None = None)
     out_dir.mkdir(parents=True, exist_ok=True)
     seed = int(cfg.seed if bench.seed is None else bench.seed)
     ctx = BuildContext(seed=seed, run_dir=out_dir)
-    segmenter = build("segmenter", OmegaConf.create({"segmenter": {"name": bench.segmenter}}), ctx)
+    # The main config's segmenter (with its overrides) when it is the one asked for.
+    chosen = cfg.segmenter if cfg.get("segmenter") is not None and cfg.segmenter.name == bench.segmenter else None
+    segmenter = build("segmenter", OmegaConf.create({"segmenter": chosen or {"name": bench.segmenter}}), ctx)
     checker = build("collision", cfg, ctx)
     sensors = [sensor_node(entry, cfg) for entry in bench.sensors]
     results: list[Measurement] = []
@@ -413,8 +421,9 @@ def run(cfg: DictConfig, bench: SensorsBenchConfig, run_dir: Path | None = None)
         for label, node in sensors:
             m = Measurement(label, scene_spec.name, on_expected=expected_on(scene_spec))
             results.append(m)
+            job = run_config(cfg, path, node, seed)
             try:
-                world = make_world(run_config(cfg, path, node, seed), out_dir)
+                world = make_world(job, out_dir)
             except PluginError as exc:
                 m.status, m.reason = "unavailable", str(exc).splitlines()[0]
                 log.warning("bench sensors: %s unavailable: %s", label, m.reason)
@@ -430,7 +439,7 @@ def run(cfg: DictConfig, bench: SensorsBenchConfig, run_dir: Path | None = None)
                 m.timings = {k: round(float(v), 4) for k, v in capture.timings.items()}
                 matching = [v for k, v in capture.timings.items() if "match" in k]
                 m.matching_ms = round(1000.0 * float(sum(matching)), 1) if matching else None
-                score(capture, world.scene, run_config(cfg, path, node, seed), bench, segmenter, checker, m)
+                score(capture, world.scene, job, bench, segmenter, checker, m)
             except TcfError as exc:
                 m.status, m.reason = "failed", str(exc).splitlines()[0]
                 log.warning("bench sensors: %s on %s failed: %s", label, scene_spec.name, m.reason)
@@ -438,7 +447,7 @@ def run(cfg: DictConfig, bench: SensorsBenchConfig, run_dir: Path | None = None)
             finally:
                 world.close()
             if not rows:
-                rows.append(("ground truth", _truth_capture(capture)))
+                rows.append((f"truth ({label} view)", _truth_capture(capture)))
             rows.append((label, capture))
             log.info("bench sensors: %s on %s: rmse %.1f mm, complete %.3f, mean IoU %.2f, on %s, %.0f ms",
                      label, scene_spec.name, m.rmse_mm, m.completeness, m.mean_iou, m.on_recovered, m.capture_ms)

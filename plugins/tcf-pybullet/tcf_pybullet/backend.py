@@ -36,9 +36,12 @@ adds a fixed joint between the hand and the object the fingers close on (explici
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
 import os
+import tempfile
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -89,6 +92,35 @@ def _min_jerk(tau: float) -> tuple[float, float]:
     s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau * tau)
     ds = 30.0 * tau * tau * (1.0 - tau) ** 2
     return s, ds
+
+
+def texture_size(extent: float, texel: float, max_size: int) -> int:
+    """Texture image side (px, a power of two in [16, max_size]) giving about ``texel`` (m) texels on a
+    face ``extent`` (m) long. PyBullet maps a quarter of the image's width onto each face of a box."""
+    want = max(4.0 * float(extent) / float(texel), 16.0)
+    return int(min(2 ** math.ceil(math.log2(want)), max_size))
+
+
+def procedural_texture(size: int, rgb: list[float], contrast: float, seed: int) -> np.ndarray:
+    """(size, size, 3) uint8 RGB: the colour ``rgb`` (in [0, 1]) modulated by seeded value noise.
+
+    n = the normalized sum of bicubically upsampled Gaussian noise at wavelengths 2, 4 and 8
+    texels, clipped to [-1, 1]; texel = clip(rgb * (1 + c n) + 0.25 c n, 0, 1). The additive part
+    keeps some texture on dark bodies; the mean colour is the body's (up to the clipping)."""
+    import cv2
+
+    rng = np.random.default_rng(seed)
+    n = np.zeros((size, size), np.float32)
+    for cell in (2, 4, 8):
+        k = max(size // cell, 2) + 3
+        grid = rng.standard_normal((k, k)).astype(np.float32)
+        up = cv2.resize(grid, (k * cell, k * cell), interpolation=cv2.INTER_CUBIC)
+        n += up[cell : cell + size, cell : cell + size]
+    n /= max(float(n.std()), 1e-6) * 2.0
+    n = np.clip(n, -1.0, 1.0)[..., None]
+    colour = np.asarray(rgb[:3], np.float32)[None, None, :]
+    tex = np.clip(colour * (1.0 + contrast * n) + 0.25 * contrast * n, 0.0, 1.0)
+    return np.rint(tex * 255.0).astype(np.uint8)
 
 
 class PybulletRobot:
@@ -303,18 +335,57 @@ class PybulletRobot:
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(t.color), **c)
         table = p.createMultiBody(0.0, col, vis, [t.center[0], t.center[1], t.height - t.thickness / 2], **c)
         p.changeDynamics(table, -1, lateralFriction=t.friction, **c)
+        self._texture(table, "table", list(t.color), max(t.size))
         self._body_names[table] = "table"
         self._body_materials[table] = t.material
-        self._body_names[self._make_bin(scene)] = "bin"
+        bin_body = self._make_bin(scene)
+        self._texture(bin_body, "bin", list(scene.bin.color), max(scene.bin.size))
+        self._body_names[bin_body] = "bin"
 
         for obj in scene.objects:
             if obj.name in self._objects or obj.name in ("table", "bin", "robot"):
                 raise SceneLoadError(f"scene {scene.name!r}: object name {obj.name!r} is used twice or reserved",
                                      "give every object a unique name")
             body = self._make_object(obj)
+            self._texture(body, obj.name, list(obj.color), max(obj.size) if obj.shape != "mesh" else 0.1)
             self._objects[obj.name] = body
             self._body_names[body] = obj.name
             self._body_materials[body] = obj.material
+
+    def _texture(self, body: int, name: str, rgba: list[float], extent: float) -> None:
+        """Give ``body`` its procedural texture (see ``PybulletConfig.textures``): the PNG is made once
+        per (seed, name, colour, size, contrast) and cached; the visual colour becomes white with the
+        body's alpha, since TinyRenderer multiplies the texture by it. No-op when textures are off."""
+        cfg = self.cfg
+        if not cfg.textures or cfg.texture_contrast <= 0:
+            return
+        import cv2
+
+        size = texture_size(extent, cfg.texture_texel, cfg.texture_max_size)
+        key = f"{cfg.texture_seed}|{name}|{[round(float(v), 6) for v in rgba[:3]]}|{size}|{cfg.texture_contrast:.6f}|v1"
+        digest = hashlib.sha1(key.encode()).hexdigest()[:16]
+        folder = Path(cfg.texture_dir) if cfg.texture_dir else Path(tempfile.gettempdir()) / f"tcf-textures-{os.getuid()}"
+        path = folder / f"{digest}.png"
+        if not path.is_file():
+            seed = int.from_bytes(hashlib.sha1(key.encode()).digest()[:8], "little")
+            tex = procedural_texture(size, rgba, cfg.texture_contrast, seed)
+            try:
+                folder.mkdir(parents=True, exist_ok=True)
+                tmp = folder / f".{digest}.{os.getpid()}.png"
+                if not cv2.imwrite(str(tmp), cv2.cvtColor(tex, cv2.COLOR_RGB2BGR)):
+                    raise OSError(f"cv2.imwrite failed for {tmp}")
+                os.replace(tmp, path)  # atomic: concurrent processes write the same bytes
+            except OSError as exc:
+                raise RobotError(
+                    f"pybullet robot: cannot write the texture of {name!r} into {folder}: {exc}",
+                    "set robot.texture_dir to a writable folder, or robot.textures=false",
+                ) from exc
+        c = self._c
+        try:
+            tid = p.loadTexture(str(path), **c)
+            p.changeVisualShape(body, -1, textureUniqueId=tid, rgbaColor=[1.0, 1.0, 1.0, float(rgba[3])], **c)
+        except p.error as exc:  # e.g. a mesh without texture coordinates: keep its flat colour
+            log.debug("pybullet robot: no texture on %s: %s", name, exc)
 
     def _make_bin(self, scene: SceneSpec) -> int:
         """A static open box: a floor and four walls, rim at ``rim_height`` (one body)."""

@@ -2,7 +2,8 @@
 
 Usage: ``python plugins/tcf-kinect/benchmarks/bench_kinect.py [--robot pybullet] [--frames 20]``.
 Renders the sensor contract's scene through the robot backend and times, per frame, the
-render, the noise model (tcf_kinect.noise.apply_kinect_noise) and the back-projection to
+render, the material effects (tcf_kinect.materials; extra renders for transparent bodies),
+the noise model (tcf_kinect.noise.apply_kinect_noise) and the back-projection to
 ``world``. The last line of stdout is one JSON object with the medians (ms).
 """
 
@@ -33,7 +34,7 @@ def main() -> None:
     sensor = registry.create("sensor", KinectConfig(), BuildContext(seed=0))
     sensor.capture(robot)  # warm-up (first-call allocations)
 
-    stages: dict[str, list[float]] = {"render": [], "noise": [], "cloud": []}
+    stages: dict[str, list[float]] = {"render": [], "materials": [], "noise": [], "cloud": []}
     frame = robot.render(sensor.camera)
     noise_only = []
     for _ in range(args.frames):

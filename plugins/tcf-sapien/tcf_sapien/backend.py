@@ -99,8 +99,15 @@ def vulkan_icd_files() -> list[str]:
     return found + ([f"$VK_ICD_FILENAMES={extra}"] if extra else [])
 
 
+# Render systems of closed backends, reused by the next backend: a new RenderSystem's first
+# picture costs about 12 s on lavapipe (pipeline and shader set-up), a reused one's 0.1 s.
+_RENDER_POOL: list[Any] = []
+
+
 def _render_system() -> Any:
-    """A SAPIEN RenderSystem, or a RobotError naming the Vulkan drivers found and the fix."""
+    """A SAPIEN RenderSystem (a pooled one if free), or a RobotError naming the Vulkan drivers found and the fix."""
+    if _RENDER_POOL:
+        return _RENDER_POOL.pop()
     try:
         return sapien.render.RenderSystem()
     except RuntimeError as exc:
@@ -178,8 +185,9 @@ class SapienRobot:
         self._steps = 0
         self._finger_target = 0.0
         self._arm_model: ArmModel | None = None
-        if cfg.render:
-            _render_system()  # fail now, with the fix, rather than at the first picture
+        # One render system for the backend's life: every scene (load_scene) reuses it, so
+        # only the first picture pays the renderer's set-up. Fails now, with the fix.
+        self._render: Any = _render_system() if cfg.render else None
         self._reset_world()
 
     # ------------------------------------------------------------------------------------
@@ -199,8 +207,8 @@ class SapienRobot:
         )
         sapien.physx.set_shape_config(contact_offset=float(c.contact_offset), rest_offset=0.0)
         systems: list[Any] = [sapien.physx.PhysxCpuSystem()]
-        if c.render:
-            systems.append(_render_system())
+        if self._render is not None:
+            systems.append(self._render)
         scene = sapien.Scene(systems)
         scene.timestep = float(c.time_step)
         if c.render:
@@ -214,9 +222,16 @@ class SapienRobot:
             scene.add_entity(light)
         return scene
 
+    def _drop_world(self) -> None:
+        """Remove every entity of the current scene (from the shared render system too)."""
+        world, self._world = self._world, None
+        self._cameras = {}
+        if world is not None:
+            world.clear()
+
     def _reset_world(self) -> None:
         """A new, empty world with the arm at home (gripper open); sim_time restarts at 0."""
-        self._world = None
+        self._drop_world()
         self._cameras = {}
         self._objects, self._object_ids = {}, {}
         self._body_names, self._body_materials = {}, {}
@@ -758,7 +773,10 @@ class SapienRobot:
         w, h = int(k.width), int(k.height)
         near, far = float(camera.near), float(camera.far)
         mount, cam = self._camera(w, h)
-        cam.set_perspective_parameters(near, far, float(k.fx), float(k.fy), float(k.cx), float(k.cy), 0.0)
+        # SAPIEN puts pixel centres at half-integer image coordinates, OpenCV at integers:
+        # the principal point moves by half a pixel (measured: a tilted table plane's depth
+        # then matches ray casting exactly, tests/test_sapien_render.py).
+        cam.set_perspective_parameters(near, far, float(k.fx), float(k.fy), float(k.cx) + 0.5, float(k.cy) + 0.5, 0.0)
         mount.pose = _to_sapien(camera.pose @ _CV_T_SAPIEN)
         try:
             self._world.update_render()
@@ -802,12 +820,22 @@ class SapienRobot:
             raise RobotError("sapien robot: the backend is closed", "create a new one")
 
     def close(self) -> None:
-        """Release the SAPIEN scene (idempotent)."""
+        """Release the SAPIEN scene and give the render system back to the pool (idempotent)."""
+        if self._closed:
+            return
         self._closed = True
-        self._cameras = {}
         self._objects = {}
-        self._world = None
         self._robot = None
+        self._drop_world()
+        render, self._render = self._render, None
+        if render is not None:
+            _RENDER_POOL.append(render)
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:  # interpreter shutdown: the engine may be gone already
+            pass
 
     def __enter__(self) -> SapienRobot:
         return self

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import sapien
 
@@ -33,10 +35,12 @@ def ik_for_tool(robot: SapienRobot, tool: Pose) -> np.ndarray:
     link = [lk.name for lk in art.get_links()].index(robot.arm.ee_link)
     active = [j.name for j in art.get_active_joints()]
     mask = np.array([name in robot.arm.joint_names for name in active], dtype=np.int32)
-    q, ok, _ = model.compute_inverse_kinematics(
-        link, sapien.Pose(hand.translation, [w, x, y, z]), initial_qpos=art.get_qpos(), active_qmask=mask,
-        max_iterations=1000,
-    )
+    with warnings.catch_warnings():  # SAPIEN's wrapper uses a pinocchio attribute pinocchio deprecates
+        warnings.simplefilter("ignore", DeprecationWarning)
+        q, ok, _ = model.compute_inverse_kinematics(
+            link, sapien.Pose(hand.translation, [w, x, y, z]), initial_qpos=art.get_qpos(), active_qmask=mask,
+            max_iterations=1000,
+        )
     assert ok, f"IK failed for {tool.translation}"
     idx = [active.index(n) for n in robot.arm.joint_names]
     return np.clip(np.asarray(q, float)[idx], robot.arm.lower, robot.arm.upper)

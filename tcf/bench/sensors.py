@@ -270,9 +270,27 @@ def _side_points(cloud_xyz: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.nd
     return xyz[keep]
 
 
+def image_window(capture: Capture, lo: np.ndarray, hi: np.ndarray, pad: int = 10) -> tuple[slice, slice]:
+    """(rows, cols) of the capture's image that show the world box [lo, hi] (m), ``pad`` px
+    wider, clipped to the image; the whole image when the box is behind the camera."""
+    h, w = np.shape(capture.depth)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    cam = capture.pose.inverse().apply(corners)
+    if np.any(cam[:, 2] <= 0):
+        return slice(0, h), slice(0, w)
+    k = capture.intrinsics
+    u = k.fx * cam[:, 0] / cam[:, 2] + k.cx
+    v = k.fy * cam[:, 1] / cam[:, 2] + k.cy
+    u0, u1 = int(np.clip(np.floor(u.min()) - pad, 0, w - 1)), int(np.clip(np.ceil(u.max()) + pad, 1, w))
+    v0, v1 = int(np.clip(np.floor(v.min()) - pad, 0, h - 1)), int(np.clip(np.ceil(v.max()) + pad, 1, h))
+    if u1 <= u0 or v1 <= v0:
+        return slice(0, h), slice(0, w)
+    return slice(v0, v1), slice(u0, u1)
+
+
 def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]], margin: float) -> Path:
-    """One PNG: a row per (label, capture) with the RGB image, the depth image (the same colour
-    range for every row, black = no depth) and the cloud seen from the side (looking along world
+    """One PNG: a row per (label, capture) with the RGB image and the depth image cropped to the
+    objects (:func:`image_window`; the same colour range for every row, black = no depth) and the cloud seen from the side (looking along world
     +y: world x decreasing to the right, as the camera at large x sees the table, z up; m), within
     ``margin`` (m) of the objects' bounding box. matplotlib when installed, else cv2 tiles."""
     from tcf.scenes.resolve import object_prism
@@ -281,7 +299,7 @@ def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]]
     bounds = [p.bounds() for p in prisms]
     lo = np.array([*np.min([b[0] for b in bounds], axis=0) - margin, scene.table.height - 0.01])
     hi = np.array([*np.max([b[1] for b in bounds], axis=0) + margin, max(p.z_max for p in prisms) + margin])
-    depths = [np.asarray(c.depth) for _, c in rows]
+    depths = [np.asarray(c.depth)[image_window(c, lo, hi)] for _, c in rows]
     finite = np.concatenate([d[np.isfinite(d)] for d in depths]) if depths else np.zeros(0)
     dmin, dmax = (float(np.percentile(finite, 1)), float(np.percentile(finite, 99))) if finite.size else (0.0, 1.0)
     try:
@@ -294,9 +312,10 @@ def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]]
 
     fig, axes = plt.subplots(len(rows), 3, figsize=(13, 3.4 * len(rows)), squeeze=False)
     for r, (label, cap) in enumerate(rows):
-        axes[r, 0].imshow(cap.rgb)
+        win = image_window(cap, lo, hi)
+        axes[r, 0].imshow(cap.rgb[win])
         axes[r, 0].set_title(f"{label}: RGB", fontsize=9)
-        depth = np.ma.masked_invalid(np.asarray(cap.depth))
+        depth = np.ma.masked_invalid(np.asarray(cap.depth)[win])
         cmap = plt.get_cmap("viridis").copy()
         cmap.set_bad("black")
         im = axes[r, 1].imshow(depth, cmap=cmap, vmin=dmin, vmax=dmax)
@@ -333,9 +352,10 @@ def _write_pictures_cv2(path: Path, rows: list[tuple[str, Capture]], lo: np.ndar
 
     tiles = []
     for label, cap in rows:
-        h, w = np.shape(cap.depth)
-        rgb = cv2.cvtColor(np.ascontiguousarray(cap.rgb), cv2.COLOR_RGB2BGR)
-        d = np.asarray(cap.depth)
+        win = image_window(cap, lo, hi)
+        d = np.asarray(cap.depth)[win]
+        h, w = d.shape
+        rgb = cv2.cvtColor(np.ascontiguousarray(cap.rgb[win]), cv2.COLOR_RGB2BGR)
         scaled = np.clip((d - dmin) / max(dmax - dmin, 1e-6), 0, 1)
         depth = cv2.applyColorMap((np.nan_to_num(scaled) * 255).astype(np.uint8), cv2.COLORMAP_VIRIDIS)
         depth[~np.isfinite(d)] = 0

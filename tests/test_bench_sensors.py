@@ -55,6 +55,9 @@ def test_kinect_figures_are_sane(bench) -> None:  # type: ignore[no-untyped-def]
     assert blocks["status"] == "ok"
     assert 1.0 < blocks["rmse_mm"] < 20.0  # noise, edges: millimetres, not centimetres
     assert blocks["completeness"] > 0.85
+    # Inside the faces the depth is millimetre-accurate; at the outlines edge noise dominates.
+    assert blocks["interior_rmse_mm"] < 4.0 < blocks["edge_rmse_mm"]
+    assert blocks["edge_completeness"] < blocks["completeness"]
     assert blocks["on_expected"] == [["purple_block", "yellow_block"]]
     assert blocks["on_recovered"] is True
     assert all(o["iou"] > 0.5 for o in blocks["objects"].values()), blocks["objects"]

@@ -13,6 +13,8 @@ Reported per sensor and scene, against the renderer's ground truth of the same c
 ``rmse_mm``       depth RMSE (mm, z-depth in the camera frame) over the object pixels the sensor
                   measured (object pixels: the ground truth shows a scene object there);
 ``completeness``  fraction of the object pixels with a measured depth;
+``edge_*``        the same over the object pixels within ``bench.edge_band_px`` of an object's
+                  outline in the ground truth (``interior_rmse_mm``: the other object pixels);
 ``iou``           per object, the IoU of its best perceived object with its ground-truth pixels
                   (the perception pipeline with ``bench.segmenter``, :func:`tcf.pipeline.perceive_state`;
                   matching by :func:`tcf_segmenters.evaluation.object_ious`, over all image
@@ -79,6 +81,7 @@ class SensorsBenchConfig:
     segmenter: str = "lccp"
     min_object_pixels: int = 30  # objects with fewer ground-truth pixels are not scored (IoU)
     match_iou: float = 0.5  # a perceived object stands for a scene object from this IoU on
+    edge_band_px: int = 3  # object pixels within this many px of an object's outline are "edge" pixels
     pictures: bool = True
     side_view_margin: float = 0.05  # m around the objects' bounding box in the side views
     seed: Optional[int] = None  # sensor noise seed; None: the run's seed
@@ -157,6 +160,23 @@ def depth_errors(capture: Capture, mask: np.ndarray) -> tuple[float, float, int]
     return rmse, float(valid.mean()), n
 
 
+def outline_band(gt: np.ndarray, band: int) -> np.ndarray:
+    """(H, W) bool: the object pixels (``gt`` >= 0) within ``band`` px of a change of the
+    ground-truth label (an object's outline against the table or another object)."""
+    from scipy.ndimage import binary_dilation
+
+    change = np.zeros(gt.shape, dtype=bool)
+    horiz = gt[:, 1:] != gt[:, :-1]
+    vert = gt[1:, :] != gt[:-1, :]
+    change[:, 1:] |= horiz
+    change[:, :-1] |= horiz
+    change[1:, :] |= vert
+    change[:-1, :] |= vert
+    if band > 0:
+        change = binary_dilation(change, np.ones((2 * band + 1, 2 * band + 1), dtype=bool))
+    return change & (gt >= 0)
+
+
 def expected_on(scene: SceneSpec) -> list[tuple[str, str]]:
     """The scene's ground-truth ``on`` pairs (top, bottom)."""
     return sorted((top, bottom) for top, bottoms in resting_on(scene).items() for bottom in bottoms)
@@ -173,6 +193,9 @@ class Measurement:
     reason: str = ""
     rmse_mm: float = math.nan
     completeness: float = math.nan
+    edge_rmse_mm: float = math.nan
+    edge_completeness: float = math.nan
+    interior_rmse_mm: float = math.nan
     objects: dict[str, dict[str, Any]] = field(default_factory=dict)
     perceived: int = 0
     on_expected: list[tuple[str, str]] = field(default_factory=list)
@@ -198,6 +221,8 @@ class Measurement:
         return {
             "sensor": self.sensor, "scene": self.scene, "status": self.status, "reason": self.reason,
             "rmse_mm": _num(self.rmse_mm), "completeness": _num(self.completeness), "mean_iou": _num(self.mean_iou),
+            "edge_rmse_mm": _num(self.edge_rmse_mm), "edge_completeness": _num(self.edge_completeness),
+            "interior_rmse_mm": _num(self.interior_rmse_mm),
             "objects": self.objects, "perceived_objects": self.perceived,
             "on_expected": [list(p) for p in self.on_expected], "on_recovered": self.on_recovered,
             "capture_ms": _num(self.capture_ms), "matching_ms": self.matching_ms, "timings_s": self.timings,
@@ -226,6 +251,10 @@ def score(capture: Capture, scene: SceneSpec, cfg: DictConfig, bench: SensorsBen
                        "Capture.truth must be rendered from the depth image's camera")
     rmse, complete, _ = depth_errors(capture, gt >= 0)
     m.rmse_mm, m.completeness = rmse * 1000.0, complete
+    edge = outline_band(gt, bench.edge_band_px)
+    e_rmse, e_complete, _ = depth_errors(capture, edge)
+    i_rmse, _, _ = depth_errors(capture, (gt >= 0) & ~edge)
+    m.edge_rmse_mm, m.edge_completeness, m.interior_rmse_mm = e_rmse * 1000.0, e_complete, i_rmse * 1000.0
     materials = {o.name: o.material for o in scene.objects}
     for k, name in enumerate(names):
         e, c, n = depth_errors(capture, gt == k)
@@ -393,10 +422,12 @@ def _fmt(x: Any, spec: str = ".1f") -> str:
 
 def _tables(results: list[Measurement]) -> str:
     main = [[m.sensor, m.scene, m.status if not m.reason or m.status != "ok" else "ok*",
-             _fmt(m.rmse_mm), _fmt(m.completeness, ".3f"), _fmt(m.mean_iou, ".2f"), m.worst,
+             _fmt(m.rmse_mm), _fmt(m.interior_rmse_mm), _fmt(m.edge_rmse_mm), _fmt(m.completeness, ".3f"),
+             _fmt(m.edge_completeness, ".3f"), _fmt(m.mean_iou, ".2f"), m.worst,
              "-" if m.on_recovered is None else ("yes" if m.on_recovered else "no"),
              _fmt(m.capture_ms, ".0f"), _fmt(m.matching_ms, ".0f")] for m in results]
-    text = format_table(["sensor", "scene", "status", "rmse mm", "complete", "mean IoU", "worst IoU", "on",
+    text = format_table(["sensor", "scene", "status", "rmse mm", "inner mm", "edge mm", "complete", "edge compl",
+                         "mean IoU", "worst IoU", "on",
                          "capture ms", "matching ms"], main)
     per_object = [[m.sensor, m.scene, name, o["material"], o["pixels"], _fmt(o["rmse_mm"]),
                    _fmt(o["completeness"], ".3f"), _fmt(o["iou"], ".2f"), o["perceived_as"] or "-"]

@@ -7,8 +7,9 @@ pixel is the scene's tag of the body the renderer saw there (``RenderedFrame.bod
 
 Structured light needs the projector's IR dots to come back diffusely into the IR camera
 (thesis Sec. 4.2: "infra-red light suffers of reflection problem on transparent, shiny, or
-very matte and absorbing surfaces"). The model, applied to the *true* depth before the noise
-model of :mod:`tcf_kinect.noise` (so shadows and edges follow the changed geometry):
+very matte and absorbing surfaces"). The model acts on the *true* depth: a see-through body
+changes the geometry the noise model of :mod:`tcf_kinect.noise` then gets (its shadows and
+edges follow it); the pixels that read nothing are invalidated after the noise model:
 
 (t) Transparent surfaces. IR passes through clear plastic or glass: the Kinect measures the
     surface behind it ("the transparent surface of the bottle is not seen by the Kinect's IR
@@ -34,8 +35,9 @@ model of :mod:`tcf_kinect.noise` (so shadows and edges follow the changed geomet
     literature measures them for the Kinect); see the plugin README.
 
 The depth behind a transparent body is the nearer of (1) a second render through the robot
-backend with the near clip plane just behind the body's far side (every renderer the project
-uses clips per pixel, so the first surface beyond the plane is returned) and (2) the table's
+backend with the near clip plane just behind the body's far side (PyBullet's TinyRenderer
+clips per pixel, so the first surface beyond the plane is returned; a renderer that returns
+nothing beyond the plane leaves only (2)) and (2) the table's
 top plane intersected with the pixel's ray, which recovers the table where the clip plane
 also removed it (just behind the foot of a standing bottle). A surface between the body's
 back face and the clip plane that is not the table is missed (read as what lies beyond).

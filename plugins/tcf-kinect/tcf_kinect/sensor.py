@@ -103,8 +103,10 @@ class KinectSensor:
 
     @property
     def noisy(self) -> bool:
-        """Whether captures carry random noise (different seeds give different clouds)."""
-        return bool(self.config.noise)
+        """Whether captures may carry random draws (different seeds, different clouds): the noise
+        model, or transparent pixels drawn invalid (only in scenes with a transparent body)."""
+        c = self.config
+        return bool(c.noise) or (c.materials and c.transparent_mode == "see_through" and c.transparent_invalid_prob > 0)
 
     @property
     def projector_position(self) -> np.ndarray:

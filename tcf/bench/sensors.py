@@ -84,7 +84,7 @@ class SensorsBenchConfig:
     edge_band_px: int = 3  # object pixels within this many px of an object's outline are "edge" pixels
     pictures: bool = True
     side_view_margin: float = 0.05  # m around the objects' bounding box in the side views
-    seed: Optional[int] = None  # sensor noise seed; None: the run's seed
+    seed: Optional[int] = None  # seed of every capture (sensor noise) and perception (RANSAC); None: the top-level seed
 
 
 # --- configuration helpers ---------------------------------------------------------------
@@ -339,7 +339,8 @@ def write_pictures(path: Path, scene: SceneSpec, rows: list[tuple[str, Capture]]
     except ImportError:
         return _write_pictures_cv2(path, rows, lo, hi, dmin, dmax)
 
-    fig, axes = plt.subplots(len(rows), 3, figsize=(13, 3.4 * len(rows)), squeeze=False)
+    fig, axes = plt.subplots(len(rows), 3, figsize=(15, 3.4 * len(rows)), squeeze=False,
+                             gridspec_kw={"wspace": 0.35})
     for r, (label, cap) in enumerate(rows):
         win = image_window(cap, lo, hi)
         axes[r, 0].imshow(cap.rgb[win])

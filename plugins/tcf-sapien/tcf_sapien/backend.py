@@ -95,8 +95,21 @@ def vulkan_icd_files() -> list[str]:
     """The Vulkan ICD manifests (driver description files) the Vulkan loader can find here."""
     dirs = ["/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/local/share/vulkan/icd.d"]
     found = [f for d in dirs for f in sorted(glob.glob(os.path.join(d, "*.json")))]
-    extra = os.environ.get("VK_ICD_FILENAMES") or os.environ.get("VK_DRIVER_FILES")
-    return found + ([f"$VK_ICD_FILENAMES={extra}"] if extra else [])
+    extra = [f"${k}={os.environ[k]} (overrides the search)" for k in ("VK_ICD_FILENAMES", "VK_DRIVER_FILES")
+             if os.environ.get(k)]
+    return found + extra
+
+
+def _mesa_version() -> str:
+    """The installed Debian mesa-vulkan-drivers version, or "" where dpkg cannot tell."""
+    import subprocess
+
+    try:
+        out = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "mesa-vulkan-drivers"],
+                             capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return out.stdout.strip() if out.returncode == 0 else ""
 
 
 # Render systems of closed backends, reused by the next backend: a new RenderSystem's first
@@ -112,9 +125,11 @@ def _render_system() -> Any:
         return sapien.render.RenderSystem()
     except RuntimeError as exc:
         icds = vulkan_icd_files()
+        mesa = _mesa_version()
         raise RobotError(
             f"sapien robot: the renderer cannot start ({exc}); Vulkan ICD files found: "
-            + (", ".join(icds) if icds else "none"),
+            + (", ".join(icds) if icds else "none")
+            + f"; mesa-vulkan-drivers: {mesa or 'not installed (or not a Debian system)'}",
             _VULKAN_FIX,
         ) from exc
 

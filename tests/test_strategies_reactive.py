@@ -116,11 +116,23 @@ def test_reactive_backtracks_past_unreachable_candidates() -> None:
     assert decision.timings["reachability"] >= 0 and decision.replans == 0
 
 
+def test_reactive_moves_the_target_only_as_a_fallback() -> None:
+    # o0's grasp is unreachable and nothing else is on the table: only moving o0 itself helps.
+    sr = state_result(["o0"], set())
+    strict = ReactiveStrategy(ReactiveStrategyConfig(push_target=False), 0).decide(problem(sr, FakeReach({"(grasp o0)"})))
+    assert strict.status == NO_PLAN and strict.action is None and strict.dropped == ["o0"]
+    fallback = ReactiveStrategy(ReactiveStrategyConfig(), 0).decide(problem(sr, FakeReach({"(grasp o0)"})))
+    assert fallback.status == FEASIBLE and fallback.action.pddl == "(push o0 dir1)"
+    assert fallback.info["targets"] == [{"target": "o0", "blockers": []},
+                                        {"target": "o0", "blockers": [], "push_target": True}]
+
+
 def test_reactive_says_no_plan_when_nothing_is_reachable() -> None:
     sr = state_result(["o0"], set())
-    decision = ReactiveStrategy(ReactiveStrategyConfig(), 0).decide(problem(sr, FakeReach({"(grasp o0)"})))
+    unreachable = FakeReach({"(grasp o0)"} | {f"(push o0 {d})" for d in DIRECTIONS})
+    decision = ReactiveStrategy(ReactiveStrategyConfig(), 0).decide(problem(sr, unreachable))
     assert decision.status == NO_PLAN and decision.action is None
-    assert decision.dropped == ["o0"]
+    assert decision.dropped == ["o0"] and len(decision.backtracks) == 5
 
 
 @pytest.mark.planner

@@ -26,8 +26,10 @@ class ReactiveStrategyConfig:
     """The adaptation of Dogar and Srinivasa's reactive strategy (thesis Ch. 7).
 
     ``max_depth``: how many levels of blockers-of-blockers are cleared to free the target
-    (1: only the objects that block the target's grasp). ``push_target``: when none of the
-    target's blockers can be moved, push the target itself (its cheapest pushes first).
+    (1: only the objects that block the target's grasp). The target itself is not moved, as in
+    the thesis; ``push_target``: when no target at all can be freed by moving other objects,
+    try the targets again pushing the target too (a fallback; False: the iteration has no
+    action then).
     Ties between targets are broken at random with the run's ``seed``.
     """
 

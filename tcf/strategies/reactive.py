@@ -9,11 +9,15 @@ are several candidates, the target object is selected randomly." Per iteration:
    random among ties (seeded);
 2. the target's grasp when nothing blocks it; otherwise clear its blockers: grasp a blocker
    that can be grasped, push it (cheapest applicable push first) when it cannot, and when it
-   can do neither, clear the blocker's own blockers (up to ``max_depth`` levels); when no
-   blocker can be moved, push the target itself (``push_target``);
+   can do neither, clear the blocker's own blockers (up to ``max_depth`` levels). As in the
+   thesis ("the objects around the target one are rearranged to make it graspable") the
+   target itself is not moved;
 3. every candidate action is checked for reachability; an unreachable one gets its
    ``ik_unfeasible_*`` fact (a backtrack) and the next candidate is tried; when the target has
-   no reachable candidate, the next target is tried.
+   no reachable candidate, the next target is tried;
+4. only when no target can be freed that way (``push_target``, a fallback so that the
+   baseline does not stop where a push of the target is the only way on): the targets
+   again, in the same order, now also pushing the target itself after its blockers.
 
 No planner is called: the "plan" is the chosen action followed by the target's grasp. The
 loop re-perceives after every action, so the target is chosen afresh each iteration (objects
@@ -138,28 +142,41 @@ class ReactiveStrategy:
 
         if not state.goal_objects:
             return done(GOAL_EMPTY, message="no object left in the goal")
-        while True:
-            target = choose_target(state, self.rng, set(given_up))
-            if target is None:
-                return done(NO_PLAN, message="no target has a reachable action that frees or grasps it")
-            targets.append({"target": target, "blockers": sorted(grasp_blockers(state, target))})
-            for action in reactive_candidates(state, target, sr.grasps, sr.pushes, self.cfg.max_depth,
-                                              self.cfg.push_target):
-                t0 = time.perf_counter()
-                reach = problem.reachability.check(action, problem.q_start)
-                timings["reachability"] += time.perf_counter() - t0
-                if reach.feasible:
-                    return done(FEASIBLE, action, reach, target)
-                fact = ik_fact(action)
-                state.facts.add(fact)
-                backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
-                                   "reason": reach.reason, "fact": format_fact(fact)})
-                log.info("reactive backtrack: %s unreachable at %s -> %s", action.pddl, reach.failed_waypoint,
-                         format_fact(fact))
-                if len(backtracks) >= problem.max_backtracks:
-                    return done(BACKTRACK_LIMIT, message=f"{problem.max_backtracks} infeasible actions (loop.max_backtracks)")
-            given_up.append(target)
-            reasons[target] = "reactive: no reachable action frees or grasps it"
+        order: list[str] = []  # targets in the order drawn (pass 2 reuses it)
+        passes = (False, True) if self.cfg.push_target else (False,)
+        for push_target in passes:
+            tried: set[str] = set()
+            while True:
+                if not push_target:
+                    target = choose_target(state, self.rng, tried)
+                    if target is not None:
+                        order.append(target)
+                else:
+                    target = next((o for o in order if o not in tried), None)
+                if target is None:
+                    break
+                tried.add(target)
+                targets.append({"target": target, "blockers": sorted(grasp_blockers(state, target)),
+                                **({"push_target": True} if push_target else {})})
+                for action in reactive_candidates(state, target, sr.grasps, sr.pushes, self.cfg.max_depth,
+                                                  push_target):
+                    t0 = time.perf_counter()
+                    reach = problem.reachability.check(action, problem.q_start)
+                    timings["reachability"] += time.perf_counter() - t0
+                    if reach.feasible:
+                        return done(FEASIBLE, action, reach, target)
+                    fact = ik_fact(action)
+                    state.facts.add(fact)
+                    backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
+                                       "reason": reach.reason, "fact": format_fact(fact)})
+                    log.info("reactive backtrack: %s unreachable at %s -> %s", action.pddl, reach.failed_waypoint,
+                             format_fact(fact))
+                    if len(backtracks) >= problem.max_backtracks:
+                        return done(BACKTRACK_LIMIT,
+                                    message=f"{problem.max_backtracks} infeasible actions (loop.max_backtracks)")
+        given_up.extend(order)
+        reasons.update({o: "reactive: no reachable action frees or grasps it" for o in order})
+        return done(NO_PLAN, message="no target has a reachable action that frees or grasps it")
 
 
 def create(cfg: ReactiveStrategyConfig, ctx: BuildContext | None = None) -> ReactiveStrategy:

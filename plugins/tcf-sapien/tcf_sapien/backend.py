@@ -198,7 +198,6 @@ class SapienRobot:
         self._body_materials: dict[int, str] = {}
         self._cameras: dict[tuple[int, int], Any] = {}
         self._steps = 0
-        self._finger_target = 0.0
         self._arm_model: ArmModel | None = None
         # One render system for the backend's life: every scene (load_scene) reuses it, so
         # only the first picture pays the renderer's set-up. Fails now, with the fix.
@@ -322,7 +321,6 @@ class SapienRobot:
         robot.set_qpos(qpos)
         robot.set_qvel(np.zeros(len(active)))
         self._command_arm(home, np.zeros(7))
-        self._finger_target = finger_upper
         self._command_fingers(finger_upper)
 
     def _measure_arm(self, joints: dict[str, Any]) -> ArmModel:
@@ -420,6 +418,7 @@ class SapienRobot:
         return sapien.physx.PhysxMaterial(float(friction), float(friction), 0.0)
 
     def _render_material(self, rgba: list[float]) -> Any:
+        """A SAPIEN render material of base colour ``rgba`` (each in [0, 1])."""
         return sapien.render.RenderMaterial(base_color=[float(v) for v in rgba])
 
     def _build_scene(self, scene: SceneSpec) -> None:
@@ -479,7 +478,7 @@ class SapienRobot:
             [0, (sy - w) / 2, zc],
         ]
         b = self._world.create_actor_builder()
-        mat = self._material(0.6)
+        mat = self._material(0.6)  # BinSpec has no friction: the table's default
         vis = self._render_material(list(bs.color)) if self.cfg.render else None
         for half, centre in zip(halves, centres):
             pose = sapien.Pose([float(v) for v in centre])
@@ -568,7 +567,7 @@ class SapienRobot:
             j.set_drive_target(float(q_finger))
 
     def _step_n(self, n: int) -> None:
-        """``n`` physics steps; the finger target ramps towards its goal at gripper_velocity."""
+        """``n`` physics steps with the current drive targets, then drop the objects that fell off."""
         for _ in range(max(int(n), 0)):
             self._world.step()
         self._steps += max(int(n), 0)
@@ -725,7 +724,6 @@ class SapienRobot:
             prev = w
             if k > 10 and q_cmd == goal_q and (abs(w - target) < 1e-4 or still * dt >= 0.05):
                 break
-        self._finger_target = goal_q
         return self.gripper_width()
 
     # ------------------------------------------------------------------------------------

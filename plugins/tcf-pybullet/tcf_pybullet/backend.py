@@ -101,21 +101,24 @@ def texture_size(extent: float, texel: float, max_size: int) -> int:
     return int(min(2 ** math.ceil(math.log2(want)), max_size))
 
 
-def procedural_texture(size: int, rgb: list[float], contrast: float, seed: int) -> np.ndarray:
+def procedural_texture(size: int, rgb: list[float], contrast: float, seed: int, feature_texels: float = 3.0) -> np.ndarray:
     """(size, size, 3) uint8 RGB: the colour ``rgb`` (in [0, 1]) modulated by seeded value noise.
 
-    n = the normalized sum of bicubically upsampled Gaussian noise at wavelengths 2, 4 and 8
-    texels, clipped to [-1, 1]; texel = clip(rgb * (1 + c n) + 0.25 c n, 0, 1). The additive part
-    keeps some texture on dark bodies; the mean colour is the body's (up to the clipping)."""
+    n = the normalized sum of bicubically upsampled Gaussian noise at wavelengths 1, 2 and 4 times
+    ``feature_texels`` texels, clipped to [-1, 1]; texel = clip(rgb * (1 + c n) + 0.25 c n, 0, 1).
+    The additive part keeps some texture on dark bodies; the mean colour is the body's (up to the
+    clipping)."""
     import cv2
 
     rng = np.random.default_rng(seed)
     n = np.zeros((size, size), np.float32)
-    for cell in (2, 4, 8):
-        k = max(size // cell, 2) + 3
+    for octave in (1.0, 2.0, 4.0):
+        cell = max(feature_texels * octave, 1.0)
+        k = int(math.ceil(size / cell)) + 4
         grid = rng.standard_normal((k, k)).astype(np.float32)
-        up = cv2.resize(grid, (k * cell, k * cell), interpolation=cv2.INTER_CUBIC)
-        n += up[cell : cell + size, cell : cell + size]
+        up = cv2.resize(grid, (int(round(k * cell)), int(round(k * cell))), interpolation=cv2.INTER_CUBIC)
+        o = int(round(cell))
+        n += up[o : o + size, o : o + size]
     n /= max(float(n.std()), 1e-6) * 2.0
     n = np.clip(n, -1.0, 1.0)[..., None]
     colour = np.asarray(rgb[:3], np.float32)[None, None, :]
@@ -362,13 +365,16 @@ class PybulletRobot:
         import cv2
 
         size = texture_size(extent, cfg.texture_texel, cfg.texture_max_size)
-        key = f"{cfg.texture_seed}|{name}|{[round(float(v), 6) for v in rgba[:3]]}|{size}|{cfg.texture_contrast:.6f}|v1"
+        texel = 4.0 * max(float(extent), 1e-3) / size  # the texel edge this size gives on the largest face (m)
+        feature = cfg.texture_feature / texel  # the shortest noise wavelength in texels
+        key = (f"{cfg.texture_seed}|{name}|{[round(float(v), 6) for v in rgba[:3]]}|{size}|"
+               f"{cfg.texture_contrast:.6f}|{feature:.4f}|v2")
         digest = hashlib.sha1(key.encode()).hexdigest()[:16]
         folder = Path(cfg.texture_dir) if cfg.texture_dir else Path(tempfile.gettempdir()) / f"tcf-textures-{os.getuid()}"
         path = folder / f"{digest}.png"
         if not path.is_file():
             seed = int.from_bytes(hashlib.sha1(key.encode()).digest()[:8], "little")
-            tex = procedural_texture(size, rgba, cfg.texture_contrast, seed)
+            tex = procedural_texture(size, rgba, cfg.texture_contrast, seed, feature)
             try:
                 folder.mkdir(parents=True, exist_ok=True)
                 tmp = folder / f".{digest}.{os.getpid()}.png"

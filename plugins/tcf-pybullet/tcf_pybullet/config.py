@@ -66,11 +66,15 @@ class PybulletConfig:
     light_direction: Optional[List[float]] = None  # direction towards the light in world; None = PyBullet's
     # Procedural textures (what a stereo matcher needs: TinyRenderer's flat colours have no texture).
     # Each body's colour (table, bin, objects; not the arm) is modulated by seeded value noise:
-    # colour * (1 + c n) + 0.25 c n, n in [-1, 1] (wavelengths of 2, 4 and 8 texels), clipped to
-    # [0, 1], so the mean colour stays the body's. The pattern of a body depends only on
-    # texture_seed, its scene name, its colour and its size, never on the run's seed.
+    # colour * (1 + c n) + 0.25 c n, n in [-1, 1] (noise of wavelengths 1, 2 and 4 x
+    # texture_feature), clipped to [0, 1], so the mean colour stays the body's. The pattern of a
+    # body depends only on texture_seed, its scene name, its colour and its size, never on the
+    # run's seed.
     textures: bool = True
     texture_contrast: float = 0.3  # c above; 0 gives flat colours
+    # Shortest noise wavelength (m): 6 mm is about 4 px at 0.8 m for a 571 px focal length, coarse
+    # enough not to alias under TinyRenderer's nearest-texel sampling, fine enough for 5-15 px windows.
+    texture_feature: float = 0.006
     texture_texel: float = 0.002  # target texel edge on a body's largest face (m); sets the image size
     texture_max_size: int = 2048  # largest texture image (px per side)
     texture_seed: int = 0
@@ -86,10 +90,12 @@ class PybulletConfig:
                 f"need 0 <= closing_width ({self.closing_width}) < opening_width ({self.opening_width}) <= 0.08 m "
                 "(the Panda hand opens 8 cm at most)"
             )
-        if not 0.0 <= self.texture_contrast <= 1.0 or self.texture_texel <= 0 or self.texture_max_size < 16:
+        if (not 0.0 <= self.texture_contrast <= 1.0 or self.texture_texel <= 0 or self.texture_feature <= 0
+                or self.texture_max_size < 16):
             raise ValueError(
-                "need 0 <= texture_contrast <= 1, texture_texel > 0 (m) and texture_max_size >= 16 (px), got "
-                f"{self.texture_contrast}, {self.texture_texel}, {self.texture_max_size}"
+                "need 0 <= texture_contrast <= 1, texture_texel > 0 and texture_feature > 0 (m), texture_max_size "
+                f">= 16 (px), got {self.texture_contrast}, {self.texture_texel}, {self.texture_feature}, "
+                f"{self.texture_max_size}"
             )
         if self.time_step <= 0.0:
             raise ValueError(f"time_step must be positive, got {self.time_step}")

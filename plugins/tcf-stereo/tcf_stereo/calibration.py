@@ -64,6 +64,7 @@ def rig_fingerprint(cfg: StereoConfig) -> dict[str, Any]:
         "width": int(cfg.width),
         "height": int(cfg.height),
         "fov_deg": round(float(cfg.fov_deg), 9),
+        "principal_point": None if cfg.principal_point is None else [round(float(v), 6) for v in cfg.principal_point],
         "baseline": round(float(cfg.baseline), 9),
         "arrangement": str(cfg.arrangement),
     }
@@ -408,7 +409,7 @@ def _read(path: Path, keys: tuple[str, ...], optional: tuple[str, ...], shapes: 
     try:
         fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
         opened = fs.isOpened()
-    except cv2.error as exc:
+    except Exception as exc:  # cv2.error, or SystemError from OpenCV's Python binding on a parse error
         raise InputFileError(f"stereo calibration file {path} is not OpenCV FileStorage YAML: "
                              f"{' '.join(str(exc).split())[:200]}", _fix(folder)) from exc
     if not opened:
@@ -421,6 +422,8 @@ def _read(path: Path, keys: tuple[str, ...], optional: tuple[str, ...], shapes: 
                 if key in keys:
                     raise InputFileError(f"stereo calibration file {path} has no {key}", _fix(folder))
                 continue
+            if (key in shapes or key in ("D1", "D2")) and not node.isMap():
+                raise InputFileError(f"stereo calibration file {path}: {key} is not a matrix (!!opencv-matrix)", _fix(folder))
             if node.isString():
                 out[key] = node.string()
             elif node.isInt() or node.isReal():

@@ -51,12 +51,15 @@ class StereoConfig:
 
     # --- the rig ------------------------------------------------------------------------
     # Image of each camera (pixels) and horizontal field of view (degrees); pixels are square
-    # (fy = fx), the principal point is the image centre. 640 x 640 at 58.5 deg: f = 571.4 px.
-    # Taller than the Kinect's 480 rows because the vertical disparity search leaves the bottom
-    # (min + num disparities) rows of the first image unmatched (about 156 rows by default).
+    # (fy = fx). 640 x 640 at 58.5 deg: f = 571.4 px, the Kinect's. The principal point (px) is
+    # off-centre by default (a shifted sensor): (319.5, 239.5) puts the image's top 480 rows on
+    # exactly the Kinect's 640 x 480 view; the 160 rows below are there because the vertical
+    # disparity search leaves the bottom (min + num disparities) rows of the first image
+    # unmatched (about 156 rows by default). null: the image centre.
     width: int = 640
     height: int = 640
     fov_deg: float = 58.5
+    principal_point: Optional[List[float]] = field(default_factory=lambda: [319.5, 239.5])
     # Distance between the optical centres (m): thesis Fig. 4.4, 13 cm.
     baseline: float = 0.13
     # vertical: the second camera is `baseline` above the first (along the first camera's -y,
@@ -92,6 +95,10 @@ class StereoConfig:
     # (d = f b / z), and points outside it are dropped. 0.5-1.2 m holds the table under the rig.
     min_range: float = 0.5
     max_range: float = 1.2
+    # The matcher searches disparities down to f b / search_max_range (m): far enough for the floor
+    # under the table (1.5-2.3 m), so it is matched at its own depth and dropped by max_range,
+    # instead of being matched wrongly inside the working range.
+    search_max_range: float = 3.0
     block_size: int = 5  # matching window (px, odd); BM uses bm_block_size
     bm_block_size: int = 15  # BM's SAD window (px, odd, >= 5): BM needs a larger window than SGBM
     bm_prefilter_cap: int = 31  # BM's prefilter clip (1..63)
@@ -103,6 +110,7 @@ class StereoConfig:
     speckle_window_size: int = 100  # px; 0 disables the speckle filter
     speckle_range: int = 2  # max disparity variation (px) within a speckle component
     disp12_max_diff: int = 1  # left-right consistency check (px); -1 disables
+    disparity_median: int = 0  # median filter on the disparity map: 0 (off), 3 or 5 px
 
     # --- image formation: light, saturation and noise (Sec. 4.2.3) -----------------------
     # Specular highlights on bodies whose scene material is "specular": a Phong term
@@ -118,3 +126,9 @@ class StereoConfig:
     # from the sensor's generator (seeded from the run's seed); noise=False: noise-free images.
     noise: bool = True
     noise_sigma: float = 2.0
+    # Where the renderer hits nothing (the simulated world has no floor), the cameras see a textured
+    # floor at floor_height (world z, m; a 0.75 m high table) with floor_texel (m) texels, ray cast
+    # for each camera (tcf_stereo.sensor.floor_backdrop), instead of the renderer's flat background.
+    backdrop: bool = True
+    floor_height: float = -0.75
+    floor_texel: float = 0.004

@@ -31,6 +31,11 @@ def check_config(cfg: StereoConfig) -> None:
         problems.append(f"sensor.width/height must be >= 32 px, got {cfg.width}x{cfg.height}")
     if not 0.0 < cfg.fov_deg < 170.0:
         problems.append(f"sensor.fov_deg must be in (0, 170) degrees, got {cfg.fov_deg}")
+    if cfg.principal_point is not None and (
+        len(cfg.principal_point) != 2
+        or not (0 <= cfg.principal_point[0] <= cfg.width - 1 and 0 <= cfg.principal_point[1] <= cfg.height - 1)
+    ):
+        problems.append(f"sensor.principal_point must be 2 pixel coordinates inside the image, got {cfg.principal_point}")
     if cfg.baseline <= 0:
         problems.append(f"sensor.baseline must be positive (m), got {cfg.baseline}")
     if cfg.arrangement not in ARRANGEMENTS:
@@ -46,6 +51,8 @@ def check_config(cfg: StereoConfig) -> None:
         problems.append(f"sensor.matcher must be bm or sgbm, got {cfg.matcher!r}")
     if cfg.sgbm_mode not in ("sgbm", "hh", "sgbm_3way"):
         problems.append(f"sensor.sgbm_mode must be sgbm, hh or sgbm_3way, got {cfg.sgbm_mode!r}")
+    if cfg.disparity_median not in (0, 1, 3, 5):
+        problems.append(f"sensor.disparity_median must be 0 (off), 3 or 5, got {cfg.disparity_median}")
     if cfg.downscale < 1:
         problems.append(f"sensor.downscale must be an integer >= 1, got {cfg.downscale}")
     if cfg.block_size < 1 or cfg.block_size % 2 == 0:
@@ -97,17 +104,19 @@ class TrueRig:
         return CameraSpec(self.intrinsics, self.pose2, near=cfg.clip_near, far=cfg.clip_far, name=self.pose2.child)
 
 
-def square_intrinsics(width: int, height: int, fov_deg: float) -> Intrinsics:
-    """Square-pixel pinhole intrinsics (px) with horizontal field of view ``fov_deg``, centred."""
+def square_intrinsics(width: int, height: int, fov_deg: float, principal_point: list[float] | None = None) -> Intrinsics:
+    """Square-pixel pinhole intrinsics (px): ``f = (width / 2) / tan(fov_deg / 2)`` (``fov_deg`` the
+    horizontal field of view of a centred image), principal point as given or the image centre."""
     f = (width / 2.0) / math.tan(math.radians(fov_deg) / 2.0)
-    return Intrinsics(width, height, f, f, (width - 1) / 2.0, (height - 1) / 2.0)
+    cx, cy = principal_point if principal_point is not None else ((width - 1) / 2.0, (height - 1) / 2.0)
+    return Intrinsics(width, height, f, f, float(cx), float(cy))
 
 
 def true_rig(cfg: StereoConfig) -> TrueRig:
     """The rig the config describes: the first camera at ``position`` looking at ``look_at``, the
     second ``baseline`` above it (vertical) or to its right (horizontal), optical axes parallel."""
     check_config(cfg)
-    k = square_intrinsics(cfg.width, cfg.height, cfg.fov_deg)
+    k = square_intrinsics(cfg.width, cfg.height, cfg.fov_deg, cfg.principal_point)
     try:
         pose1 = Pose.look_at(cfg.position, cfg.look_at, cfg.up, frame="world", child=f"{cfg.name}_1")
     except ValueError as exc:

@@ -8,8 +8,8 @@ The pipeline of thesis Sec. 4.2.1-4.2.2, per capture:
 3. undistort + rectify both images with the *calibrated* model (``cv2.initUndistortRectifyMap``
    of M, D, R1/R2, P1/P2; ``cv2.remap``), then downscale by ``downscale`` (``cv2.INTER_AREA``;
    f and (cx, cy) scale with the images);
-4. match (``cv2.StereoBM`` or ``cv2.StereoSGBM``) over the disparities of the working range
-   ``[f b / max_range, f b / min_range]``. OpenCV matches along rows with the reference image as
+4. match (``cv2.StereoBM`` or ``cv2.StereoSGBM``) over the disparities
+   ``[f b / search_max_range, f b / min_range]`` (the working range and the backdrop floor). OpenCV matches along rows with the reference image as
    "left": a vertical rig's images are rotated by 90 degrees (and a rig whose second camera sits
    to the left or below is mirrored) so that the first camera's image is OpenCV's left image,
    and the disparity map is turned back onto the first camera's pixel grid;
@@ -69,6 +69,47 @@ def resolve_calibration(cfg: StereoConfig) -> StereoCalibration:
     log.info("stereo: calibrated in-process from %d views in %.1f s: focal error %.3f%%, baseline error %.3f mm",
              report.views, report.seconds, 100 * report.focal_rel_error, 1000 * report.baseline_error)
     return calib
+
+
+def floor_texture(size: int = 1024, seed: int = 0) -> np.ndarray:
+    """(size, size, 3) uint8 grey value noise (wavelengths 3 and 9 texels), the backdrop floor's."""
+    import cv2
+
+    rng = np.random.default_rng(seed)
+    n = np.zeros((size, size), np.float32)
+    for cell in (3, 9):
+        k = size // cell + 3
+        grid = rng.standard_normal((k, k)).astype(np.float32)
+        up = cv2.resize(grid, (k * cell, k * cell), interpolation=cv2.INTER_CUBIC)
+        n += up[cell : cell + size, cell : cell + size]
+    grey = np.clip(120.0 + 45.0 * n / max(float(n.std()), 1e-6), 0, 255).astype(np.uint8)
+    return np.repeat(grey[..., None], 3, axis=2)
+
+
+def floor_backdrop(camera: CameraSpec, floor_z: float, texel: float, texture: np.ndarray) -> np.ndarray:
+    """(H, W, 3) uint8: what ``camera`` sees of a textured floor z = ``floor_z`` (world, m) with
+    ``texel`` (m) texels, by exact ray casting (a tiled texture, bilinear); 0 above the horizon.
+
+    The simulated world has no floor or walls: where the renderer hits nothing, the stereo cameras
+    see this floor instead of the renderer's flat background (into which SGBM would extrapolate
+    the table, and in which any match is wrong). It is consistent between the two cameras (each
+    casts its own rays), so the matcher finds its true depth, beyond the working range."""
+    import cv2
+
+    k = camera.intrinsics
+    v, u = np.mgrid[0 : k.height, 0 : k.width].astype(np.float64)
+    rays = np.stack([(u - k.cx) / k.fx, (v - k.cy) / k.fy, np.ones_like(u)], axis=-1) @ camera.pose.rotation.T
+    origin = camera.pose.translation
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = (floor_z - origin[2]) / rays[..., 2]
+    hit = np.isfinite(lam) & (lam > 0)
+    lam = np.where(hit, lam, 0.0)
+    mapx = ((origin[0] + lam * rays[..., 0]) / texel).astype(np.float32)
+    mapy = ((origin[1] + lam * rays[..., 1]) / texel).astype(np.float32)
+    size = texture.shape[0]
+    out = cv2.remap(texture, np.mod(mapx, size), np.mod(mapy, size), cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
+    out[~hit] = 0
+    return out
 
 
 def _orientation(calib: StereoCalibration) -> str:
@@ -156,11 +197,16 @@ class StereoSensor:
         if not math.isfinite(fb) or fb <= 0:
             raise ConfigError(f"stereo: the calibration ({c.source}) has a degenerate Q (no baseline)",
                               "recalibrate with tcf-calibrate")
-        self.min_disparity = int(math.floor(fb / cfg.max_range))
+        self.min_disparity = int(math.floor(fb / max(cfg.search_max_range, cfg.max_range)))
         span = int(math.ceil(fb / cfg.min_range)) - self.min_disparity + 1
         self.num_disparities = int(16 * math.ceil(span / 16))
         self.matcher = self._make_matcher()
         self.last: dict[str, np.ndarray] = {}
+        self._backdrops: dict[str, np.ndarray] = {}
+        if cfg.backdrop:
+            tex = floor_texture()
+            for cam in (self.rig.camera1(cfg), self.rig.camera2(cfg)):
+                self._backdrops[cam.name] = floor_backdrop(cam, cfg.floor_height, cfg.floor_texel, tex)
 
     # --- parts ------------------------------------------------------------------------------
     def _make_matcher(self) -> Any:
@@ -225,6 +271,10 @@ class StereoSensor:
         highlight = specular_highlight(frame, np.asarray(cfg.light_position, float), cfg.shininess) if cfg.specular else None
         rng = self.rng if self.noisy else None
         rgb = np.ascontiguousarray(frame.rgb[..., :3], dtype=np.uint8)
+        back = self._backdrops.get(frame.camera.name)
+        if back is not None and rgb.shape[:2] == back.shape[:2]:
+            empty = ~np.isfinite(frame.depth)
+            rgb[empty] = back[empty]
         return expose(rgb, highlight, cfg.gain, cfg.specular_strength, cfg.noise_sigma, rng)
 
     def rectify(self, img1: np.ndarray, img2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -250,7 +300,15 @@ class StereoSensor:
         raw = self.matcher.compute(_turn(g1, self._orient), _turn(g2, self._orient))
         raw = _unturn(raw, self._orient)
         disp = raw.astype(np.float32) / 16.0
-        disp[raw < self.min_disparity * 16] = np.nan
+        invalid = raw < self.min_disparity * 16
+        k = int(self.config.disparity_median)
+        if k > 1:
+            # Median post-filter (float32: 3 or 5 px): removes isolated wrong disparities and
+            # the sub-pixel ripple; invalid pixels stay invalid.
+            disp[invalid] = 0.0
+            disp = cv2.medianBlur(disp, k)
+            invalid |= disp < self.min_disparity
+        disp[invalid] = np.nan
         return disp
 
     def reproject(self, disparity: np.ndarray) -> np.ndarray:
@@ -283,8 +341,9 @@ class StereoSensor:
         t4 = time.perf_counter()
         pts = self.reproject(disparity)
         depth = np.ascontiguousarray(pts[..., 2], dtype=np.float32)
-        xyz = self.pose.apply(pts.reshape(-1, 3).astype(np.float64))
-        xyz[~np.isfinite(depth).reshape(-1)] = np.nan
+        valid = np.isfinite(depth).reshape(-1)
+        xyz = np.full((depth.size, 3), np.nan)
+        xyz[valid] = self.pose.apply(pts.reshape(-1, 3)[valid].astype(np.float64))
         rgb = np.ascontiguousarray(rect1)
         cloud = PointCloud(xyz, "world", rgb.reshape(-1, 3), shape=depth.shape)
         t5 = time.perf_counter()

@@ -273,3 +273,32 @@ def test_empty_scene_and_bad_input(checker):
     with pytest.raises(StateError, match="not unique"):
         generate_state(objs, TABLE, checker)
     assert "push_lengths" in generate_state(objs[:1], TABLE, checker).to_dict()
+
+
+# --- touching neighbours (state.push_contact_tolerance) -------------------------------------------
+
+
+def test_eroded_sides_shrink_a_box_by_the_tolerance_on_each_side():
+    from tcf.state.predicates import eroded_sides
+
+    (obj,) = object_models_from_specs([box("a", [0.10, 0.06, 0.05], [0.5, 0.0], yaw=0.3)])
+    verts = np.asarray(obj.hull_vertices, float)
+    axes = np.asarray(obj.directions, float)[[0, 2]]
+    before = np.ptp(verts @ axes.T, axis=0)
+    after = np.ptp(eroded_sides(verts, obj, 0.005) @ axes.T, axis=0)
+    np.testing.assert_allclose(before - after, [0.01, 0.01], atol=1e-9)
+    np.testing.assert_allclose(np.ptp(eroded_sides(verts, obj, 0.005)[:, 2]), np.ptp(verts[:, 2]))
+
+
+def test_touching_boxes_slide_along_each_other_but_not_into_each_other(checker):
+    """Two 6 cm boxes overlapping 3 mm (perceived hulls of touching boxes): the thesis rule blocks
+    every push of either; with the contact tolerance only the push into the neighbour, and the
+    push away from it (the gripper would stand between them), stay blocked."""
+    specs = [box("a", [0.10, 0.06, 0.06], [0.5, 0.0]), box("b", [0.10, 0.06, 0.06], [0.5, 0.057])]
+    objs = object_models_from_specs(specs)
+    thesis = generate_state(objs, TABLE, checker, StateConfig(push_contact_tolerance=0.0))
+    assert {f[3] for f in facts_of(thesis, "block_push") if f[1:3] == ("o1", "o0")} == set(DIRECTIONS)
+    res = generate_state(objs, TABLE, checker, StateConfig())
+    blocked = {f[3] for f in facts_of(res, "block_push") if f[1:3] == ("o1", "o0")}
+    across = [d for d in DIRECTIONS if abs(objs[0].direction(d)[1]) > 0.9]  # towards / away from b
+    assert blocked == set(across)

@@ -21,7 +21,7 @@ from tcf.state import StateConfig, generate_state
 from tcf.state.from_scene import object_models_from_specs, table_plane
 from tcf.state.gripper_model import GripperModel
 from tcf.state.poses import all_push_geometries, grasp_pose
-from tcf.state.predicates import DIST_TOL, on_relations, push_cost
+from tcf.state.predicates import DIST_TOL, eroded_sides, on_relations, push_cost
 
 TABLE = table_plane(0.0)
 
@@ -45,6 +45,8 @@ def reference_state(objs, table, checker, cfg: StateConfig):
     sup = on.supports
     world = Pose()
     shapes = [checker.convex(o.hull_vertices) for o in objs]  # vertices in world: identity placement
+    tol = cfg.push_contact_tolerance  # the moved object's sides are eroded by this (documented rule)
+    slide = [checker.convex(eroded_sides(o.hull_vertices, o, tol)) for o in objs] if tol > 0 else shapes
     open_ = [checker.convex(p.vertices) for p in gripper.open]
     closed = [checker.convex(p.vertices) for p in gripper.closed]
     names = [o.name for o in objs]
@@ -72,7 +74,7 @@ def reference_state(objs, table, checker, cfg: StateConfig):
                 if k > 0:
                     moved = Pose(np.eye(3), t * v)
                     bo += [b for b in range(len(objs)) if b != a and b not in bo
-                           and checker.collide(shapes[a], moved, shapes[b], world)]
+                           and checker.collide(slide[a], moved, shapes[b], world)]
                 grasp_t = Pose(grasps[a].rotation, grasps[a].translation + t * v)
                 if not blockers(a, grasp_t, set(bo) | set(sup[a])):
                     length = t
@@ -96,12 +98,14 @@ def reference_state(objs, table, checker, cfg: StateConfig):
     return facts, lengths, costs
 
 
+@pytest.mark.parametrize("tolerance", [0.0, StateConfig().push_contact_tolerance], ids=["thesis", "contact_tol"])
 @pytest.mark.parametrize("seed", range(12))
-def test_generator_equals_the_literal_algorithms(seed):
+def test_generator_equals_the_literal_algorithms(seed, tolerance):
     checker = make_checker("coal")
     objs = clutter_models(seed)
-    res = generate_state(objs, TABLE, checker, StateConfig())
-    facts, lengths, costs = reference_state(objs, TABLE, checker, StateConfig())
+    cfg = StateConfig(push_contact_tolerance=tolerance)
+    res = generate_state(objs, TABLE, checker, cfg)
+    facts, lengths, costs = reference_state(objs, TABLE, checker, cfg)
     assert res.state.facts == facts
     assert res.push_lengths == lengths
     assert res.push_costs == costs

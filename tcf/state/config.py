@@ -29,6 +29,11 @@ class StateConfig:
     # Pushes are at least one step long: a 0 m push (object already graspable) would let the
     # planner "unblock" others without moving anything (the push effects of Sec. 3.4.3).
     min_push_steps: int = 1
+    # Beyond Alg. 4: the moved object is tested with its hull eroded by this much (m) on its sides,
+    # so a neighbour it only brushes does not block it. Perceived hulls of touching objects overlap
+    # by a few mm (edge noise): tested as perceived, every push of either, even sliding along the
+    # shared face, collides at once and two touching objects deadlock each other. 0: the thesis rule.
+    push_contact_tolerance: float = 0.005
 
     # --- push cost (Sec. 3.4.3) -------------------------------------------------------------
     cost_k: float = 100.0  # gain k (1/m)
@@ -95,7 +100,8 @@ class StateConfig:
             )
         if not 0.0 <= self.on_min_fraction <= 1.0:
             problems.append(f"state.on_min_fraction must be in [0, 1], got {self.on_min_fraction}")
-        for key in ("grasp_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance"):
+        for key in ("grasp_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
+                    "push_contact_tolerance"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")
         if not self.on_reference_density > 0.0 or (self.cloud_density is not None and not self.cloud_density > 0.0):

@@ -6,7 +6,8 @@
   within ``grasp_clearance`` of, B.
 * ``block_push`` (Alg. 4) and the push length: A is translated by ``push_step`` along the
   direction until it is graspable -- ignoring the objects already known to block this push
-  (the skip set) -- and every object the moved A collides with blocks the push; then the
+  (the skip set) -- and every object the moved A collides with blocks the push (A's hull
+  eroded by ``push_contact_tolerance`` on its sides, see :func:`eroded_sides`); then the
   closed gripper at the pushing pose blocks it too. The push cost comes from the closed
   gripper's clearance at the pushing pose.
 
@@ -179,6 +180,8 @@ class Workspace:
         names: object labels in order.
         obj_shapes: backend convex of each hull, vertices relative to ``origins[i]``.
         obj_poses: identity-rotation poses placing them (translation ``origins[i]``).
+        slide_shapes: the hulls with their sides eroded by ``cfg.push_contact_tolerance`` (same
+            frames), tested along a push path; ``obj_shapes`` when the tolerance is 0.
         open_shapes / closed_shapes: backend convex of each gripper piece (tool frame).
         supports: per object, indices of the objects it is on.
         grasps: each object's grasp pose (tool in world).
@@ -196,6 +199,7 @@ class Workspace:
     origins: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     obj_shapes: list[Any] = field(default_factory=list)
     obj_poses: list[Pose] = field(default_factory=list)
+    slide_shapes: list[Any] = field(default_factory=list)
     open_shapes: list[Any] = field(default_factory=list)
     closed_shapes: list[Any] = field(default_factory=list)
     grasps: list[Pose] = field(default_factory=list)
@@ -242,6 +246,9 @@ def build_workspace(
     # Shapes in a frame at the hull's mean vertex: small coordinates keep GJK accurate.
     ws.obj_shapes = [checker.convex(v - c) for v, c in zip(verts, ws.origins)]
     ws.obj_poses = [Pose(_EYE, c) for c in ws.origins]
+    tol = cfg.push_contact_tolerance
+    ws.slide_shapes = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, ws.origins)]
+                       if tol > 0 else ws.obj_shapes)
     ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
     for i, obj in enumerate(objects):
         support = ws.support_height(i)
@@ -250,6 +257,23 @@ def build_workspace(
             ws.pushes[(i, d)] = geom
     build_bounds(ws, verts)
     return ws
+
+
+def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarray:
+    """Hull ``vertices`` (world, m) with the sides pulled in by ``tol`` along dir1 and dir3.
+
+    Each vertex is scaled about the oriented box centre along the two table-plane axes so the
+    box extents shrink by ``2 tol`` (at most to half); heights are kept. Exact for the boxes
+    and a close inner bound for the cylinders of the clutter scenes.
+    """
+    axes = np.asarray(obj.directions, float)[[0, 2]]  # (2, 3): dir1, dir3
+    v = np.asarray(vertices, float)
+    s = v @ axes.T  # (K, 2)
+    lo, hi = s.min(axis=0), s.max(axis=0)
+    extent = np.maximum(hi - lo, 1e-9)
+    scale = np.maximum(1.0 - 2.0 * tol / extent, 0.5)
+    centre = 0.5 * (lo + hi)
+    return v + ((s - centre) * (scale - 1.0)) @ axes
 
 
 def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
@@ -417,7 +441,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
     geom = ws.pushes[(a, direction)]
     vec = geom.vector
     collide = ws.checker.collide
-    shape_a = ws.obj_shapes[a]
+    shape_a = ws.slide_shapes[a]
     origin_a = ws.origins[a]
     grasp = ws.grasps[a]
     move_cands = ws.move_cands.get((a, di), [])

@@ -54,7 +54,8 @@ class PushAction(Action):
     direction: str = "dir1"
     length: float = 0.0
     cost: int = 1
-    # Grasp and approach poses of the object at its predicted final place (checked for reach, Sec. 3.5).
+    # The grasp's waypoints (post-grasp, approach, grasp) at the object's predicted final place
+    # (checked for reach, Sec. 3.5).
     predicted_grasp: list[tuple[str, Pose]] = field(default_factory=list)
 
     @property

@@ -249,11 +249,13 @@ def push_action(
 ) -> PushAction:
     """The :class:`PushAction`: waypoints, length, cost and the predicted grasp at the final place.
 
-    ``grasp`` is the object's grasp pose where it is now; ``predicted_grasp`` holds its
-    approach and grasp poses translated by ``length`` along the push.
+    ``grasp`` is the object's grasp pose where it is now; ``predicted_grasp`` holds the
+    waypoints of its grasp (post-grasp, approach, grasp) translated by ``length`` along the
+    push. The post-grasp is part of it: a push that leaves an object where the arm can close
+    on it but not lift it (30 cm up at the far edge of the reach) strands the object there.
     """
     moved = _translated(grasp, length * geom.vector)
-    predicted = [(name, pose) for name, pose in grasp_waypoints(moved, table, cfg) if name != "post_grasp"]
+    predicted = list(grasp_waypoints(moved, table, cfg))
     return PushAction(
         obj.name,
         push_waypoints(geom, length, table, cfg),

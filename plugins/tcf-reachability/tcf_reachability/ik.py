@@ -5,9 +5,9 @@ values are radians in ``ArmModel.joint_names`` order; times are wall-clock secon
 
 What is checked (thesis Sec. 3.5 and Ch. 5): every waypoint of the action, in order: a
 grasp's ``post_grasp``, ``approach``, ``grasp``; a push's ``pre_push``, ``pushing``,
-``midway``, ``end``, ``post_push``, then (``check_predicted_grasp``) the object's
-``approach`` and ``grasp`` at its predicted final place, reported as ``predicted_approach``
-and ``predicted_grasp``. An action is feasible when every one of them has a solution.
+``midway``, ``end``, ``post_push``, then (``check_predicted_grasp``) the waypoints of the
+object's grasp at its predicted final place (``PushAction.predicted_grasp``: post-grasp,
+approach, grasp), reported as ``predicted_post_grasp``, ``predicted_approach``, ``predicted_grasp``. An action is feasible when every one of them has a solution.
 
 Continuity: each waypoint is seeded with the previous waypoint's solution (the first one
 with ``q_start``), so consecutive solutions belong to one arm posture and the executed

@@ -118,7 +118,9 @@ class StereoConfig:
     # depth-derived surface normal, v towards each camera, so the highlight moves between the
     # two views) added to the rendered image and clipped at 255 (saturated pixels).
     specular: bool = True
-    light_position: List[float] = field(default_factory=lambda: [0.2, 0.05, 1.2])  # point light in world (m)
+    # Point light in world (m): a ceiling lamp behind the robot base, placed so that a flat top 5 cm
+    # above the table mirrors it into the first camera near the clutter region's centre (x 0.52).
+    light_position: List[float] = field(default_factory=lambda: [-0.1, 0.0, 1.2])
     specular_strength: float = 1.5  # peak highlight in units of 255 DN (> 1 saturates a whole patch)
     shininess: float = 40.0  # Phong exponent: larger = smaller, sharper highlights
     gain: float = 1.0  # exposure / brightness multiplier on the rendered images (> 1 saturates bright surfaces)

@@ -458,6 +458,16 @@ except ImportError:  # pragma: no cover
     _Callback = object  # type: ignore[assignment,misc]
 
 
+def _quiet_ray() -> None:
+    """Shut a local Ray down before the aggregate is printed: Ray forwards the jobs' output to the
+    driver asynchronously, and lines arriving later would follow the result line."""
+    import sys
+
+    ray = sys.modules.get("ray")
+    if ray is not None and ray.is_initialized():
+        ray.shutdown()
+
+
 class AggregateCallback(_Callback):  # type: ignore[misc,valid-type]
     """Hydra callback (conf/bench.yaml): after a ``tcf-bench -m`` sweep, aggregate its clearing jobs.
 
@@ -478,6 +488,7 @@ class AggregateCallback(_Callback):  # type: ignore[misc,valid-type]
         except Exception as exc:  # never turn a finished sweep into a crash
             log.error("clearing: could not aggregate %s: %s", sweep_dir, exc)
             return
+        _quiet_ray()
         print(out["table"])
         log.info("clearing: aggregated %d episodes into %s", out["episodes"], out["results_md"])
         emit_result({"command": "tcf-bench", "bench": "clearing", "aggregate": True,

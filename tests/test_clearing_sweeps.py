@@ -91,3 +91,25 @@ def test_scene_sets_thesis_fig_7_1_and_a_user_folder(tcf_cli, tmp_path: Path) ->
     assert "give bench.arrangement from 0 to 2" in bad.stderr
     nowhere = tcf_cli("tcf-bench", "bench=clearing", "bench.scene_set=nowhere", f"hydra.run.dir={tmp_path / 'x'}")
     assert nowhere.returncode != 0 and "thesis_fig_7_1" in nowhere.stderr
+
+
+@pytest.mark.slow
+def test_episode_metrics_in_summary_json(tcf_cli, tmp_path: Path) -> None:
+    import json
+
+    run = tmp_path / "run"
+    out = tcf_cli("tcf", "strategy=reactive", "scene=thesis_fig_4_32", "loop.max_iterations=2", "loop.images=false",
+                  "output.images=false", "output.cloud=false", f"hydra.run.dir={run}", timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    summary = json.loads((run / "summary.json").read_text())
+    m = summary["metrics"]
+    assert summary["strategy"] == "reactive" and out.result["strategy"] == "reactive"
+    assert m["actions"] == m["grasps"] + m["pushes"] == summary["actions"]["grasp"] + summary["actions"]["push"]
+    assert 1 <= m["actions"] <= 2 and m["replans"] == 0  # the reactive strategy calls no planner
+    if m["grasps"]:
+        assert m["grasp_success_rate"] == round(summary["grasps_in_bin"] / m["grasps"], 4)
+    assert m["action_efficiency"] == round(m["objects_removed"] / m["actions"], 4)
+    assert m["completion"] is False and m["objects_lost"] == len(summary["objects_lost"]) + summary["out_of_reach"]
+    assert summary["sim_times"]["execution"] > 0 and summary["sim_times"]["planning"] == 0.0
+    trace = json.loads((run / "trace.json").read_text())
+    assert trace["iterations"][0]["decision"]["info"]["strategy"] == "reactive"

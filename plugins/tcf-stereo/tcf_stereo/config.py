@@ -107,10 +107,16 @@ class StereoConfig:
     sgbm_p2: int = 0
     sgbm_mode: str = "sgbm"  # sgbm (5 directions) | hh (8 directions, full-image DP) | sgbm_3way
     uniqueness_ratio: int = 10  # % margin the best match must win by
-    speckle_window_size: int = 100  # px; 0 disables the speckle filter
-    speckle_range: int = 2  # max disparity variation (px) within a speckle component
+    # Speckle filter: connected regions of fewer than speckle_window_size px (0: off) whose
+    # disparity varies by at most speckle_range px are removed. Off by default: on this scene set it
+    # punches holes into the steep side faces, which LCCP then splits off (first 8 quality scenes:
+    # 78.7% of the objects at IoU >= 0.5 without it, 73.8% with 100 px).
+    speckle_window_size: int = 0
+    speckle_range: int = 2
     disp12_max_diff: int = 1  # left-right consistency check (px); -1 disables
-    disparity_median: int = 0  # median filter on the disparity map: 0 (off), 3 or 5 px
+    # Median filter on the disparity map (0 off, 3 or 5 px): removes isolated wrong disparities and
+    # the sub-pixel ripple (mean IoU 0.661 against 0.638 without, same scenes).
+    disparity_median: int = 5
 
     # --- image formation: light, saturation and noise (Sec. 4.2.3) -----------------------
     # Specular highlights on bodies whose scene material is "specular": a Phong term

@@ -83,3 +83,37 @@ def test_specular_highlights_saturate_the_images_and_hurt_matching(pybullet_robo
     truth1 = pybullet_robot.render(sensor.rig.camera1(sensor.config))
     box = [i for i, n in truth1.body_names.items() if n == "box"][0]
     assert not ((sensor.last["raw1"] == 255).all(axis=2) & (truth1.segmentation == box)).any()
+
+
+def test_pybullet_textures_are_seeded_subtle_and_switchable(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """robot.textures (tcf-pybullet, for stereo): the table and the objects get a texture whose
+    mean is the body's colour; the same config gives the same pictures; textures=false is flat."""
+    from tcf.testing.sensor_contract import default_contract_scene
+    from tcf_pybullet.config import PybulletConfig
+
+    registry = discover()
+    scene = default_contract_scene()
+    camera = StereoConfig()
+    pictures = {}
+    for label, cfg in (("on", PybulletConfig(texture_dir=str(tmp_path))), ("again", PybulletConfig(texture_dir=str(tmp_path))),
+                       ("off", PybulletConfig(textures=False))):
+        robot = registry.create("robot", cfg, BuildContext(seed=0))
+        try:
+            robot.load_scene(scene)
+            sensor = _stereo(0)
+            pictures[label] = robot.render(sensor.rig.camera1(camera))
+        finally:
+            robot.close()
+    on, off = pictures["on"], pictures["off"]
+    np.testing.assert_array_equal(on.rgb, pictures["again"].rgb)
+    table = [i for i, n in on.body_names.items() if n == "table"][0]
+    mask = on.segmentation == table
+    grey_on = on.rgb[mask].astype(float).mean(axis=1)
+    grey_off = off.rgb[mask].astype(float).mean(axis=1)
+    # Flat shading varies slowly; the texture adds local contrast (4-neighbour differences).
+    def local(img: np.ndarray) -> float:
+        g = img.astype(float).mean(axis=2)
+        return float(np.median(np.abs(np.diff(g, axis=1))[mask[:, 1:] & mask[:, :-1]]))
+    assert local(on.rgb) > 2.0 > local(off.rgb) + 1.0, (local(on.rgb), local(off.rgb))
+    assert abs(grey_on.mean() - grey_off.mean()) < 0.08 * grey_off.mean()  # subtle: the mean colour stays
+    assert len(list(tmp_path.glob("*.png"))) >= 3  # table, bin, objects

@@ -5,8 +5,12 @@
 # sweep below). Every job's folder is named after its overrides, so rerunning the command after
 # an interruption redoes only the unfinished jobs; results.csv / results.md / *.png are written
 # into hydra.sweep.dir when the sweep ends (or: tcf-bench bench=clearing bench.aggregate=DIR).
+# The scene is `clutter` (the generator's own mix: stacks with probability 0.2, two clusters), not
+# `default` (one stack and two touching pairs at every size): with 3 objects the latter leaves
+# no object that any strategy can free.
 defaults:
   - override /bench: clearing
+  - override /scene: clutter
 
 bench:
   experiment: strategies

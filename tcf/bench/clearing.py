@@ -364,6 +364,7 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     written = []
     strategies = sorted({e["strategy"] for e in summary})
@@ -372,6 +373,7 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
         es = [e for e in summary if e["strategy"] == s]
         xs = [e["objects"] for e in es]
         ax.errorbar(xs, [e["actions"][0] for e in es], yerr=[e["actions"][1] for e in es], marker="o", capsize=3, label=s)
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("objects")
     ax.set_ylabel("actions per episode (mean ± std)")
     ax.legend()
@@ -410,6 +412,7 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
                 means.append(statistics.fmean(vals) if vals else 0.0)
             ax.bar(range(n_it), means, bottom=bottom, label=sub)
             bottom = [b + m for b, m in zip(bottom, means)]
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_title(f"{s}: time per iteration")
         ax.set_xlabel("iteration")
         ax.set_ylabel("wall-clock s (mean over episodes)")

@@ -117,6 +117,13 @@ class StereoConfig:
     # Median filter on the disparity map (0 off, 3 or 5 px): removes isolated wrong disparities and
     # the sub-pixel ripple (mean IoU 0.661 against 0.638 without, same scenes).
     disparity_median: int = 5
+    # Depth-edge filter (0: off): pixels within edge_band_px of a disparity step larger than
+    # edge_jump_px in a 3 x 3 neighbourhood are dropped. The matchers smear a step over about half a
+    # window, leaving points between an object's top and the table that LCCP splits off as pieces
+    # (default scene: 6 segments for 5 objects with the filter, 13 without). 1.5 px is a 1.2 cm step
+    # at 0.8 m, above the 0.2-0.4 px/px disparity gradient of the steep side faces.
+    edge_jump_px: float = 1.5
+    edge_band_px: int = 2
 
     # --- image formation: light, saturation and noise (Sec. 4.2.3) -----------------------
     # Specular highlights on bodies whose scene material is "specular": a Phong term

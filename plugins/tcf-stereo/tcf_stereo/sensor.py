@@ -308,6 +308,19 @@ class StereoSensor:
             disp[invalid] = 0.0
             disp = cv2.medianBlur(disp, k)
             invalid |= disp < self.min_disparity
+        jump = float(self.config.edge_jump_px)
+        if jump > 0:
+            # Depth-edge filter: block matching smears a disparity step over about half a window
+            # (foreground fattening), leaving points between an object's top and the table; drop
+            # the pixels within edge_band_px of a step larger than jump px in a 3 x 3 neighbourhood.
+            kernel = np.ones((3, 3), np.uint8)
+            hi = cv2.dilate(np.where(invalid, -1e4, disp).astype(np.float32), kernel)
+            lo = cv2.erode(np.where(invalid, 1e4, disp).astype(np.float32), kernel)
+            edge = ((hi - lo) > jump) & (hi > -1e3) & (lo < 1e3)
+            band = int(self.config.edge_band_px)
+            if band > 0:
+                edge = cv2.dilate(edge.astype(np.uint8), np.ones((2 * band + 1, 2 * band + 1), np.uint8)).astype(bool)
+            invalid |= edge
         disp[invalid] = np.nan
         return disp
 

@@ -55,7 +55,7 @@ class StereoConfig:
     # off-centre by default (a shifted sensor): (319.5, 239.5) puts the image's top 480 rows on
     # exactly the Kinect's 640 x 480 view; the 160 rows below are there because the vertical
     # disparity search leaves the bottom (min + num disparities) rows of the first image
-    # unmatched (about 156 rows by default). null: the image centre.
+    # unmatched (151 rows by default: disparities 24..151 px). null: the image centre.
     width: int = 640
     height: int = 640
     fov_deg: float = 58.5

@@ -3,8 +3,9 @@
 The pipeline of thesis Sec. 4.2.1-4.2.2, per capture:
 
 1. render both true cameras through the robot backend (``RobotBackend.render``);
-2. image formation (:mod:`tcf_stereo.imaging`): specular highlights on ``specular`` bodies,
-   exposure gain, saturation at 255, seeded Gaussian read noise;
+2. image formation (:mod:`tcf_stereo.imaging`): a textured floor where the renderer hit nothing
+   (:func:`floor_backdrop`), specular highlights on ``specular`` bodies, exposure gain,
+   saturation at 255, seeded Gaussian read noise;
 3. undistort + rectify both images with the *calibrated* model (``cv2.initUndistortRectifyMap``
    of M, D, R1/R2, P1/P2; ``cv2.remap``), then downscale by ``downscale`` (``cv2.INTER_AREA``;
    f and (cx, cy) scale with the images);
@@ -12,7 +13,8 @@ The pipeline of thesis Sec. 4.2.1-4.2.2, per capture:
    ``[f b / search_max_range, f b / min_range]`` (the working range and the backdrop floor). OpenCV matches along rows with the reference image as
    "left": a vertical rig's images are rotated by 90 degrees (and a rig whose second camera sits
    to the left or below is mirrored) so that the first camera's image is OpenCV's left image,
-   and the disparity map is turned back onto the first camera's pixel grid;
+   and the disparity map is turned back onto the first camera's pixel grid; post-filters: the
+   matcher's own (uniqueness, left-right check, speckles), a median, the depth-edge filter;
 5. ``cv2.reprojectImageTo3D`` with Q (rebuilt for the downscaled images), depth range filter,
    colour from the first rectified image.
 

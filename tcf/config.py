@@ -60,8 +60,12 @@ class LoopConfig:
     release_retries: int = 1  # after releasing, close to check the hand is empty; re-squeeze/open/tilt this often
     # A grasp is rejected (like an unreachable one, so the planner pushes instead) when the object is
     # wider across the closing direction than the gripper's opening minus this (m): such a box jams
-    # between the fingers and stays in the hand. Width: 2nd-98th percentile span of the segment.
+    # between the fingers and stays in the hand (tcf.action_checks).
     grasp_width_margin: float = 0.004
+    # A push is rejected (like an unreachable one) when it would tip its object over: mu h >= e / 2,
+    # h the push's height above the object's support, e its base depth along the push, mu this
+    # object-table friction (PyBullet's default scenes: 0.8 x 0.6 = 0.48). 0: off (tcf.action_checks).
+    push_tipping_friction: float = 0.5
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
     def __post_init__(self) -> None:
@@ -74,6 +78,10 @@ class LoopConfig:
         if self.max_iterations is not None and self.max_iterations < 1:
             raise ConfigError(f"loop.max_iterations must be >= 1 or null, got {self.max_iterations}",
                               "give loop.max_iterations=N (N >= 1) or loop.max_iterations=null")
+        if self.push_tipping_friction < 0 or self.grasp_width_margin < 0:
+            raise ConfigError(f"loop.push_tipping_friction ({self.push_tipping_friction}) and loop.grasp_width_margin "
+                              f"({self.grasp_width_margin} m) must not be negative",
+                              "give e.g. loop.push_tipping_friction=0.5 (0: off) and loop.grasp_width_margin=0.004")
         if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
             raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",
                               "give positive values (rad/s, s)")

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig
 
+from tcf.action_checks import PhysicalChecks
 from tcf.config import LoopConfig
 from tcf.execution import ExecutionParams, Executor, Outcome, classify
 from tcf.interfaces.strategy import DecisionProblem
@@ -116,51 +117,6 @@ class EpisodeSummary:
         out["sim_times"] = {k: round(v, 4) for k, v in self.sim_times.items()}
         out["metrics"] = self.metrics()
         return out
-
-
-class GraspWidthGuard:
-    """A reachability checker that first rejects grasps of objects as wide as the open gripper.
-
-    Why: the clutter scenes hold boxes up to 7 cm across their principal axis, the gripper
-    opens 7 cm, and a box that fits with a millimetre to spare jams diagonally between the
-    fingers and stays in the hand when they open (it then spoils every later grasp). The
-    object's extent along the grasp's closing direction (tool y, m) comes from its hull.
-    Rejected grasps become ``(ik_unfeasible_grasp o)`` like unreachable ones (Sec. 3.5), so
-    the planner pushes the object instead (which also separates two objects merged into one
-    wide segment).
-    """
-
-    def __init__(self, inner: Any, max_width: float) -> None:
-        self.inner = inner
-        self.max_width = float(max_width)
-        self.points: dict[str, np.ndarray] = {}
-
-    def width(self, action: Any) -> float | None:
-        """The object's extent (m) along the grasp's closing direction: the 2nd-98th percentile
-        span of its segment points (the hull's span grows with every flying pixel)."""
-        pts = self.points.get(action.obj)
-        pose = dict(action.waypoints).get("grasp")
-        if pts is None or pose is None or len(pts) < 10:
-            return None
-        lo, hi = np.percentile(pts @ pose.rotation[:, 1], [2.0, 98.0])
-        return float(hi - lo)
-
-    def too_wide(self, action: Any) -> str | None:
-        """Why ``action`` (a grasp) cannot take its object, or None."""
-        width = self.width(action) if action.kind == "grasp" and self.max_width > 0 else None
-        if width is None or width <= self.max_width:
-            return None
-        return (f"{action.obj} is {width * 100:.1f} cm across the closing direction; the open gripper takes "
-                f"{self.max_width * 100:.1f} cm (loop.grasp_width_margin)")
-
-    def check(self, action: Any, q_start: np.ndarray) -> Any:
-        """The inner checker's answer, unless the grasped object is wider than ``max_width``."""
-        from tcf.interfaces.reachability import ReachabilityResult
-
-        why = self.too_wide(action)
-        if why is not None:
-            return ReachabilityResult(False, failed_waypoint="grasp", reason=why)
-        return self.inner.check(action, q_start)
 
 
 def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> bool:
@@ -261,7 +217,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         reach = build("reachability", cfg, ctx, registry)
         strategy = build("strategy", cfg, ctx, registry)
         summary.strategy = str(cfg.strategy.name)
-        guard = GraspWidthGuard(reach, robot.arm.gripper.opening_width - lcfg.grasp_width_margin)
+        guard = PhysicalChecks(reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction)
         executor = Executor(robot, reach, ExecutionParams(
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
             carry_joint_speed=lcfg.carry_joint_speed,
@@ -358,13 +314,13 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
         _draw(run_dir, it, capture, perception, None, lcfg)
         return record
 
-    inner = reach.inner if isinstance(reach, GraspWidthGuard) else reach
+    inner = reach.inner if isinstance(reach, PhysicalChecks) else reach
     if hasattr(inner, "set_obstacles"):
         inner.set_obstacles([np.asarray(o.hull_vertices, float) for o in perception.objects])
-    if isinstance(reach, GraspWidthGuard):
+    if isinstance(reach, PhysicalChecks):
         # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
         # and pushing it (the planner's answer to the rejected grasp) separates them.
-        reach.points = {o.name: np.asarray(o.points, float) for o in perception.objects}
+        reach.update(perception.objects, perception.plane, state.state.facts)
     decision: Decision = strategy.decide(DecisionProblem(
         state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
         lcfg.relational_subgoals))

@@ -1,0 +1,125 @@
+"""Physical pre-checks of an action, run before the reachability plugin (lazy, first action only).
+
+The thesis checks only kinematics (IK) lazily. Two failures that the symbolic state cannot
+see made clutter episodes fail in simulation, so :class:`PhysicalChecks` rejects such an
+action the way an unreachable one is rejected: the result is infeasible, the backtracking
+adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and replans.
+
+* Grasp width: a box that fits the open gripper with a millimetre to spare jams diagonally
+  between the fingers and stays in the hand when they open (it then spoils every later
+  grasp). The object's extent along the grasp's closing direction (tool y) is the 2nd-98th
+  percentile span of its segment points (a hull grows with every flying pixel); grasps wider
+  than the opening minus ``loop.grasp_width_margin`` are rejected.
+* Push tipping: the fingers touch the object's rear face from their tips up to its top (the
+  palm stays above the top, Sec. 5.1), so on a tall, thin object the push acts high. Quasi-
+  statically a box of base depth ``e`` along the push slides without tipping over its front
+  edge while ``mu * h < e / 2``, with ``h`` the height of the push's line of action above the
+  object's support and ``mu`` the object-table friction; the middle of the contact band is
+  taken as ``h``. Pushes with ``mu * h >= e / 2`` are rejected (``loop.push_tipping_friction``;
+  0 turns the check off). A toppled box lies on its side, usually too wide to grasp.
+
+Frames and units: ``world``, metres.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from tcf.gripper import GripperParams
+from tcf.interfaces.reachability import ReachabilityResult
+from tcf.objects import ObjectModel
+from tcf.plane import Plane
+
+
+class PhysicalChecks:
+    """A reachability checker that first applies the grasp-width and push-tipping checks.
+
+    Call :meth:`update` with the iteration's perception every iteration, before the first ``check``.
+    """
+
+    def __init__(self, inner: Any, gripper: GripperParams, grasp_width_margin: float,
+                 push_tipping_friction: float) -> None:
+        """``inner``: the reachability plugin; ``gripper``: the arm's gripper (m);
+        ``grasp_width_margin`` (m) and ``push_tipping_friction`` (-, 0: off): see the module."""
+        self.inner = inner
+        self.gripper = gripper
+        self.max_width = float(gripper.opening_width - grasp_width_margin)
+        self.friction = float(push_tipping_friction)
+        self.points: dict[str, np.ndarray] = {}
+        self.objects: dict[str, ObjectModel] = {}
+        self.supports: dict[str, float] = {}
+        self.table: Plane | None = None
+
+    def update(self, objects: list[ObjectModel], table: Plane, facts: set[tuple[str, ...]]) -> None:
+        """This iteration's object models, table plane and symbolic facts (for the ``on`` supports)."""
+        self.objects = {o.name: o for o in objects}
+        self.points = {o.name: np.asarray(o.points, float) for o in objects}
+        self.table = table
+        tops = {o.name: float(o.top_height) for o in objects}
+        self.supports = {}
+        for fact in facts:
+            if fact[0] == "on" and fact[2] in tops:
+                self.supports[fact[1]] = max(self.supports.get(fact[1], 0.0), tops[fact[2]])
+
+    def width(self, action: Any) -> float | None:
+        """The object's extent (m) along a grasp's closing direction (tool y), or None without data."""
+        pts = self.points.get(action.obj)
+        pose = dict(action.waypoints).get("grasp")
+        if pts is None or pose is None or len(pts) < 10:
+            return None
+        lo, hi = np.percentile(pts @ pose.rotation[:, 1], [2.0, 98.0])
+        return float(hi - lo)
+
+    def too_wide(self, action: Any) -> str | None:
+        """Why a grasp ``action`` cannot take its object, or None."""
+        width = self.width(action) if action.kind == "grasp" and self.max_width > 0 else None
+        if width is None or width <= self.max_width:
+            return None
+        return (f"{action.obj} is {width * 100:.1f} cm across the closing direction; the open gripper takes "
+                f"{self.max_width * 100:.1f} cm (loop.grasp_width_margin)")
+
+    def tipping(self, action: Any) -> tuple[float, float] | None:
+        """``(h, e)`` of a push (m): line-of-action height above the object's support and base
+        depth along the push (span of the top surface, which a box's base equals); None without data."""
+        obj = self.objects.get(action.obj)
+        pose = dict(action.waypoints).get("pushing")
+        end = dict(action.waypoints).get("end")
+        if obj is None or pose is None or end is None or self.table is None or len(obj.top_points) < 10:
+            return None
+        support = self.supports.get(action.obj, 0.0)
+        top = float(np.median(self.table.signed_distance(np.asarray(obj.top_points, float))))  # top_height is the highest (noisy) point
+        # The fingertips are closing_point_to_tip beyond the closing point along the approach (tool z).
+        tip = float(self.table.signed_distance((pose.translation + self.gripper.closing_point_to_tip
+                                                * pose.rotation[:, 2])[None])[0])
+        lo = max(tip, support)
+        direction = np.asarray(end.translation - pose.translation, float)
+        direction = direction - (direction @ self.table.normal) * self.table.normal
+        norm = np.linalg.norm(direction)
+        if top <= lo or norm < 1e-9:
+            return None
+        lo_e, hi_e = np.percentile(np.asarray(obj.top_points, float) @ (direction / norm), [2.0, 98.0])
+        return 0.5 * (lo + top) - support, float(hi_e - lo_e)
+
+    def tips_over(self, action: Any) -> str | None:
+        """Why a push ``action`` would topple its object, or None."""
+        if action.kind != "push" or self.friction <= 0:
+            return None
+        he = self.tipping(action)
+        if he is None or self.friction * he[0] < he[1] / 2:
+            return None
+        h, e = he
+        return (f"pushing {action.obj} along {action.direction} would tip it over: the push acts {h * 100:.1f} cm "
+                f"above its support, its base is {e * 100:.1f} cm deep along the push "
+                f"(tips when mu h >= e / 2, mu = {self.friction}, loop.push_tipping_friction)")
+
+    def check(self, action: Any, q_start: np.ndarray) -> ReachabilityResult:
+        """Infeasible with the reason when a check fails, otherwise the inner checker's answer."""
+        why = self.too_wide(action)
+        if why is not None:
+            return ReachabilityResult(False, failed_waypoint="grasp", reason=why)
+        why = self.tips_over(action)
+        if why is not None:
+            return ReachabilityResult(False, failed_waypoint="pushing", reason=why)
+        return self.inner.check(action, q_start)

@@ -1,0 +1,91 @@
+"""The physical pre-checks (tcf.action_checks): grasp width and push tipping, on modelled boxes (world, m)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tcf.action_checks import PhysicalChecks
+from tcf.gripper import GripperParams
+from tcf.interfaces.reachability import ReachabilityResult
+from tcf.objects import DIRECTIONS
+from tcf.registry import discover
+from tcf.scenes.spec import ObjectSpec
+from tcf.state import StateConfig, generate_state
+from tcf.state.from_scene import object_models_from_specs, table_plane
+
+TABLE = table_plane(0.0)
+
+
+class Feasible:
+    """An inner checker that accepts everything and counts its calls."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def check(self, action, q_start):  # noqa: ANN001, ANN201
+        self.calls += 1
+        return ReachabilityResult(True)
+
+
+def box(name: str, size, xy, z0: float = 0.0) -> ObjectSpec:
+    return ObjectSpec(name=name, shape="box", size=list(size), position=[xy[0], xy[1], z0 + size[2] / 2])
+
+
+def checks_for(specs, friction: float = 0.5, margin: float = 0.004):
+    pytest.importorskip("tcf_coal", exc_type=ModuleNotFoundError)
+    objs = object_models_from_specs(specs)
+    res = generate_state(objs, TABLE, discover().create("collision", {"name": "coal"}), StateConfig())
+    inner = Feasible()
+    pc = PhysicalChecks(inner, GripperParams(), margin, friction)
+    pc.update(objs, TABLE, res.state.facts)
+    return pc, res, inner, objs
+
+
+def across_and_along(objs, res, name: str = "o0"):
+    """The pushes of ``name`` across its 4 cm width and along its 10 cm length."""
+    y = {d: abs(objs[0].direction(d)[1]) for d in DIRECTIONS}
+    across = [res.pushes[(name, d)] for d in DIRECTIONS if y[d] > 0.9]
+    along = [res.pushes[(name, d)] for d in DIRECTIONS if y[d] < 0.1]
+    return across, along
+
+
+def test_a_tall_thin_box_tips_when_pushed_across_its_width_not_along_its_length():
+    pc, res, inner, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])])
+    across, along = across_and_along(objs, res)
+    assert len(across) == 2 and len(along) == 2
+    for act in across:
+        h, e = pc.tipping(act)
+        assert e == pytest.approx(0.04, abs=0.004)
+        # fingertips 4.5 cm below the 5 mm palm clearance over the top: contact 6 .. 10 cm
+        assert h == pytest.approx(0.08, abs=0.005)
+        result = pc.check(act, np.zeros(7))
+        assert not result.feasible and result.failed_waypoint == "pushing"
+        assert "tip it over" in result.reason and "loop.push_tipping_friction" in result.reason
+    for act in along:
+        assert pc.check(act, np.zeros(7)).feasible
+    assert inner.calls == 2  # only the feasible ones reach the reachability plugin
+
+
+def test_a_low_box_never_tips_and_friction_zero_turns_the_check_off():
+    pc, res, _, _ = checks_for([box("low", [0.10, 0.04, 0.04], [0.5, 0.0])])
+    assert all(pc.tips_over(res.pushes[("o0", d)]) is None for d in DIRECTIONS)
+    pc, res, _, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])], friction=0.0)
+    assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
+
+
+def test_a_stacked_box_is_measured_from_its_support():
+    """A 4 cm cube on a 6 cm box: the push acts about 4 cm above the box top, not 8 cm above the table."""
+    pc, res, _, objs = checks_for([box("base", [0.10, 0.10, 0.06], [0.5, 0.0]),
+                                   box("top", [0.04, 0.04, 0.04], [0.5, 0.0], z0=0.06)])
+    top = next(o.name for o in objs if o.top_height > 0.09)
+    assert pc.supports[top] == pytest.approx(0.06, abs=0.003)
+    h, _ = pc.tipping(res.pushes[(top, "dir1")])
+    assert 0.0 < h < 0.04
+
+
+def test_grasps_wider_than_the_open_gripper_minus_the_margin_are_rejected():
+    pc, res, _, _ = checks_for([box("wide", [0.10, 0.068, 0.05], [0.5, 0.0]), box("ok", [0.10, 0.05, 0.05], [0.5, 0.2])])
+    wide = pc.check(res.grasps["o0"], np.zeros(7))
+    assert not wide.feasible and wide.failed_waypoint == "grasp" and "loop.grasp_width_margin" in wide.reason
+    assert pc.check(res.grasps["o1"], np.zeros(7)).feasible

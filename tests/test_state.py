@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from tcf.objects import DIRECTIONS
+from tcf.pose import Pose
 from tcf.registry import discover
 from tcf.scenes.resolve import load_scene_file
 from tcf.scenes.spec import ObjectSpec
@@ -215,7 +216,8 @@ def test_push_lengths_are_steps_and_make_the_object_graspable(checker):
                 assert act.length == length and act.cost == res.push_costs[(o.name, d)] >= 1
                 if (o.name, d) in res.exhausted:
                     continue
-                grasp = dict(act.predicted_grasp)["grasp"]
+                now = dict(res.grasps[o.name].waypoints)["grasp"]
+                grasp = Pose(now.rotation, now.translation + length * o.direction(d), now.frame)
                 skip = {i, *res.push_results[(o.name, d)].blockers, *res.on.supports[i]}
                 assert _clearance(checker, objs, grasp, skip) >= cfg.grasp_clearance - DIST_TOL
 

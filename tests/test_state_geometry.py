@@ -193,7 +193,7 @@ def test_push_waypoints_and_predicted_grasp():
     assert all(np.allclose(p.rotation, geo.pushing_pose.rotation) for _, p in act.waypoints)
     pred = dict(act.predicted_grasp)
     assert list(pred) == ["post_grasp", "approach", "grasp"]
-    assert np.allclose(pred["grasp"].translation, grasp.translation + 0.09 * d)
+    assert np.allclose(pred["grasp"].translation, grasp.translation + (0.09 + cfg.predicted_overshoot) * d)
     # the thesis's literal end point: the closing point at the object centroid + length
     literal = dict(push_waypoints(geo, 0.09, TABLE, StateConfig(end_at_centroid=True)))
     assert np.allclose(literal["end"].translation[:2], (o.centroid + 0.09 * d)[:2])

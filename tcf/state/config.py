@@ -59,6 +59,10 @@ class StateConfig:
     # --- grasp poses (Sec. 5.2) --------------------------------------------------------------
     closing_depth: float = 0.0225  # closing point below the top-surface centroid, along the approach (m)
     approach_distance: float = 0.10  # approach pose: the grasp pose this far back along the approach (m)
+    # A push's predicted grasp (checked for reach, Sec. 3.5) is placed this much further along the
+    # push than its length: pushed objects slide on (PyBullet clutter: 6 cm pushes moved objects
+    # 7.3-8.3 cm), and an object left just past the edge of the reach cannot be grasped or pulled back.
+    predicted_overshoot: float = 0.02
     lift_height: float = 0.30  # post-grasp / pre-push / post-push: this far up along the table normal (m)
     # Approach along the third principal direction of the top surface (thesis), unless it is
     # tilted more than this from the table normal; then straight down (-n).
@@ -101,7 +105,7 @@ class StateConfig:
         if not 0.0 <= self.on_min_fraction <= 1.0:
             problems.append(f"state.on_min_fraction must be in [0, 1], got {self.on_min_fraction}")
         for key in ("grasp_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
-                    "push_contact_tolerance"):
+                    "push_contact_tolerance", "predicted_overshoot"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")
         if not self.on_reference_density > 0.0 or (self.cloud_density is not None and not self.cloud_density > 0.0):

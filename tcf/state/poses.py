@@ -250,11 +250,11 @@ def push_action(
     """The :class:`PushAction`: waypoints, length, cost and the predicted grasp at the final place.
 
     ``grasp`` is the object's grasp pose where it is now; ``predicted_grasp`` holds the
-    waypoints of its grasp (post-grasp, approach, grasp) translated by ``length`` along the
-    push. The post-grasp is part of it: a push that leaves an object where the arm can close
+    waypoints of its grasp (post-grasp, approach, grasp) translated by ``length`` plus
+    ``cfg.predicted_overshoot`` along the push. The post-grasp is part of it: a push that leaves an object where the arm can close
     on it but not lift it (30 cm up at the far edge of the reach) strands the object there.
     """
-    moved = _translated(grasp, length * geom.vector)
+    moved = _translated(grasp, (length + cfg.predicted_overshoot) * geom.vector)
     predicted = list(grasp_waypoints(moved, table, cfg))
     return PushAction(
         obj.name,

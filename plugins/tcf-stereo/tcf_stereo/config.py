@@ -113,7 +113,12 @@ class StereoConfig:
     # 78.7% of the objects at IoU >= 0.5 without it, 73.8% with 100 px).
     speckle_window_size: int = 0
     speckle_range: int = 2
-    disp12_max_diff: int = 1  # left-right consistency check (px); -1 disables
+    disp12_max_diff: int = 1  # OpenCV's left-right consistency check (px); -1 disables
+    # Full cross-check (px, 0: off): a second match with the second image as the reference; a pixel
+    # is kept when the pixel it maps to maps back within this. Costs a second matching pass; removes
+    # the pixels the second camera cannot see, which otherwise get false depths (e.g. the floor
+    # behind the arm's base: phantom points 30 cm above the table).
+    cross_check_px: float = 1.0
     # Median filter on the disparity map (0 off, 3 or 5 px): removes isolated wrong disparities and
     # the sub-pixel ripple (mean IoU 0.661 against 0.638 without, same scenes).
     disparity_median: int = 5

@@ -53,6 +53,8 @@ def check_config(cfg: StereoConfig) -> None:
         problems.append(f"sensor.sgbm_mode must be sgbm, hh or sgbm_3way, got {cfg.sgbm_mode!r}")
     if cfg.disparity_median not in (0, 1, 3, 5):
         problems.append(f"sensor.disparity_median must be 0 (off), 3 or 5, got {cfg.disparity_median}")
+    if cfg.cross_check_px < 0:
+        problems.append(f"sensor.cross_check_px must be >= 0 (px, 0 = off), got {cfg.cross_check_px}")
     if cfg.edge_jump_px < 0 or cfg.edge_band_px < 0:
         problems.append("sensor.edge_jump_px (px, 0 = off) and sensor.edge_band_px (px) must be >= 0")
     if cfg.downscale < 1:

@@ -14,7 +14,8 @@ The pipeline of thesis Sec. 4.2.1-4.2.2, per capture:
    "left": a vertical rig's images are rotated by 90 degrees (and a rig whose second camera sits
    to the left or below is mirrored) so that the first camera's image is OpenCV's left image,
    and the disparity map is turned back onto the first camera's pixel grid; post-filters: the
-   matcher's own (uniqueness, left-right check, speckles), a median, the depth-edge filter;
+   matcher's own (uniqueness, left-right check, speckles), a cross-check against a second match
+   with the second image as the reference, a median, the depth-edge filter;
 5. ``cv2.reprojectImageTo3D`` with Q (rebuilt for the downscaled images), depth range filter,
    colour from the first rectified image.
 
@@ -297,12 +298,27 @@ class StereoSensor:
         """(H, W) float32 disparity (px, > 0) on the first rectified image's grid, NaN where unmatched."""
         import cv2
 
-        g1 = cv2.cvtColor(rect1, cv2.COLOR_RGB2GRAY)
-        g2 = cv2.cvtColor(rect2, cv2.COLOR_RGB2GRAY)
-        raw = self.matcher.compute(_turn(g1, self._orient), _turn(g2, self._orient))
-        raw = _unturn(raw, self._orient)
-        disp = raw.astype(np.float32) / 16.0
+        g1 = _turn(cv2.cvtColor(rect1, cv2.COLOR_RGB2GRAY), self._orient)
+        g2 = _turn(cv2.cvtColor(rect2, cv2.COLOR_RGB2GRAY), self._orient)
+        raw = self.matcher.compute(g1, g2)
         invalid = raw < self.min_disparity * 16
+        tol = float(self.config.cross_check_px)
+        if tol > 0:
+            # Cross-check: match again with the second image as the reference (both images mirrored,
+            # so it is OpenCV's left one) and keep a pixel only when the second image's pixel it
+            # maps to maps back within tol px. Unlike OpenCV's own disp12MaxDiff test, this catches
+            # the pixels the second camera cannot see (occluded behind a nearer surface).
+            back = cv2.flip(self.matcher.compute(cv2.flip(g2, 1), cv2.flip(g1, 1)), 1)
+            d = raw.astype(np.float32) / 16.0
+            h, w = raw.shape
+            target = np.rint(np.arange(w, dtype=np.float32)[None, :] - d).astype(np.int64)
+            inside = (target >= 0) & (target < w) & ~invalid
+            d_back = np.take_along_axis(back, np.clip(target, 0, w - 1), axis=1)
+            ok = inside & (d_back >= self.min_disparity * 16) & (np.abs(d_back.astype(np.float32) / 16.0 - d) <= tol)
+            invalid |= ~ok
+        raw = _unturn(raw, self._orient)
+        invalid = _unturn(invalid.astype(np.uint8), self._orient).astype(bool)
+        disp = raw.astype(np.float32) / 16.0
         k = int(self.config.disparity_median)
         if k > 1:
             # Median post-filter (float32: 3 or 5 px): removes isolated wrong disparities and

@@ -109,8 +109,9 @@ class StereoConfig:
     uniqueness_ratio: int = 10  # % margin the best match must win by
     # Speckle filter: connected regions of fewer than speckle_window_size px (0: off) whose
     # disparity varies by at most speckle_range px are removed. Off by default: on this scene set it
-    # punches holes into the steep side faces, which LCCP then splits off (first 8 quality scenes:
-    # 78.7% of the objects at IoU >= 0.5 without it, 73.8% with 100 px).
+    # punches holes into the steep side faces, which LCCP then splits off (first 8 quality scenes,
+    # before the edge filter and the cross-check existed: 78.7% of the objects at IoU >= 0.5
+    # without it, 73.8% with 100 px).
     speckle_window_size: int = 0
     speckle_range: int = 2
     disp12_max_diff: int = 1  # OpenCV's left-right consistency check (px); -1 disables
@@ -120,13 +121,14 @@ class StereoConfig:
     # behind the arm's base: phantom points 30 cm above the table).
     cross_check_px: float = 1.0
     # Median filter on the disparity map (0 off, 3 or 5 px): removes isolated wrong disparities and
-    # the sub-pixel ripple (mean IoU 0.661 against 0.638 without, same scenes).
+    # the sub-pixel ripple (mean IoU 0.661 against 0.638 without, same scenes and conditions).
     disparity_median: int = 5
     # Depth-edge filter (0: off): pixels within edge_band_px of a disparity step larger than
     # edge_jump_px in a 3 x 3 neighbourhood are dropped. The matchers smear a step over about half a
     # window, leaving points between an object's top and the table that LCCP splits off as pieces
-    # (default scene: 6 segments for 5 objects with the filter, 13 without). 1.5 px is a 1.2 cm step
-    # at 0.8 m, above the 0.2-0.4 px/px disparity gradient of the steep side faces.
+    # (default scene, before the cross-check: 6 segments for 5 objects with the filter, 13
+    # without). 1.5 px is a 1.2 cm step at 0.8 m, above the 0.2-0.4 px/px disparity gradient of the
+    # steep side faces.
     edge_jump_px: float = 1.5
     edge_band_px: int = 2
 

@@ -10,6 +10,11 @@ adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and re
   grasp). The object's extent along the grasp's closing direction (tool y) is the 2nd-98th
   percentile span of its segment points (a hull grows with every flying pixel); grasps wider
   than the opening minus ``loop.grasp_width_margin`` are rejected.
+* Grip depth: the grasp's fingertips are kept above the top of the object's supports (Sec.
+  5.2); when a wrong ``on`` (an over-segmented object's pieces overlap) raises them to the
+  object's own top, the gripper closes on air, again and again. Grasps whose fingers would
+  hold less than ``loop.min_grip_depth`` of the object (fingertip to the median height of its
+  top surface) are rejected.
 * Push tipping: the fingers touch the object's rear face from their tips up to its top (the
   palm stays above the top, Sec. 5.1), so on a tall, thin object the push acts high. Quasi-
   statically a box of base depth ``e`` along the push slides without tipping over its front
@@ -40,13 +45,15 @@ class PhysicalChecks:
     """
 
     def __init__(self, inner: Any, gripper: GripperParams, grasp_width_margin: float,
-                 push_tipping_friction: float) -> None:
+                 push_tipping_friction: float, min_grip_depth: float = 0.01) -> None:
         """``inner``: the reachability plugin; ``gripper``: the arm's gripper (m);
-        ``grasp_width_margin`` (m) and ``push_tipping_friction`` (-, 0: off): see the module."""
+        ``grasp_width_margin`` (m), ``push_tipping_friction`` (-, 0: off) and ``min_grip_depth``
+        (m, 0: off): see the module."""
         self.inner = inner
         self.gripper = gripper
         self.max_width = float(gripper.opening_width - grasp_width_margin)
         self.friction = float(push_tipping_friction)
+        self.min_grip_depth = float(min_grip_depth)
         self.points: dict[str, np.ndarray] = {}
         self.objects: dict[str, ObjectModel] = {}
         self.supports: dict[str, float] = {}
@@ -80,6 +87,34 @@ class PhysicalChecks:
         return (f"{action.obj} is {width * 100:.1f} cm across the closing direction; the open gripper takes "
                 f"{self.max_width * 100:.1f} cm (loop.grasp_width_margin)")
 
+    def _top(self, obj: ObjectModel) -> float:
+        """Height (m) of the object's top surface above the table: the median of its top points
+        (``top_height`` is the highest, noisiest point)."""
+        return float(np.median(self.table.signed_distance(np.asarray(obj.top_points, float))))
+
+    def _tip_height(self, pose: Any) -> float:
+        """Height (m) above the table of the fingertips of the tool at ``pose``: they are
+        ``closing_point_to_tip`` beyond the closing point along the approach (tool z)."""
+        tip = pose.translation + self.gripper.closing_point_to_tip * pose.rotation[:, 2]
+        return float(self.table.signed_distance(tip[None])[0])
+
+    def grip_depth(self, action: Any) -> float | None:
+        """How much of the object (m) a grasp's fingers hold: its top minus the fingertips'
+        height, at most the finger length; None without data."""
+        obj = self.objects.get(action.obj)
+        pose = dict(action.waypoints).get("grasp")
+        if obj is None or pose is None or self.table is None or len(obj.top_points) < 10:
+            return None
+        return min(self._top(obj) - self._tip_height(pose), self.gripper.finger_height)
+
+    def too_shallow(self, action: Any) -> str | None:
+        """Why a grasp ``action`` would close (nearly) above its object, or None."""
+        depth = self.grip_depth(action) if action.kind == "grasp" and self.min_grip_depth > 0 else None
+        if depth is None or depth >= self.min_grip_depth:
+            return None
+        return (f"the fingers would hold only {max(depth, 0.0) * 100:.1f} cm of {action.obj} (the grasp is raised "
+                f"above its supports' top); at least {self.min_grip_depth * 100:.1f} cm needed (loop.min_grip_depth)")
+
     def tipping(self, action: Any) -> tuple[float, float] | None:
         """``(h, e)`` of a push (m): line-of-action height above the object's support and base
         depth along the push (span of the top surface, which a box's base equals); None without data."""
@@ -89,11 +124,8 @@ class PhysicalChecks:
         if obj is None or pose is None or end is None or self.table is None or len(obj.top_points) < 10:
             return None
         support = self.supports.get(action.obj, 0.0)
-        top = float(np.median(self.table.signed_distance(np.asarray(obj.top_points, float))))  # top_height is the highest (noisy) point
-        # The fingertips are closing_point_to_tip beyond the closing point along the approach (tool z).
-        tip = float(self.table.signed_distance((pose.translation + self.gripper.closing_point_to_tip
-                                                * pose.rotation[:, 2])[None])[0])
-        lo = max(tip, support)
+        top = self._top(obj)
+        lo = max(self._tip_height(pose), support)
         direction = np.asarray(end.translation - pose.translation, float)
         direction = direction - (direction @ self.table.normal) * self.table.normal
         norm = np.linalg.norm(direction)
@@ -116,7 +148,7 @@ class PhysicalChecks:
 
     def check(self, action: Any, q_start: np.ndarray) -> ReachabilityResult:
         """Infeasible with the reason when a check fails, otherwise the inner checker's answer."""
-        why = self.too_wide(action)
+        why = self.too_wide(action) or self.too_shallow(action)
         if why is not None:
             return ReachabilityResult(False, failed_waypoint="grasp", reason=why)
         why = self.tips_over(action)

@@ -66,6 +66,9 @@ class LoopConfig:
     # h the push's height above the object's support, e its base depth along the push, mu this
     # object-table friction (PyBullet's default scenes: 0.8 x 0.6 = 0.48). 0: off (tcf.action_checks).
     push_tipping_friction: float = 0.5
+    # A grasp is rejected when its fingers would hold less than this of the object (m): the
+    # fingertips are kept above the object's supports, and a wrong `on` raises them over its top.
+    min_grip_depth: float = 0.01
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
     def __post_init__(self) -> None:
@@ -78,10 +81,11 @@ class LoopConfig:
         if self.max_iterations is not None and self.max_iterations < 1:
             raise ConfigError(f"loop.max_iterations must be >= 1 or null, got {self.max_iterations}",
                               "give loop.max_iterations=N (N >= 1) or loop.max_iterations=null")
-        if self.push_tipping_friction < 0 or self.grasp_width_margin < 0:
-            raise ConfigError(f"loop.push_tipping_friction ({self.push_tipping_friction}) and loop.grasp_width_margin "
-                              f"({self.grasp_width_margin} m) must not be negative",
-                              "give e.g. loop.push_tipping_friction=0.5 (0: off) and loop.grasp_width_margin=0.004")
+        if self.push_tipping_friction < 0 or self.grasp_width_margin < 0 or self.min_grip_depth < 0:
+            raise ConfigError(f"loop.push_tipping_friction ({self.push_tipping_friction}), loop.grasp_width_margin "
+                              f"({self.grasp_width_margin} m) and loop.min_grip_depth ({self.min_grip_depth} m) "
+                              "must not be negative",
+                              "give e.g. loop.push_tipping_friction=0.5 (0: off), loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01")
         if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
             raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",
                               "give positive values (rad/s, s)")

@@ -217,7 +217,8 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         reach = build("reachability", cfg, ctx, registry)
         strategy = build("strategy", cfg, ctx, registry)
         summary.strategy = str(cfg.strategy.name)
-        guard = PhysicalChecks(reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction)
+        guard = PhysicalChecks(reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction,
+                               lcfg.min_grip_depth)
         executor = Executor(robot, reach, ExecutionParams(
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
             carry_joint_speed=lcfg.carry_joint_speed,

@@ -113,6 +113,32 @@ def test_a_stretched_hull_does_not_make_a_neighbour_on_it():
     b.projected = np.vstack([b.projected, flying * [1, 1, 0]])
     b.hull_vertices = np.vstack([b.hull_vertices, flying, flying * [1, 1, 0]])
     table = table_plane(0.0)
-    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0))
+    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=None))
     assert thesis.facts == {("on", "o0", "o1")} and 0.05 < thesis.counts[0, 1] / len(objs[0].projected) < 0.15
     assert on_relations(objs, table, StateConfig()).facts == set()
+    # each rule alone rejects it: the share, and the heights (o0's 5 cm top is below o1's 8 cm top)
+    assert on_relations(objs, table, StateConfig(on_height_margin=None)).facts == set()
+    assert on_relations(objs, table, StateConfig(on_min_fraction=0.0)).facts == set()
+
+
+def test_an_object_lower_than_a_taller_neighbour_is_not_on_it_but_a_stacked_one_is():
+    """A 3 cm box on an 8 cm base beside a 9.5 cm box whose (bloated) hull covers half of it."""
+    specs = [
+        ObjectSpec(name="base", size=[0.14, 0.05, 0.08], position=[0.5, 0.0, 0.04]),
+        ObjectSpec(name="top", size=[0.05, 0.04, 0.03], position=[0.5, 0.0, 0.095]),
+        ObjectSpec(name="tall", size=[0.11, 0.055, 0.095], position=[0.5, 0.055, 0.0475]),
+    ]
+    objs = object_models_from_specs(specs, 0.0, 40_000.0)
+    top, tall = objs[1], objs[2]
+    # the camera also sees the small box's front face, down to the base's top at 8 cm
+    front = np.array([[x, -0.02, z] for x in np.linspace(0.48, 0.52, 9) for z in np.linspace(0.081, 0.109, 8)])
+    top.points = np.vstack([top.points, front])
+    top.projected = np.vstack([top.projected, front * [1, 1, 0]])
+    bleed = np.array([[x, y, 0.095] for x in (0.48, 0.52) for y in (-0.005, 0.0)])  # flying pixels over "top"
+    tall.points = np.vstack([tall.points, bleed])
+    tall.projected = np.vstack([tall.projected, bleed * [1, 1, 0]])
+    tall.hull_vertices = np.vstack([tall.hull_vertices, bleed, bleed * [1, 1, 0]])
+    table = table_plane(0.0)
+    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=None))
+    assert ("on", "o1", "o2") in thesis.facts
+    assert on_relations(objs, table, StateConfig(on_min_fraction=0.0)).facts == {("on", "o1", "o0")}

@@ -55,6 +55,12 @@ class StateConfig:
     # a hull over a neighbour: 4 false (on ..) with 11-32 % of the neighbour's points inside,
     # true stacks 22-100 %. 0.15 drops half the false ones and no true one; 0 is the thesis rule.
     on_min_fraction: float = 0.15
+    # (on i j) also needs i's points to stay above j's top: their 2nd-percentile height at least j's
+    # top (median top-point height) minus this (m). A touching taller neighbour's hull bleeds over i
+    # and gave (on i j), which raised i's grasp over its own top. On 16 Kinect + LCCP clutter scenes
+    # with a stack each, 0.003-0.01 drop one false `on` of 4 and no true one; 0 drops 2 true ones.
+    # None: the thesis rule only.
+    on_height_margin: float | None = 0.003
 
     # --- grasp poses (Sec. 5.2) --------------------------------------------------------------
     closing_depth: float = 0.0225  # closing point below the top-surface centroid, along the approach (m)

@@ -84,6 +84,9 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     C_Pi the 2D convex hull of P_i. A point is inside a hull when it lies at least
     ``cfg.on_margin`` inside it; counts are compared with the threshold as areas (see
     :class:`StateConfig`), and at least ``cfg.on_min_fraction`` of P_i must be inside C_Pj.
+    Beyond Eq. 4.4.1, i can only rest on j when its points do not reach far below j's top: the
+    2nd-percentile height of i's points must be at least j's top (median of its top points)
+    minus ``cfg.on_height_margin`` (a tall neighbour whose hull bleeds over i is not under it).
     Pairs whose 2D bounding boxes or hulls do not overlap cost no point test.
     """
     n_obj = len(objects)
@@ -151,6 +154,12 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     # on[i, j]: P_j barely in C_Pi, P_i well inside C_Pj (and a fair share of it)
     on = (areas.T < th) & (areas > th) & (share >= cfg.on_min_fraction)
     np.fill_diagonal(on, False)
+    if cfg.on_height_margin is not None and np.any(on):
+        heights = [table.signed_distance(np.asarray(o.points, float).reshape(-1, 3)) for o in objects]
+        low = np.array([np.percentile(h, 2.0) if len(h) else np.inf for h in heights])
+        tops = np.array([np.median(table.signed_distance(np.asarray(o.top_points, float).reshape(-1, 3)))
+                         if len(o.top_points) else -np.inf for o in objects])
+        on &= low[:, None] >= tops[None, :] - cfg.on_height_margin
     facts = {("on", objects[i].name, objects[j].name) for i, j in zip(*np.nonzero(on))}
     supports = [[int(j) for j in np.nonzero(on[i])[0]] for i in range(n_obj)]
     return OnResult(facts, counts, areas, density, supports)

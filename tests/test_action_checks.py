@@ -89,3 +89,19 @@ def test_grasps_wider_than_the_open_gripper_minus_the_margin_are_rejected():
     wide = pc.check(res.grasps["o0"], np.zeros(7))
     assert not wide.feasible and wide.failed_waypoint == "grasp" and "loop.grasp_width_margin" in wide.reason
     assert pc.check(res.grasps["o1"], np.zeros(7)).feasible
+
+
+def test_a_grasp_raised_over_its_object_is_rejected_for_grip_depth():
+    from dataclasses import replace
+
+    from tcf.pose import Pose
+
+    pc, res, _, _ = checks_for([box("b", [0.08, 0.05, 0.05], [0.5, 0.0])])
+    grasp = res.grasps["o0"]
+    assert pc.grip_depth(grasp) == pytest.approx(0.045, abs=0.003)  # the whole finger: 2.25 cm + 2.25 cm
+    assert pc.check(grasp, np.zeros(7)).feasible
+    raised = replace(grasp, waypoints=[(n, Pose(p.rotation, p.translation + [0, 0, 0.04], p.frame, p.child))
+                                       for n, p in grasp.waypoints])
+    assert pc.grip_depth(raised) == pytest.approx(0.005, abs=0.003)
+    result = pc.check(raised, np.zeros(7))
+    assert not result.feasible and "loop.min_grip_depth" in result.reason

@@ -122,10 +122,11 @@ def test_coal_and_fcl_give_identical_states_on_50_clutter_scenes():
         assert a.push_lengths == b.push_lengths, seed
         assert a.exhausted == b.exhausted, seed
         # Costs come from distance values, not only signs: equal on these scenes. FCL's libccd
-        # distance is up to ~60 um off (seed 32: 0.034200 vs coal's 0.034140, which a QP
-        # confirms), so d_min agrees to 0.1 mm only.
+        # distance is off by up to ~0.4 mm (seed 32 of the 3-7 cm scenes: 0.034200 vs coal's
+        # 0.034140, which a QP confirms; seed 42 of the 3-6 cm ones: 0.037030 vs 0.036615), so
+        # d_min agrees to 0.5 mm only.
         assert a.push_costs == b.push_costs, seed
         for key, r in a.push_results.items():
             other = b.push_results[key].d_min
             if math.isfinite(r.d_min) and r.d_min > 0.0:
-                assert other == pytest.approx(r.d_min, abs=1e-4), (seed, key)
+                assert other == pytest.approx(r.d_min, abs=5e-4), (seed, key)

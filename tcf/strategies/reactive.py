@@ -9,7 +9,8 @@ are several candidates, the target object is selected randomly." Per iteration:
    random among ties (seeded);
 2. the target's grasp when nothing blocks it; otherwise clear its blockers: grasp a blocker
    that can be grasped, push it (cheapest applicable push first) when it cannot, and when it
-   can do neither, clear the blocker's own blockers (up to ``max_depth`` levels). As in the
+   can do neither, clear what prevents those actions: the blocker's own grasp blockers, then
+   the objects that block its pushes (up to ``max_depth`` levels). As in the
    thesis ("the objects around the target one are rearranged to make it graspable") the
    target itself is not moved;
 3. every candidate action is checked for reachability; an unreachable one gets its
@@ -49,6 +50,11 @@ def grasp_blockers(state: SymbolicState, obj: str) -> set[str]:
     return {f[1] for f in state.facts if f[0] in ("on", "block_grasp") and len(f) == 3 and f[2] == obj and f[1] != obj}
 
 
+def push_blockers(state: SymbolicState, obj: str) -> set[str]:
+    """The objects that block some push of ``obj`` (``block_push(x, obj, d)``)."""
+    return {f[1] for f in state.facts if f[0] == "block_push" and f[2] == obj and f[1] != obj}
+
+
 def choose_target(state: SymbolicState, rng: np.random.Generator, exclude: set[str] | frozenset[str] = frozenset()) -> str | None:
     """The goal object with the fewest grasp blockers, drawn with ``rng`` among ties; None if none is left."""
     candidates = sorted(o for o in state.goal_objects if o not in exclude)
@@ -84,8 +90,9 @@ def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes:
 
     The target's grasp when nothing blocks it; else, for each blocker (fewest blockers of its
     own first): its grasp if it can be grasped, its applicable pushes, then (recursively, up
-    to ``max_depth`` levels) the same for the blocker's blockers; finally the target's own
-    pushes when ``push_target``. Facts added to ``state`` between yields are seen.
+    to ``max_depth`` levels) the same for what prevents those: the blocker's grasp blockers,
+    then the objects blocking its pushes; finally the target's own pushes when
+    ``push_target``. Facts added to ``state`` between yields are seen.
     """
     seen: set[str] = set()
 
@@ -94,7 +101,10 @@ def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes:
             yield grasps[obj]
         yield from _pushes(state, obj, pushes)
         if depth < max_depth:
-            for y in sorted(grasp_blockers(state, obj) - path, key=lambda y: (len(grasp_blockers(state, y)), y)):
+            rank = lambda y: (len(grasp_blockers(state, y)), y)  # noqa: E731
+            grasp_side = sorted(grasp_blockers(state, obj) - path, key=rank)
+            push_side = sorted(push_blockers(state, obj) - path - set(grasp_side), key=rank)
+            for y in grasp_side + push_side:
                 yield from clear(y, depth + 1, path | {obj})
 
     if _graspable(state, target, grasps):

@@ -17,6 +17,11 @@ bench:
   scene_set: clutter
 
 hydra:
+  job:
+    config:
+      override_dirname:
+        # not part of a job's identity: rerunning with them finds the same folders
+        exclude_keys: [bench.resume, bench.plots, bench.aggregate]
   sweep:
     dir: multirun/strategies
     subdir: ${hydra.job.override_dirname}

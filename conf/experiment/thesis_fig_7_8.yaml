@@ -13,6 +13,11 @@ bench:
   target_object: yellow
 
 hydra:
+  job:
+    config:
+      override_dirname:
+        # not part of a job's identity: rerunning with them finds the same folders
+        exclude_keys: [bench.resume, bench.plots, bench.aggregate]
   sweep:
     dir: multirun/thesis_fig_7_8
     subdir: ${hydra.job.override_dirname}

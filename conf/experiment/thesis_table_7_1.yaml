@@ -13,6 +13,11 @@ bench:
   reference: thesis_table_7_1
 
 hydra:
+  job:
+    config:
+      override_dirname:
+        # not part of a job's identity: rerunning with them finds the same folders
+        exclude_keys: [bench.resume, bench.plots, bench.aggregate]
   sweep:
     dir: multirun/thesis_table_7_1
     subdir: ${hydra.job.override_dirname}

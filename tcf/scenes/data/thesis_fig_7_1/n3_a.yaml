@@ -19,28 +19,28 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1135, 0.0625, 0.068]
+  size: [0.1105, 0.0545, 0.068]
   position: [0.52046, 0.08282, 0.034]
   rpy: [0.0, 0.0, -1.07569]
   color: [0.5, 0.55, 0.1, 1.0]
-  mass: 0.2771
+  mass: 0.2352
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.095, 0.0345, 0.088]
-  position: [0.57983, 0.09128, 0.044]
+  size: [0.0945, 0.0335, 0.088]
+  position: [0.58557, 0.09464, 0.044]
   rpy: [0.0, 0.0, -1.08122]
   color: [0.05, 0.45, 0.42, 1.0]
-  mass: 0.1587
+  mass: 0.1533
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: cylinder
-  size: [0.043, 0.043, 0.0595]
-  position: [0.53687, 0.00134, 0.02975]
+  size: [0.0395, 0.0395, 0.0595]
+  position: [0.54211, -0.00182, 0.02975]
   rpy: [0.0, 0.0, 0.0]
   color: [0.95, 0.85, 0.15, 1.0]
-  mass: 0.0532
+  mass: 0.0449
   friction: 0.8
   material: diffuse

@@ -19,28 +19,28 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1495, 0.0595, 0.03]
+  size: [0.1495, 0.052, 0.03]
   position: [0.47432, 0.15704, 0.015]
   rpy: [0.0, 0.0, 0.16261]
   color: [0.85, 0.2, 0.6, 1.0]
-  mass: 0.1734
+  mass: 0.1515
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: cylinder
-  size: [0.0695, 0.0695, 0.042]
-  position: [0.49422, 0.08539, 0.021]
+  size: [0.0595, 0.0595, 0.042]
+  position: [0.49067, 0.08159, 0.021]
   rpy: [0.0, 0.0, 0.0]
   color: [0.95, 0.85, 0.15, 1.0]
-  mass: 0.0924
+  mass: 0.0677
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: cylinder
-  size: [0.036, 0.036, 0.0425]
-  position: [0.41172, 0.09388, 0.02125]
+  size: [0.0345, 0.0345, 0.0425]
+  position: [0.41258, 0.0886, 0.02125]
   rpy: [0.0, 0.0, 0.0]
   color: [0.5, 0.55, 0.1, 1.0]
-  mass: 0.0193
+  mass: 0.0177
   friction: 0.8
   material: diffuse

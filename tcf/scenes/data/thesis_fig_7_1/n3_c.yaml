@@ -19,28 +19,28 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.077, 0.07, 0.038]
+  size: [0.068, 0.06, 0.038]
   position: [0.58741, 0.10397, 0.019]
   rpy: [0.0, 0.0, 0.8822]
   color: [0.95, 0.85, 0.15, 1.0]
-  mass: 0.1242
+  mass: 0.094
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.1305, 0.038, 0.054]
-  position: [0.54472, 0.14694, 0.027]
+  size: [0.1305, 0.036, 0.054]
+  position: [0.54047, 0.14782, 0.027]
   rpy: [0.0, 0.0, 0.91297]
   color: [0.5, 0.5, 0.5, 1.0]
-  mass: 0.1161
+  mass: 0.11
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: box
-  size: [0.121, 0.052, 0.084]
-  position: [0.46458, 0.04487, 0.042]
+  size: [0.1195, 0.0465, 0.084]
+  position: [0.45516, 0.03897, 0.042]
   rpy: [0.0, 0.0, 0.86802]
   color: [0.1, 0.12, 0.4, 1.0]
-  mass: 0.3466
+  mass: 0.3061
   friction: 0.8
   material: diffuse

@@ -19,37 +19,37 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.142, 0.0585, 0.079]
+  size: [0.141, 0.0515, 0.079]
   position: [0.48361, -0.14945, 0.0395]
   rpy: [0.0, 0.0, -0.35855]
   color: [0.45, 0.05, 0.1, 1.0]
-  mass: 0.3288
+  mass: 0.2874
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.1205, 0.0445, 0.096]
-  position: [0.51271, -0.09538, 0.048]
+  size: [0.1195, 0.041, 0.096]
+  position: [0.51462, -0.08995, 0.048]
   rpy: [0.0, 0.0, -0.39332]
   color: [0.55, 0.25, 0.75, 1.0]
-  mass: 0.2598
+  mass: 0.2374
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: cylinder
-  size: [0.0325, 0.0325, 0.058]
-  position: [0.5849, -0.14283, 0.029]
+  size: [0.0315, 0.0315, 0.058]
+  position: [0.59698, -0.14025, 0.029]
   rpy: [0.0, 0.0, 0.0]
   color: [0.1, 0.75, 0.8, 1.0]
-  mass: 0.0329
+  mass: 0.0309
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.124, 0.0545, 0.0555]
-  position: [0.57685, -0.06178, 0.02775]
+  size: [0.1225, 0.048, 0.0555]
+  position: [0.58044, -0.05129, 0.02775]
   rpy: [0.0, 0.0, -0.43103]
   color: [0.95, 0.5, 0.1, 1.0]
-  mass: 0.227
+  mass: 0.1975
   friction: 0.8
   material: diffuse

@@ -19,37 +19,37 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1005, 0.044, 0.0915]
+  size: [0.099, 0.0405, 0.0915]
   position: [0.60173, -0.0641, 0.04575]
   rpy: [0.0, 0.0, 1.02951]
-  color: [0.05, 0.45, 0.42, 1.0]
-  mass: 0.2044
+  color: [0.1, 0.12, 0.4, 1.0]
+  mass: 0.2509
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.0935, 0.0435, 0.076]
-  position: [0.56063, -0.02191, 0.038]
+  size: [0.0915, 0.04, 0.076]
+  position: [0.55308, -0.01817, 0.038]
   rpy: [0.0, 0.0, 1.10939]
-  color: [0.1, 0.12, 0.4, 1.0]
-  mass: 0.1363
+  color: [0.5, 0.55, 0.1, 1.0]
+  mass: 0.1334
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: box
-  size: [0.06, 0.0425, 0.099]
+  size: [0.0575, 0.0395, 0.099]
   position: [0.4537, -0.10327, 0.0495]
   rpy: [0.0, 0.0, 0.81571]
-  color: [0.95, 0.5, 0.1, 1.0]
-  mass: 0.164
+  color: [0.05, 0.45, 0.42, 1.0]
+  mass: 0.1282
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.1415, 0.063, 0.09]
-  position: [0.49917, -0.14845, 0.045]
-  rpy: [0.0, 0.0, 0.75411]
-  color: [0.95, 0.6, 0.7, 1.0]
-  mass: 0.3534
+  size: [0.141, 0.055, 0.0985]
+  position: [0.50183, -0.14772, 0.04925]
+  rpy: [0.0, 0.0, 0.88237]
+  color: [0.45, 0.05, 0.1, 1.0]
+  mass: 0.3126
   friction: 0.8
   material: diffuse

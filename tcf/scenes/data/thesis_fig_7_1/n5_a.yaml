@@ -19,46 +19,46 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1055, 0.0505, 0.033]
+  size: [0.103, 0.0455, 0.033]
   position: [0.50288, -0.15854, 0.0165]
   rpy: [0.0, 0.0, 1.51963]
   color: [0.5, 0.5, 0.5, 1.0]
-  mass: 0.1157
+  mass: 0.1018
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.071, 0.056, 0.0375]
-  position: [0.44722, -0.16324, 0.01875]
+  size: [0.0655, 0.0495, 0.0375]
+  position: [0.44486, -0.16114, 0.01875]
   rpy: [0.0, 0.0, 1.55808]
   color: [0.85, 0.12, 0.12, 1.0]
-  mass: 0.0612
+  mass: 0.0499
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: cylinder
-  size: [0.048, 0.048, 0.0705]
-  position: [0.5634, -0.15793, 0.03525]
+  size: [0.0435, 0.0435, 0.0705]
+  position: [0.57128, -0.15842, 0.03525]
   rpy: [0.0, 0.0, 0.0]
   color: [0.95, 0.85, 0.15, 1.0]
-  mass: 0.0631
+  mass: 0.0518
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.0635, 0.0335, 0.0455]
-  position: [0.60431, -0.17177, 0.02275]
+  size: [0.063, 0.0325, 0.0455]
+  position: [0.61756, -0.17408, 0.02275]
   rpy: [0.0, 0.0, -2.21043]
   color: [0.45, 0.05, 0.1, 1.0]
-  mass: 0.0657
+  mass: 0.0633
   friction: 0.8
   material: diffuse
 - name: obj4
   shape: box
-  size: [0.093, 0.069, 0.0545]
-  position: [0.50256, -0.05314, 0.02725]
+  size: [0.086, 0.059, 0.0545]
+  position: [0.50335, -0.04877, 0.02725]
   rpy: [0.0, 0.0, 1.64018]
   color: [0.15, 0.65, 0.2, 1.0]
-  mass: 0.1642
+  mass: 0.1298
   friction: 0.8
   material: diffuse

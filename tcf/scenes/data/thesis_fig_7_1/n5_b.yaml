@@ -19,46 +19,46 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.111, 0.0595, 0.084]
+  size: [0.1075, 0.052, 0.084]
   position: [0.57157, 0.14496, 0.042]
   rpy: [0.0, 0.0, -1.40397]
   color: [0.5, 0.5, 0.5, 1.0]
-  mass: 0.2244
+  mass: 0.1899
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: cylinder
-  size: [0.042, 0.042, 0.0655]
-  position: [0.62191, 0.15344, 0.03275]
+  size: [0.039, 0.039, 0.0655]
+  position: [0.62474, 0.15391, 0.03275]
   rpy: [0.0, 0.0, 0.0]
   color: [0.1, 0.75, 0.8, 1.0]
-  mass: 0.0425
+  mass: 0.0367
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: box
-  size: [0.111, 0.038, 0.05]
-  position: [0.48467, 0.09696, 0.025]
+  size: [0.1105, 0.036, 0.05]
+  position: [0.4787, 0.09701, 0.025]
   rpy: [0.0, 0.0, 2.91546]
   color: [0.92, 0.92, 0.92, 1.0]
-  mass: 0.1444
+  mass: 0.1362
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.091, 0.0425, 0.05]
+  size: [0.0895, 0.0395, 0.05]
   position: [0.51223, -0.07705, 0.025]
   rpy: [0.0, 0.0, -1.25026]
   color: [0.08, 0.08, 0.08, 1.0]
-  mass: 0.131
+  mass: 0.1198
   friction: 0.8
   material: diffuse
 - name: obj4
   shape: box
-  size: [0.121, 0.065, 0.044]
-  position: [0.45582, -0.08972, 0.022]
+  size: [0.118, 0.0565, 0.044]
+  position: [0.45322, -0.0908, 0.022]
   rpy: [0.0, 0.0, -1.30876]
   color: [0.1, 0.12, 0.4, 1.0]
-  mass: 0.2287
+  mass: 0.1938
   friction: 0.8
   material: diffuse

@@ -19,55 +19,55 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1215, 0.0645, 0.078]
+  size: [0.119, 0.056, 0.078]
   position: [0.52975, 0.11133, 0.039]
   rpy: [0.0, 0.0, 0.51585]
   color: [0.92, 0.92, 0.92, 1.0]
-  mass: 0.3886
+  mass: 0.3304
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: cylinder
-  size: [0.0535, 0.0535, 0.0605]
-  position: [0.49491, 0.1721, 0.03025]
+  size: [0.0475, 0.0475, 0.0605]
+  position: [0.49255, 0.17692, 0.03025]
   rpy: [0.0, 0.0, 0.0]
   color: [0.05, 0.45, 0.42, 1.0]
-  mass: 0.0892
+  mass: 0.0703
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: box
-  size: [0.0785, 0.042, 0.051]
-  position: [0.44573, 0.03061, 0.0255]
+  size: [0.076, 0.039, 0.051]
+  position: [0.43565, 0.02925, 0.0255]
   rpy: [0.0, 0.0, 0.35244]
   color: [0.08, 0.08, 0.08, 1.0]
-  mass: 0.0899
+  mass: 0.0808
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.121, 0.06, 0.085]
+  size: [0.1185, 0.0525, 0.085]
   position: [0.58804, -0.0414, 0.0425]
   rpy: [0.0, 0.0, -0.41771]
   color: [0.15, 0.3, 0.85, 1.0]
-  mass: 0.3179
+  mass: 0.2724
   friction: 0.8
   material: diffuse
 - name: obj4
   shape: box
-  size: [0.0675, 0.0505, 0.1]
-  position: [0.55949, -0.10012, 0.05]
+  size: [0.063, 0.0455, 0.1]
+  position: [0.55823, -0.1044, 0.05]
   rpy: [0.0, 0.0, -0.32205]
   color: [0.55, 0.25, 0.75, 1.0]
-  mass: 0.1782
+  mass: 0.1498
   friction: 0.8
   material: diffuse
 - name: obj5
   shape: cylinder
-  size: [0.034, 0.034, 0.045]
-  position: [0.57198, -0.15327, 0.0225]
+  size: [0.033, 0.033, 0.045]
+  position: [0.56677, -0.16335, 0.0225]
   rpy: [0.0, 0.0, 0.0]
   color: [0.95, 0.5, 0.1, 1.0]
-  mass: 0.0248
+  mass: 0.0233
   friction: 0.8
   material: diffuse

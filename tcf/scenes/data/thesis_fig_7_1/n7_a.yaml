@@ -19,64 +19,64 @@ bin:
 objects:
 - name: obj0
   shape: box
-  size: [0.1055, 0.057, 0.07]
-  position: [0.50917, 0.02252, 0.035]
-  rpy: [0.0, 0.0, 1.17794]
-  color: [0.15, 0.3, 0.85, 1.0]
-  mass: 0.2653
+  size: [0.1195, 0.0565, 0.0825]
+  position: [0.55521, -0.01506, 0.04125]
+  rpy: [0.0, 0.0, 0.63039]
+  color: [0.85, 0.12, 0.12, 1.0]
+  mass: 0.2393
   friction: 0.8
   material: diffuse
 - name: obj1
   shape: box
-  size: [0.0655, 0.064, 0.0645]
-  position: [0.56895, -0.00279, 0.03225]
-  rpy: [0.0, 0.0, 1.23027]
+  size: [0.0855, 0.0315, 0.072]
+  position: [0.58173, -0.07542, 0.036]
+  rpy: [0.0, 0.0, 0.68252]
   color: [0.08, 0.08, 0.08, 1.0]
-  mass: 0.1698
+  mass: 0.1106
   friction: 0.8
   material: diffuse
 - name: obj2
   shape: box
-  size: [0.1345, 0.068, 0.0845]
-  position: [0.44519, 0.05985, 0.04225]
-  rpy: [0.0, 0.0, 1.16073]
-  color: [0.1, 0.75, 0.8, 1.0]
-  mass: 0.484
+  size: [0.077, 0.0465, 0.0415]
+  position: [0.60722, -0.14842, 0.02075]
+  rpy: [0.0, 0.0, -2.87386]
+  color: [0.55, 0.25, 0.75, 1.0]
+  mass: 0.0952
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.139, 0.0615, 0.0465]
-  position: [0.47788, -0.1045, 0.02325]
-  rpy: [0.0, 0.0, 1.19918]
-  color: [0.05, 0.45, 0.42, 1.0]
-  mass: 0.27
+  size: [0.1335, 0.047, 0.072]
+  position: [0.55356, 0.06383, 0.036]
+  rpy: [0.0, 0.0, 0.63241]
+  color: [0.95, 0.6, 0.7, 1.0]
+  mass: 0.2218
   friction: 0.8
   material: diffuse
 - name: obj4
-  shape: cylinder
-  size: [0.043, 0.043, 0.066]
-  position: [0.60416, 0.0547, 0.033]
-  rpy: [0.0, 0.0, 0.0]
-  color: [0.95, 0.6, 0.7, 1.0]
-  mass: 0.0609
+  shape: box
+  size: [0.1025, 0.041, 0.071]
+  position: [0.48744, 0.08807, 0.0355]
+  rpy: [0.0, 0.0, 0.69411]
+  color: [0.15, 0.3, 0.85, 1.0]
+  mass: 0.1442
   friction: 0.8
   material: diffuse
 - name: obj5
   shape: cylinder
-  size: [0.048, 0.048, 0.087]
-  position: [0.41808, -0.09351, 0.0435]
+  size: [0.0375, 0.0375, 0.0935]
+  position: [0.54079, 0.13709, 0.04675]
   rpy: [0.0, 0.0, 0.0]
-  color: [0.55, 0.25, 0.75, 1.0]
-  mass: 0.1028
+  color: [0.05, 0.45, 0.42, 1.0]
+  mass: 0.0618
   friction: 0.8
   material: diffuse
 - name: obj6
   shape: box
-  size: [0.0775, 0.058, 0.0845]
-  position: [0.57301, 0.1139, 0.04225]
-  rpy: [0.0, 0.0, -0.13771]
-  color: [0.95, 0.5, 0.1, 1.0]
-  mass: 0.1726
+  size: [0.134, 0.05, 0.0915]
+  position: [0.45101, 0.14721, 0.04575]
+  rpy: [0.0, 0.0, 0.89199]
+  color: [0.1, 0.12, 0.4, 1.0]
+  mass: 0.2994
   friction: 0.8
   material: diffuse

@@ -19,64 +19,64 @@ bin:
 objects:
 - name: obj0
   shape: cylinder
-  size: [0.0545, 0.0545, 0.059]
-  position: [0.60158, 0.00049, 0.0295]
+  size: [0.0445, 0.0445, 0.099]
+  position: [0.61162, -0.01834, 0.0495]
   rpy: [0.0, 0.0, 0.0]
   color: [0.15, 0.3, 0.85, 1.0]
-  mass: 0.0886
+  mass: 0.0759
   friction: 0.8
   material: diffuse
 - name: obj1
-  shape: cylinder
-  size: [0.0425, 0.0425, 0.0575]
-  position: [0.54778, 0.00553, 0.02875]
-  rpy: [0.0, 0.0, 0.0]
-  color: [0.45, 0.05, 0.1, 1.0]
-  mass: 0.0375
+  shape: box
+  size: [0.057, 0.0395, 0.0945]
+  position: [0.56891, -0.04496, 0.04725]
+  rpy: [0.0, 0.0, 2.09753]
+  color: [0.95, 0.6, 0.7, 1.0]
+  mass: 0.1266
   friction: 0.8
   material: diffuse
 - name: obj2
-  shape: cylinder
-  size: [0.0515, 0.0515, 0.0445]
-  position: [0.57608, 0.04772, 0.02225]
-  rpy: [0.0, 0.0, 0.0]
-  color: [0.15, 0.65, 0.2, 1.0]
-  mass: 0.0607
+  shape: box
+  size: [0.0595, 0.0465, 0.036]
+  position: [0.5189, -0.08818, 0.018]
+  rpy: [0.0, 0.0, 1.43285]
+  color: [0.1, 0.75, 0.8, 1.0]
+  mass: 0.043
   friction: 0.8
   material: diffuse
 - name: obj3
   shape: box
-  size: [0.056, 0.0335, 0.0305]
-  position: [0.52707, -0.04613, 0.01525]
-  rpy: [0.0, 0.0, -0.35152]
-  color: [0.95, 0.5, 0.1, 1.0]
-  mass: 0.037
+  size: [0.055, 0.036, 0.085]
+  position: [0.62407, 0.12173, 0.0425]
+  rpy: [0.0, 0.0, -0.01574]
+  color: [0.08, 0.08, 0.08, 1.0]
+  mass: 0.0697
   friction: 0.8
   material: diffuse
 - name: obj4
-  shape: box
-  size: [0.128, 0.0365, 0.044]
-  position: [0.51073, -0.08761, 0.022]
-  rpy: [0.0, 0.0, -0.32484]
-  color: [0.08, 0.08, 0.08, 1.0]
-  mass: 0.1296
+  shape: cylinder
+  size: [0.054, 0.054, 0.0745]
+  position: [0.62294, 0.05745, 0.03725]
+  rpy: [0.0, 0.0, 0.0]
+  color: [0.85, 0.2, 0.6, 1.0]
+  mass: 0.0866
   friction: 0.8
   material: diffuse
 - name: obj5
   shape: box
-  size: [0.1095, 0.0365, 0.084]
-  position: [0.4694, 0.0557, 0.042]
-  rpy: [0.0, 0.0, 0.24884]
-  color: [0.5, 0.55, 0.1, 1.0]
-  mass: 0.2265
+  size: [0.146, 0.042, 0.052]
+  position: [0.44551, 0.11919, 0.026]
+  rpy: [0.0, 0.0, 1.25307]
+  color: [0.92, 0.92, 0.92, 1.0]
+  mass: 0.2035
   friction: 0.8
   material: diffuse
 - name: obj6
   shape: box
-  size: [0.0685, 0.037, 0.0935]
-  position: [0.47968, 0.01072, 0.04675]
-  rpy: [0.0, 0.0, 0.20034]
-  color: [0.95, 0.85, 0.15, 1.0]
-  mass: 0.1166
+  size: [0.123, 0.06, 0.055]
+  position: [0.50621, 0.07908, 0.0275]
+  rpy: [0.0, 0.0, 1.23139]
+  color: [0.85, 0.12, 0.12, 1.0]
+  mass: 0.2729
   friction: 0.8
   material: diffuse

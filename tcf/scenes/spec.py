@@ -63,13 +63,20 @@ class ObjectSpec:
     material: str = "diffuse"  # diffuse | transparent | specular, used by the sensors
 
 
+# The thesis's object widths (m, Sec. 1.5): what the segmentation quality benchmark samples.
+THESIS_WIDTH_RANGE = (0.03, 0.07)
+
+
 @dataclass
 class ClutterSpec:
     """Parameters of the seeded clutter generator (thesis-like sizes, in metres)."""
 
     region_min: List[float] = field(default_factory=lambda: [0.38, -0.22])  # x, y of the placement area
     region_max: List[float] = field(default_factory=lambda: [0.66, 0.22])
-    width_range: List[float] = field(default_factory=lambda: [0.03, 0.07])  # graspable width
+    # Graspable width: the thesis's objects are 3-7 cm (THESIS_WIDTH_RANGE), but its gripper opens
+    # 7 cm, and a box wider than about 6.6 cm jams or cannot be taken at all, so the default keeps a
+    # 5 mm play per finger: a clutter of objects that the 7 cm gripper can take.
+    width_range: List[float] = field(default_factory=lambda: list(THESIS_WIDTH_RANGE[:1]) + [0.06])
     length_range: List[float] = field(default_factory=lambda: [0.03, 0.15])
     height_range: List[float] = field(default_factory=lambda: [0.03, 0.10])
     cylinder_fraction: float = 0.25

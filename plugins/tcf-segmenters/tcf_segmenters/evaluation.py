@@ -14,7 +14,7 @@ import numpy as np
 
 from tcf.cloud import PointCloud
 from tcf.scenes.clutter import generate_clutter
-from tcf.scenes.spec import BinSpec, ClutterSpec, SceneSpec, TableSpec
+from tcf.scenes.spec import THESIS_WIDTH_RANGE, BinSpec, ClutterSpec, SceneSpec, TableSpec
 
 #: Objects with fewer visible points are not scored (the issue's acceptance criterion).
 MIN_VISIBLE_POINTS = 30
@@ -106,5 +106,6 @@ def tabletop_from_capture(capture: object, exclude: tuple[str, ...] = ("table", 
 def quality_scene(seed: int) -> SceneSpec:
     """Benchmark scene ``seed``: ``6 + seed % 5`` clutter objects (touching pairs, stacks) on the default table."""
     table = TableSpec()
-    objects = generate_clutter(6 + seed % 5, seed, ClutterSpec(), table)
+    # The thesis's 3-7 cm widths (not the graspable default): the scenes the quality figures were measured on.
+    objects = generate_clutter(6 + seed % 5, seed, ClutterSpec(width_range=list(THESIS_WIDTH_RANGE)), table)
     return SceneSpec(f"clutter{seed}", table, BinSpec(), objects)

@@ -13,8 +13,7 @@ import numpy as np
 
 from tcf.plane import Plane
 from tcf.registry import BuildContext, discover
-from tcf.scenes.clutter import generate_clutter
-from tcf.scenes.spec import BinSpec, ClutterSpec, ObjectSpec, SceneSpec, TableSpec
+from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
 from tcf_segmenters.evaluation import Tabletop, tabletop_from_capture
 
 #: The table plane of the default scene (z = 0 in world, normal up).
@@ -55,11 +54,6 @@ def leaning_box(name: str, size: list[float], against_x: float, y: float, tilt: 
     cx = against_x - world[:, 0].min() + 1e-4
     cz = -world[:, 1].min() + 1e-4
     return ObjectSpec(name=name, shape="box", size=list(size), position=[cx, y, cz], rpy=[0.0, -tilt, 0.0])
-
-
-def clutter_objects(seed: int) -> list[ObjectSpec]:
-    """The quality benchmark's scene ``seed``: ``6 + seed % 5`` objects from the clutter generator."""
-    return generate_clutter(6 + seed % 5, seed, ClutterSpec(), TableSpec())
 
 
 def best_segments(labels: np.ndarray, truth: np.ndarray) -> dict[int, tuple[int, float]]:

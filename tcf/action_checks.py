@@ -15,6 +15,10 @@ adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and re
   object's own top, the gripper closes on air, again and again. Grasps whose fingers would
   hold less than ``loop.min_grip_depth`` of the object (fingertip to the median height of its
   top surface) are rejected.
+* Table edge: a push whose object's predicted final place (the predicted grasp's closing
+  point, ``state.predicted_overshoot`` included) is less than ``loop.table_edge_margin`` inside
+  the perceived table outline (the convex hull of the table points) pushes it off the table
+  or where the camera does not see the table; it is rejected.
 * Push tipping: the fingers touch the object's rear face from their tips up to its top (the
   palm stays above the top, Sec. 5.1), so on a tall, thin object the push acts high. Quasi-
   statically a box of base depth ``e`` along the push slides without tipping over its front
@@ -58,9 +62,21 @@ class PhysicalChecks:
         self.objects: dict[str, ObjectModel] = {}
         self.supports: dict[str, float] = {}
         self.table: Plane | None = None
+        self.outline: np.ndarray | None = None  # (K, 2) CCW table hull in the plane basis (m)
+        self.outline_frame: tuple[np.ndarray, np.ndarray] | None = None  # (origin (3,), basis (2, 3))
+        self.edge_margin = 0.0
 
-    def update(self, objects: list[ObjectModel], table: Plane, facts: set[tuple[str, ...]]) -> None:
-        """This iteration's object models, table plane and symbolic facts (for the ``on`` supports)."""
+    def update(self, objects: list[ObjectModel], table: Plane, facts: set[tuple[str, ...]],
+               outline: Any = None, edge_margin: float = 0.0) -> None:
+        """This iteration's object models, table plane, symbolic facts (for the ``on`` supports)
+        and, for the table-edge check, the perceived table (a :class:`tcf.perception.tabletop.Tabletop`
+        with ``hull_2d``, ``origin``, ``basis``) and the margin (m, 0: off)."""
+        if outline is not None and edge_margin > 0 and len(getattr(outline, "hull_2d", [])) >= 3:
+            self.outline = np.asarray(outline.hull_2d, float)
+            self.outline_frame = (np.asarray(outline.origin, float), np.asarray(outline.basis, float))
+        else:
+            self.outline, self.outline_frame = None, None
+        self.edge_margin = float(edge_margin)
         self.objects = {o.name: o for o in objects}
         self.points = {o.name: np.asarray(o.points, float) for o in objects}
         self.table = table
@@ -115,6 +131,29 @@ class PhysicalChecks:
         return (f"the fingers would hold only {max(depth, 0.0) * 100:.1f} cm of {action.obj} (the grasp is raised "
                 f"above its supports' top); at least {self.min_grip_depth * 100:.1f} cm needed (loop.min_grip_depth)")
 
+    def inside_table(self, point: np.ndarray) -> float | None:
+        """Signed distance (m) of ``point`` (world) inside the table outline, in the plane; None without one."""
+        if self.outline is None or self.outline_frame is None:
+            return None
+        origin, basis = self.outline_frame
+        uv = basis @ (np.asarray(point, float) - origin)
+        a, b = self.outline, np.roll(self.outline, -1, axis=0)
+        edge = b - a
+        length = np.maximum(np.linalg.norm(edge, axis=1), 1e-12)
+        cross = (edge[:, 0] * (uv[1] - a[:, 1]) - edge[:, 1] * (uv[0] - a[:, 0])) / length  # > 0: left of a CCW edge
+        return float(cross.min())
+
+    def off_table(self, action: Any) -> str | None:
+        """Why a push ``action`` would leave its object (nearly) off the table, or None."""
+        if action.kind != "push" or self.edge_margin <= 0:
+            return None
+        predicted = dict(getattr(action, "predicted_grasp", [])).get("grasp")
+        inside = None if predicted is None else self.inside_table(predicted.translation)
+        if inside is None or inside >= self.edge_margin:
+            return None
+        return (f"pushing {action.obj} along {action.direction} leaves it {inside * 100:.1f} cm inside the seen table's "
+                f"edge; at least {self.edge_margin * 100:.1f} cm needed (loop.table_edge_margin)")
+
     def tipping(self, action: Any) -> tuple[float, float] | None:
         """``(h, e)`` of a push (m): line-of-action height above the object's support and base
         depth along the push (span of the top surface, which a box's base equals); None without data."""
@@ -151,7 +190,7 @@ class PhysicalChecks:
         why = self.too_wide(action) or self.too_shallow(action)
         if why is not None:
             return ReachabilityResult(False, failed_waypoint="grasp", reason=why)
-        why = self.tips_over(action)
+        why = self.tips_over(action) or self.off_table(action)
         if why is not None:
             return ReachabilityResult(False, failed_waypoint="pushing", reason=why)
         return self.inner.check(action, q_start)

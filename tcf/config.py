@@ -69,6 +69,9 @@ class LoopConfig:
     # A grasp is rejected when its fingers would hold less than this of the object (m): the
     # fingertips are kept above the object's supports, and a wrong `on` raises them over its top.
     min_grip_depth: float = 0.01
+    # A push is rejected when its object's predicted place is less than this inside the perceived
+    # table outline (m): objects pushed to the near edge fell off. 0: off (tcf.action_checks).
+    table_edge_margin: float = 0.04
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
     def __post_init__(self) -> None:
@@ -81,10 +84,11 @@ class LoopConfig:
         if self.max_iterations is not None and self.max_iterations < 1:
             raise ConfigError(f"loop.max_iterations must be >= 1 or null, got {self.max_iterations}",
                               "give loop.max_iterations=N (N >= 1) or loop.max_iterations=null")
-        if self.push_tipping_friction < 0 or self.grasp_width_margin < 0 or self.min_grip_depth < 0:
+        if self.push_tipping_friction < 0 or self.grasp_width_margin < 0 or self.min_grip_depth < 0 \
+                or self.table_edge_margin < 0:
             raise ConfigError(f"loop.push_tipping_friction ({self.push_tipping_friction}), loop.grasp_width_margin "
-                              f"({self.grasp_width_margin} m) and loop.min_grip_depth ({self.min_grip_depth} m) "
-                              "must not be negative",
+                              f"({self.grasp_width_margin} m), loop.min_grip_depth ({self.min_grip_depth} m) and "
+                              f"loop.table_edge_margin ({self.table_edge_margin} m) must not be negative",
                               "give e.g. loop.push_tipping_friction=0.5 (0: off), loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01")
         if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
             raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",

@@ -321,7 +321,8 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     if isinstance(reach, PhysicalChecks):
         # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
         # and pushing it (the planner's answer to the rejected grasp) separates them.
-        reach.update(perception.objects, perception.plane, state.state.facts)
+        reach.update(perception.objects, perception.plane, state.state.facts, perception.tabletop,
+                     lcfg.table_edge_margin)
     decision: Decision = strategy.decide(DecisionProblem(
         state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
         lcfg.relational_subgoals))

@@ -17,8 +17,9 @@ adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and re
   top surface) are rejected.
 * Table edge: a push whose object's predicted final place (the predicted grasp's closing
   point, ``state.predicted_overshoot`` included) is less than ``loop.table_edge_margin`` inside
-  the perceived table outline (the convex hull of the table points) pushes it off the table
-  or where the camera does not see the table; it is rejected.
+  the perceived table outline (the convex hull of the table points, those over the bin left
+  out: its rim is level with the table) pushes it off the table or where the camera does not
+  see the table; it is rejected.
 * Push tipping: the fingers touch the object's rear face from their tips up to its top (the
   palm stays above the top, Sec. 5.1), so on a tall, thin object the push acts high. Quasi-
   statically a box of base depth ``e`` along the push slides without tipping over its front
@@ -35,10 +36,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from scipy.spatial import ConvexHull, QhullError
 
 from tcf.gripper import GripperParams
 from tcf.interfaces.reachability import ReachabilityResult
 from tcf.objects import ObjectModel
+from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
 
 
@@ -63,20 +66,26 @@ class PhysicalChecks:
         self.supports: dict[str, float] = {}
         self.table: Plane | None = None
         self.outline: np.ndarray | None = None  # (K, 2) CCW table hull in the plane basis (m)
-        self.outline_frame: tuple[np.ndarray, np.ndarray] | None = None  # (origin (3,), basis (2, 3))
+        self.basis: np.ndarray | None = None  # (2, 3) the table plane's in-plane axes
         self.edge_margin = 0.0
 
     def update(self, objects: list[ObjectModel], table: Plane, facts: set[tuple[str, ...]],
-               outline: Any = None, edge_margin: float = 0.0) -> None:
+               table_points: np.ndarray | None = None, edge_margin: float = 0.0) -> None:
         """This iteration's object models, table plane, symbolic facts (for the ``on`` supports)
-        and, for the table-edge check, the perceived table (a :class:`tcf.perception.tabletop.Tabletop`
-        with ``hull_2d``, ``origin``, ``basis``) and the margin (m, 0: off)."""
-        if outline is not None and edge_margin > 0 and len(getattr(outline, "hull_2d", [])) >= 3:
-            self.outline = np.asarray(outline.hull_2d, float)
-            self.outline_frame = (np.asarray(outline.origin, float), np.asarray(outline.basis, float))
-        else:
-            self.outline, self.outline_frame = None, None
+        and, for the table-edge check, the table's points ((N, 3), world, m) and the margin (m, 0: off)."""
+        self.outline, self.basis = None, None
         self.edge_margin = float(edge_margin)
+        if table_points is not None and edge_margin > 0:
+            pts = np.asarray(table_points, float).reshape(-1, 3)
+            pts = pts[np.all(np.isfinite(pts), axis=1)]
+            if len(pts) >= 3:
+                self.basis = plane_basis(table.normal)
+                uv = pts @ self.basis.T
+                try:
+                    hull = ConvexHull(uv)
+                    self.outline = uv[hull.vertices]  # counter-clockwise in (u, v)
+                except QhullError:  # a degenerate table: no edge check
+                    self.outline = None
         self.objects = {o.name: o for o in objects}
         self.points = {o.name: np.asarray(o.points, float) for o in objects}
         self.table = table
@@ -133,10 +142,9 @@ class PhysicalChecks:
 
     def inside_table(self, point: np.ndarray) -> float | None:
         """Signed distance (m) of ``point`` (world) inside the table outline, in the plane; None without one."""
-        if self.outline is None or self.outline_frame is None:
+        if self.outline is None or self.basis is None:
             return None
-        origin, basis = self.outline_frame
-        uv = basis @ (np.asarray(point, float) - origin)
+        uv = self.basis @ np.asarray(point, float)
         a, b = self.outline, np.roll(self.outline, -1, axis=0)
         edge = b - a
         length = np.maximum(np.linalg.norm(edge, axis=1), 1e-12)

@@ -119,14 +119,17 @@ class EpisodeSummary:
         return out
 
 
-def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> bool:
-    """Whether ``point`` (m, world) lies over the bin's outline (grown by ``margin``, m).
+def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> Any:
+    """Whether ``point`` (m, world; (3,) or (N, 3)) lies over the bin's outline (grown by ``margin``, m).
 
     Why: the default bin's rim is level with the table top, so its rim points join the table
-    plane and objects piled in the bin show up as segments "on the table".
+    plane and objects piled in the bin show up as segments "on the table". A bool for one
+    point, a (N,) bool array for N.
     """
     b = robot.scene.bin
-    return bool(abs(point[0] - b.center[0]) < b.size[0] / 2 + margin and abs(point[1] - b.center[1]) < b.size[1] / 2 + margin)
+    p = np.asarray(point, float)
+    inside = (np.abs(p[..., 0] - b.center[0]) < b.size[0] / 2 + margin) & (np.abs(p[..., 1] - b.center[1]) < b.size[1] / 2 + margin)
+    return bool(inside) if inside.ndim == 0 else inside
 
 
 def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfig) -> list[dict[str, Any]]:
@@ -321,8 +324,9 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     if isinstance(reach, PhysicalChecks):
         # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
         # and pushing it (the planner's answer to the rejected grasp) separates them.
-        reach.update(perception.objects, perception.plane, state.state.facts, perception.tabletop,
-                     lcfg.table_edge_margin)
+        table_points = capture.cloud.xyz[perception.tabletop.table_mask]
+        reach.update(perception.objects, perception.plane, state.state.facts,
+                     table_points[~in_bin_footprint(robot, table_points)], lcfg.table_edge_margin)
     decision: Decision = strategy.decide(DecisionProblem(
         state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
         lcfg.relational_subgoals))

@@ -108,24 +108,23 @@ def test_a_grasp_raised_over_its_object_is_rejected_for_grip_depth():
 
 
 def test_a_push_that_leaves_its_object_at_the_table_edge_is_rejected():
-    from types import SimpleNamespace
+    def table_grid(x_max: float) -> np.ndarray:  # the seen table: x 0.30 .. x_max, y -0.30 .. 0.30
+        xs, ys = np.meshgrid(np.linspace(0.30, x_max, 30), np.linspace(-0.30, 0.30, 30))
+        return np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
 
     pc, res, inner, objs = checks_for([box("b", [0.06, 0.04, 0.04], [0.5, 0.0])])
-    # the seen table: x 0.30 .. 0.70, y -0.30 .. 0.30 (CCW in the table basis u = x, v = y)
-    outline = SimpleNamespace(hull_2d=np.array([[0.30, -0.30], [0.70, -0.30], [0.70, 0.30], [0.30, 0.30]]),
-                              origin=np.zeros(3), basis=np.array([[1.0, 0, 0], [0, 1.0, 0]]))
-    pc.update(objs, TABLE, res.state.facts, outline, 0.04)
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.70), 0.04)
     assert pc.inside_table(np.array([0.5, 0.0, 0.02])) == pytest.approx(0.20)
     assert pc.inside_table(np.array([0.72, 0.0, 0.02])) == pytest.approx(-0.02)
+    assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
+    # the far edge 5.5 cm past the object's centre: the push away from the robot (+x) leaves it
+    # 0.5 cm + 3 cm push + 2 cm overshoot past the 4 cm margin; the others stay on the table
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.555), 0.04)
     for d in DIRECTIONS:
-        act = res.pushes[("o0", d)]
-        end = dict(act.predicted_grasp)["grasp"].translation
-        expect_ok = pc.inside_table(end) >= 0.04
-        result = pc.check(act, np.zeros(7))
-        assert result.feasible == expect_ok, (d, end)
-    far = [res.pushes[("o0", d)] for d in DIRECTIONS]
-    # push lengths here are one 3 cm step: move the outline's far edge to 5 cm past the object
-    outline.hull_2d = np.array([[0.30, -0.30], [0.56, -0.30], [0.56, 0.30], [0.30, 0.30]])
-    pc.update(objs, TABLE, res.state.facts, outline, 0.04)
-    towards = [a for a in far if dict(a.predicted_grasp)["grasp"].translation[0] > 0.51]
-    assert towards and all("loop.table_edge_margin" in pc.check(a, np.zeros(7)).reason for a in towards)
+        result = pc.check(res.pushes[("o0", d)], np.zeros(7))
+        away = objs[0].direction(d)[0] > 0.9
+        assert result.feasible != away, d
+        if away:
+            assert "loop.table_edge_margin" in result.reason
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.555), 0.0)  # 0: off
+    assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)

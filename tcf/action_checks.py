@@ -26,7 +26,9 @@ adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and re
   edge while ``mu * h < e / 2``, with ``h`` the height of the push's line of action above the
   object's support and ``mu`` the object-table friction; the middle of the contact band is
   taken as ``h``. Pushes with ``mu * h >= e / 2`` are rejected (``loop.push_tipping_friction``;
-  0 turns the check off). A toppled box lies on its side, usually too wide to grasp.
+  0 turns the check off). A toppled box lies on its side, usually too wide to grasp. This one
+  is soft: when no action is feasible without such pushes, the loop decides again with
+  ``allow_tipping`` set (``rejected_tipping`` says whether the check rejected any push).
 
 Frames and units: ``world``, metres.
 """
@@ -61,6 +63,8 @@ class PhysicalChecks:
         self.max_width = float(gripper.opening_width - grasp_width_margin)
         self.friction = float(push_tipping_friction)
         self.min_grip_depth = float(min_grip_depth)
+        self.allow_tipping = False
+        self.rejected_tipping = 0  # pushes rejected for tipping since the last update()
         self.points: dict[str, np.ndarray] = {}
         self.objects: dict[str, ObjectModel] = {}
         self.supports: dict[str, float] = {}
@@ -75,6 +79,7 @@ class PhysicalChecks:
         and, for the table-edge check, the table's points ((N, 3), world, m) and the margin (m, 0: off)."""
         self.outline, self.basis = None, None
         self.edge_margin = float(edge_margin)
+        self.rejected_tipping = 0
         if table_points is not None and edge_margin > 0:
             pts = np.asarray(table_points, float).reshape(-1, 3)
             pts = pts[np.all(np.isfinite(pts), axis=1)]
@@ -183,11 +188,12 @@ class PhysicalChecks:
 
     def tips_over(self, action: Any) -> str | None:
         """Why a push ``action`` would topple its object, or None."""
-        if action.kind != "push" or self.friction <= 0:
+        if action.kind != "push" or self.friction <= 0 or self.allow_tipping:
             return None
         he = self.tipping(action)
         if he is None or self.friction * he[0] < he[1] / 2:
             return None
+        self.rejected_tipping += 1
         h, e = he
         return (f"pushing {action.obj} along {action.direction} would tip it over: the push acts {h * 100:.1f} cm "
                 f"above its support, its base is {e * 100:.1f} cm deep along the push "

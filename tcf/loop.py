@@ -330,6 +330,22 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     decision: Decision = strategy.decide(DecisionProblem(
         state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
         lcfg.relational_subgoals))
+    if decision.status != FEASIBLE and isinstance(reach, PhysicalChecks) and reach.rejected_tipping:
+        # A push that may tip its object is a last resort, not forbidden: without one the cluster
+        # deadlocks (a toppled box may still be graspable; a merged stack loses its top box).
+        times["planning"] += decision.timings["planning"]
+        times["reachability"] += decision.timings["reachability"]
+        summary.backtracks += len(decision.backtracks)
+        summary.replans += decision.replans + 1
+        record["tipping_fallback"] = {"first_decision": decision.to_dict()}
+        log.info("iter %02d: no feasible action without tipping pushes; deciding again with them allowed", it)
+        reach.allow_tipping = True
+        try:
+            decision = strategy.decide(DecisionProblem(
+                state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}" / "tipping_allowed",
+                lcfg.max_backtracks, lcfg.relational_subgoals))
+        finally:
+            reach.allow_tipping = False
     times["planning"] += decision.timings["planning"]
     times["reachability"] += decision.timings["reachability"]
     summary.backtracks += len(decision.backtracks)

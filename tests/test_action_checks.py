@@ -128,3 +128,13 @@ def test_a_push_that_leaves_its_object_at_the_table_edge_is_rejected():
             assert "loop.table_edge_margin" in result.reason
     pc.update(objs, TABLE, res.state.facts, table_grid(0.555), 0.0)  # 0: off
     assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
+
+
+def test_tipping_is_soft_it_can_be_allowed_and_counts_its_rejections():
+    pc, res, _, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])])
+    across, _ = across_and_along(objs, res)
+    assert not pc.check(across[0], np.zeros(7)).feasible and pc.rejected_tipping == 1
+    pc.allow_tipping = True
+    assert pc.check(across[0], np.zeros(7)).feasible
+    pc.update(objs, TABLE, res.state.facts)
+    assert pc.rejected_tipping == 0

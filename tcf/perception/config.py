@@ -57,6 +57,11 @@ class PerceptionConfig:
     top_min_points: int = 10  # a top surface needs at least this many points ...
     top_min_fraction: float = 0.05  # ... and this share of the segment (a tall box seen from above: ~9 %)
     min_object_points: int = 100  # smaller segments are dropped (the author's ROS node: th_points = 100)
+    # Beyond the thesis: a segment whose footprint is thinner than this (m) is merged into the segment
+    # with the most points within merge_sliver_gap (m) of it (tcf.perception.slivers): the side faces of
+    # tall boxes that LCCP cuts off their tops. 0: off.
+    merge_sliver_thickness: float = 0.02
+    merge_sliver_gap: float = 0.01
 
     # --- size guards ---
     # Tabletop points above this count are voxel-downsampled (with a logged notice) before the

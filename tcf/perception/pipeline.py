@@ -7,6 +7,7 @@ Stages (the keys of ``PerceptionResult.timings``, seconds):
 ``filter``    statistical outlier removal on the prism points only (why: module docstring of
               :mod:`tcf.perception.tabletop`);
 ``segment``   the configured :class:`tcf.interfaces.segmenter.Segmenter` on the kept points;
+``merge_slivers`` :func:`tcf.perception.slivers.merge_slivers` (thin side-face segments into their object);
 ``model``     :func:`model_objects`; ``total`` everything.
 
 Labels are one int32 per *input* point: -1 unassigned (NaN, off the table, outlier, left out
@@ -23,6 +24,7 @@ import numpy as np
 
 from tcf.cloud import PointCloud
 from tcf.interfaces.segmenter import Segmenter
+from tcf.perception.slivers import merge_slivers
 from tcf.objects import ObjectModel
 from tcf.perception.config import PerceptionConfig
 from tcf.perception.errors import SegmenterOutputError
@@ -138,6 +140,14 @@ def perceive(
     else:  # a bare table: nothing to segment
         ids = np.zeros(0, np.int32)
     timings["segment"] = time.perf_counter() - t
+
+    if cfg.merge_sliver_thickness > 0 and len(ids):
+        t = time.perf_counter()
+        ids, merges = merge_slivers(xyz[kept], ids, top.plane, cfg.merge_sliver_thickness, cfg.merge_sliver_gap,
+                                    cfg.min_object_points)
+        if merges:
+            log.info("perception: merged %d sliver segment(s) into their neighbours %s", len(merges), merges)
+        timings["merge_slivers"] = time.perf_counter() - t
 
     t = time.perf_counter()
     objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)

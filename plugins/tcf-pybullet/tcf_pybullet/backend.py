@@ -55,6 +55,7 @@ from tcf.interfaces.robot import ArmModel, TrajectoryResult
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf.scenes.spec import ObjectSpec, SceneSpec
+from tcf.trajectory import checked_waypoints, follow_joint_path
 from tcf_pybullet.config import PybulletConfig
 
 log = logging.getLogger(__name__)
@@ -84,14 +85,6 @@ def _resolve_urdf(urdf: str) -> str:
             "set robot.urdf to a file inside pybullet_data (e.g. franka_panda/panda.urdf) or an absolute path",
         )
     return path
-
-
-def _min_jerk(tau: float) -> tuple[float, float]:
-    """Minimum-jerk time scaling s(tau) in [0, 1] and ds/dtau for tau in [0, 1]."""
-    tau = min(max(tau, 0.0), 1.0)
-    s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau * tau)
-    ds = 30.0 * tau * tau * (1.0 - tau) ** 2
-    return s, ds
 
 
 def texture_size(extent: float, texel: float, max_size: int) -> int:
@@ -570,67 +563,12 @@ class PybulletRobot:
         ``duration`` the simulated time used (s).
         """
         self._check_open()
-        wp = np.asarray(waypoints, dtype=float)
-        if wp.ndim == 1:
-            wp = wp[None, :]
-        if wp.ndim != 2 or wp.shape[1] != 7 or wp.shape[0] == 0:
-            raise RobotError(f"pybullet robot: waypoints must be (K, 7) joint values in rad, got shape {wp.shape}")
-        if not np.all(np.isfinite(wp)):
-            raise RobotError("pybullet robot: waypoints contain NaN or inf")
-        lo, hi = self.arm.lower, self.arm.upper
-        bad = np.argwhere((wp < lo - 1e-3) | (wp > hi + 1e-3))
-        if bad.size:
-            k, j = bad[0]
-            raise RobotError(
-                f"pybullet robot: waypoint {k} joint {ARM_JOINTS[j]} = {wp[k, j]:.4f} rad is outside "
-                f"[{lo[j]:.4f}, {hi[j]:.4f}]",
-                "plan within the joint limits of arm.lower/arm.upper",
-            )
-        wp = np.clip(wp, lo, hi)
-        q0 = self.joint_positions()
-        path = np.vstack([q0, wp])
-        seg = np.abs(np.diff(path, axis=0)).max(axis=1)  # inf-norm length of each segment (rad)
-        cum = np.concatenate([[0.0], np.cumsum(seg)])
-        length = float(cum[-1])
-        dt = self.cfg.time_step
-        message = ""
-        # Peak speed of a minimum-jerk profile is 1.875 * length / T.
-        t_min = 1.875 * length / self.cfg.max_joint_velocity
-        total = float(duration)
-        if total < t_min:
-            message = f"duration {duration:.3f} s lengthened to {t_min:.3f} s (max_joint_velocity)"
-            total = t_min
-        start = self._steps
-        n = int(math.ceil(total / dt - 1e-9)) if length > 0 else int(round(max(total, 0.0) / dt))
-        for k in range(1, n + 1):
-            if length > 0:
-                s, ds = _min_jerk(k * dt / total)
-                arc = s * length
-                i = min(int(np.searchsorted(cum, arc, side="right")) - 1, len(seg) - 1)
-                while i > 0 and seg[i] == 0.0:
-                    i -= 1
-                frac = 0.0 if seg[i] == 0.0 else (arc - cum[i]) / seg[i]
-                direction = (path[i + 1] - path[i]) / seg[i] if seg[i] > 0 else np.zeros(7)
-                q = path[i] + frac * (path[i + 1] - path[i])
-                qd = direction * ds * length / total
-            else:
-                q, qd = path[-1], np.zeros(7)
-            self._command_arm(q, qd)
-            self._step_n(1)
-        goal = path[-1]
-        self._command_arm(goal, np.zeros(7))
-        err = float(np.abs(self.joint_positions() - goal).max())
-        settle_steps = int(round(self.cfg.settle_timeout / dt))
-        while err > self.cfg.reach_tolerance and settle_steps > 0:
-            self._step_n(1)
-            settle_steps -= 1
-            err = float(np.abs(self.joint_positions() - goal).max())
-        reached = err <= self.cfg.reach_tolerance
-        if not reached:
-            message = (message + "; " if message else "") + (
-                f"joint error {err:.4f} rad above reach_tolerance {self.cfg.reach_tolerance} (blocked or too heavy?)"
-            )
-        return TrajectoryResult(reached, err, (self._steps - start) * dt, message)
+        wp = checked_waypoints(waypoints, self.arm, "pybullet")
+        return follow_joint_path(
+            self.joint_positions(), wp, duration, self.cfg.time_step, self.cfg.max_joint_velocity,
+            self.cfg.reach_tolerance, self.cfg.settle_timeout, self._command_arm, lambda: self._step_n(1),
+            self.joint_positions,
+        )
 
     # ------------------------------------------------------------------------------------
     # gripper

@@ -76,6 +76,9 @@ class RobotBackend(Protocol):
     def object_poses(self) -> dict[str, Pose]:
         """Ground-truth poses (``world`` <- object) of the objects in the scene, by name."""
 
+    def set_object_pose(self, name: str, pose: Pose) -> None:
+        """Place object ``name`` at ``pose`` (``world`` <- object), at rest; for fault injection and tests."""
+
     def joint_positions(self) -> np.ndarray:
         """Current arm joint values (rad), in ``arm.joint_names`` order."""
 

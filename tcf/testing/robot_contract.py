@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 
 from tcf.camera import CameraSpec, Intrinsics, RenderedFrame
+from tcf.errors import RobotError
 from tcf.interfaces.robot import ArmModel, RobotBackend, TrajectoryResult
 from tcf.pose import Pose
 from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
@@ -195,6 +196,21 @@ class RobotContract:
         t0 = robot.sim_time
         robot.step(0.25)
         assert robot.sim_time - t0 == pytest.approx(0.25, abs=0.02)
+
+    def test_set_object_pose_places_the_object_at_rest(self, robot: RobotBackend) -> None:
+        robot.load_scene(other_scene())
+        name, pose = sorted(robot.object_poses().items())[0]
+        yaw = 0.4
+        c, s = np.cos(yaw), np.sin(yaw)
+        turned = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ pose.rotation
+        target = Pose(turned, pose.translation + np.array([0.0, 0.02, 0.0]), "world", name)
+        robot.set_object_pose(name, target)
+        robot.step(0.3)
+        moved = robot.object_poses()[name]
+        assert np.linalg.norm(moved.translation - target.translation) < self.pose_tolerance
+        assert np.linalg.norm(moved.rotation - target.rotation) < 0.05
+        with pytest.raises(RobotError):
+            robot.set_object_pose("no_such_object", target)
 
     def test_determinism(self, robot: RobotBackend) -> None:
         if not self.deterministic:

@@ -703,6 +703,14 @@ class PybulletRobot:
             out[name] = Pose.from_quat(pos, orn, "world", name)
         return out
 
+    def set_object_pose(self, name: str, pose: Pose) -> None:
+        """Place object ``name`` at ``pose`` (``world`` <- object) with zero velocity."""
+        self._check_open()
+        body = self.object_body(name)
+        p.resetBasePositionAndOrientation(body, [float(v) for v in pose.translation],
+                                          [float(v) for v in pose.quat_xyzw], **self._c)
+        p.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], **self._c)
+
     def render(self, camera: CameraSpec) -> RenderedFrame:
         """Render RGB (H, W, 3) uint8, z-depth (H, W) float32 m (NaN on background) and body-id
         segmentation (H, W) int32 with TinyRenderer for a pinhole OpenCV camera posed in ``world``."""

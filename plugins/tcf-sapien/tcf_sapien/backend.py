@@ -702,6 +702,17 @@ class SapienRobot:
         self._check_open()
         return {name: _to_pose(e.pose, "world", name) for name, e in self._objects.items()}
 
+    def set_object_pose(self, name: str, pose: Pose) -> None:
+        """Place object ``name`` at ``pose`` (``world`` <- object) with zero velocity."""
+        self._check_open()
+        if name not in self._objects:
+            raise RobotError(f"sapien robot: no object {name!r} in the scene; objects: {sorted(self._objects)}")
+        entity = self._objects[name]
+        entity.set_pose(_to_sapien(pose))
+        body = self._rigid(entity)
+        body.set_linear_velocity([0.0, 0.0, 0.0])
+        body.set_angular_velocity([0.0, 0.0, 0.0])
+
     def _camera(self, width: int, height: int) -> Any:
         """The scene's camera component of that image size (created once per scene and size)."""
         key = (width, height)

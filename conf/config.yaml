@@ -10,6 +10,7 @@ defaults:
   - robot: pybullet
   - strategy: symbolic
   - scene: default
+  - faults: none
   - override hydra/job_logging: tcf
   - override hydra/hydra_logging: tcf
   - _self_

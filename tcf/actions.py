@@ -9,6 +9,8 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from tcf.pose import Pose
 
 
@@ -65,3 +67,9 @@ class PushAction(Action):
     @property
     def pddl(self) -> str:
         return f"(push {self.obj} {self.direction})"
+
+    def unit_vector(self) -> np.ndarray:
+        """The push's direction in ``world`` (unit (3,)): from the pushing pose to the end pose."""
+        poses = dict(self.waypoints)
+        d = np.asarray(poses["end"].translation, float) - np.asarray(poses["pushing"].translation, float)
+        return d / max(float(np.linalg.norm(d)), 1e-9)

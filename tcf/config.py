@@ -16,6 +16,7 @@ from typing import Any, Optional
 from hydra.core.config_store import ConfigStore
 
 from tcf.errors import ConfigError
+from tcf.faults import FaultsConfig
 from tcf.perception.config import PerceptionConfig
 from tcf.registry import KIND_NAMES, Registry
 from tcf.scenes.spec import SceneConfig
@@ -49,6 +50,7 @@ class LoopConfig:
     # the thesis's rule only (drop objects whose five actions are unreachable, Sec. 3.5).
     relational_subgoals: bool = True
     max_failed_iterations: int = 2  # consecutive iterations without a feasible action end the episode
+    capture_retries: int = 2  # a capture that fails (SensorError) is tried again this often before the episode stops
     episode_time_limit: float = 900.0  # wall-clock seconds
     joint_speed: float = 0.8  # free moves: peak joint speed (rad/s)
     contact_joint_speed: float = 0.25  # approach -> grasp, lift and pushing moves (rad/s)
@@ -75,6 +77,9 @@ class LoopConfig:
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
     def __post_init__(self) -> None:
+        if self.capture_retries < 0:
+            raise ConfigError(f"loop.capture_retries must be >= 0, got {self.capture_retries}",
+                              "give loop.capture_retries=N (0: a failed capture ends the episode)")
         if self.max_steps_factor < 1 or self.max_backtracks < 1 or self.max_failed_iterations < 1:
             raise ConfigError(
                 f"loop.max_steps_factor ({self.max_steps_factor}), max_backtracks ({self.max_backtracks}) and "
@@ -112,6 +117,7 @@ class TcfConfig:
     state: StateConfig = field(default_factory=StateConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
     loop: LoopConfig = field(default_factory=LoopConfig)
+    faults: FaultsConfig = field(default_factory=FaultsConfig)  # fault injection (tcf.faults), off by default
     bench: Any = None  # tcf-bench: the benchmark's parameters (its config group)
 
 
@@ -152,6 +158,7 @@ def register_configs(registry: Registry) -> None:
     cs.store(group="schema", name="tcf", node=TcfConfig, package="_global_")
     cs.store(group="schema", name="perceive", node=PerceiveConfig, package="_global_")
     cs.store(group="scene", name="base", node=SceneConfig)
+    cs.store(group="faults", name="base", node=FaultsConfig)
     for spec in registry.specs():
         cs.store(group=spec.kind, name=spec.name, node=spec.config, provider=spec.distribution or spec.plugin)
     _STORED.add(id(registry))

@@ -63,3 +63,30 @@ class CollisionError(TcfError):
 
 class InputFileError(TcfError):
     """A user-given file is missing, unreadable or malformed."""
+
+
+class PhysicsError(RobotError):
+    """The simulation left the physically possible: a non-finite pose, or a body thrown out of the workspace."""
+
+
+class TimeLimitError(TcfError):
+    """A call (planner, IK, OMPL, rendering) or an episode ran past its configured time limit.
+
+    ``what`` names the call, ``limit`` is the limit (s), ``key`` the config key that sets it,
+    ``elapsed`` the wall-clock seconds it had run when stopped (None when unknown). The message
+    names all of them and the fix says how to raise the limit.
+    """
+
+    exit_code = 1
+
+    def __init__(self, what: str, limit: float, key: str, elapsed: float | None = None) -> None:
+        ran = f", stopped after {elapsed:.3g} s" if elapsed is not None else ""
+        super().__init__(
+            f"{what} exceeded its time limit of {limit:g} s ({key}{ran})",
+            f"raise {key} (e.g. {key}={max(2 * limit, 1):g}) or find what makes it slow",
+        )
+        self.what, self.limit, self.key, self.elapsed = what, float(limit), key, elapsed
+
+    def __reduce__(self):  # type: ignore[no-untyped-def]
+        # Launchers (joblib, Ray, submitit) pickle a failed job's exception: keep the fields.
+        return (type(self), (self.what, self.limit, self.key, self.elapsed))

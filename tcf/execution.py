@@ -26,9 +26,11 @@ import numpy as np
 
 from tcf.actions import Action, GraspAction, PushAction
 from tcf.errors import RobotError
+from tcf.faults import FaultInjector, after_push, slip_configuration
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
 from tcf.interfaces.robot import RobotBackend
 from tcf.pose import Pose
+from tcf.sanity import Workspace, check_world
 
 log = logging.getLogger("tcf.execution")
 
@@ -154,11 +156,16 @@ def match_object(robot: RobotBackend, point: np.ndarray) -> str | None:
 class Executor:
     """Runs grasps and pushes on ``robot`` along a reachability result's joint path."""
 
-    def __init__(self, robot: RobotBackend, reachability: ReachabilityChecker, params: ExecutionParams | None = None) -> None:
+    def __init__(self, robot: RobotBackend, reachability: ReachabilityChecker, params: ExecutionParams | None = None,
+                 faults: FaultInjector | None = None, workspace: Workspace | None = None) -> None:
+        """``faults``: injected execution faults (:mod:`tcf.faults`); ``workspace``: checked after every segment."""
         self.robot = robot
         self.reachability = reachability
         self.params = params or ExecutionParams()
+        self.faults = faults
+        self.workspace = workspace
         self._drop_q: np.ndarray | None = None
+        self._action = ""
 
     # -- motions --------------------------------------------------------------------------
     def _move(self, name: str, waypoints: list[np.ndarray], speed: float, log_to: list[dict[str, Any]]) -> None:
@@ -174,6 +181,8 @@ class Executor:
                        "sim_time": res.duration, "message": res.message})
         if not res.reached:
             log.warning("segment %s: %s", name, res.message)
+        if self.workspace is not None:
+            check_world(self.robot, self.workspace, f"in segment {name} of {self._action}")
 
     def drop_configuration(self) -> np.ndarray:
         """Joints (rad) with the tool pointing down ``drop_height`` above the bin centre; solved once.
@@ -219,13 +228,14 @@ class Executor:
         if not reach.feasible:
             raise RobotError(f"cannot execute {action.pddl}: its reachability check failed ({reach.reason})")
         t0, sim0 = time.perf_counter(), self.robot.sim_time
+        self._action = action.pddl
         before = {n: p.translation.copy() for n, p in self.robot.object_poses().items()}
         places_before = classify(self.robot)
         target = match_object(self.robot, inside)
         segments: list[dict[str, Any]] = []
         if isinstance(action, PushAction):
             width = None
-            self._push(action, reach, segments)
+            self._push(action, reach, segments, target)
         else:
             width = self._grasp(action, reach, segments)
         after = {n: p.translation.copy() for n, p in self.robot.object_poses().items()}
@@ -244,9 +254,7 @@ class Executor:
             out.distance = round(float(np.linalg.norm(moved[:2])), 4)
             where = places.get(target, "lost")
             if isinstance(action, PushAction):
-                direction = action.waypoints[3][1].translation - action.waypoints[1][1].translation
-                direction = direction / max(float(np.linalg.norm(direction)), 1e-9)
-                out.along = round(float(moved @ direction), 4)
+                out.along = round(float(moved @ action.unit_vector()), 4)
                 out.expected = round(float(action.length), 4)
                 out.result = "lost" if where == "lost" else ("moved" if out.distance > 0.005 else "not_moved")
             else:
@@ -268,6 +276,11 @@ class Executor:
         robot.set_gripper(robot.arm.gripper.opening_width)
         self._move("to_grasp", [q["grasp"]], p.contact_joint_speed, segments)
         width = robot.set_gripper(0.0)
+        slip = slip_configuration(self.faults, q["grasp"], q["post_grasp"])
+        if slip is not None:  # injected fault: the grip fails early in the lift (Fig. 7.3)
+            self._move("lift_until_slip", [slip], p.contact_joint_speed, segments)
+            robot.set_gripper(robot.arm.gripper.opening_width)
+            robot.step(p.release_time)
         self._move("lift", [q["post_grasp"]], p.contact_joint_speed, segments)
         # Carried slower: a friction grasp of a wide object slips when the hand swings fast.
         self._move("to_drop", [drop], p.carry_joint_speed, segments)
@@ -304,8 +317,13 @@ class Executor:
             log.info("release: something stays between the fingers (%.1f mm), attempt %d", held * 1000, attempt + 1)
         robot.set_gripper(opening)
 
-    def _push(self, action: PushAction, reach: ReachabilityResult, segments: list[dict[str, Any]]) -> None:
-        """Closed gripper: pre_push, down to the pushing pose, push through midway to end, up, home."""
+    def _push(self, action: PushAction, reach: ReachabilityResult, segments: list[dict[str, Any]],
+              target: str | None = None) -> None:
+        """Closed gripper: pre_push, down to the pushing pose, push through midway to end, up, home.
+
+        Injected push faults (``target``'s final pose, a brushed neighbour) act once the
+        gripper is up at ``post_push``, clear of the objects.
+        """
         p, robot = self.params, self.robot
         path, q = self._by_label(reach)
         for need in ("pre_push", "pushing", "midway", "end", "post_push"):
@@ -316,5 +334,9 @@ class Executor:
         self._move("to_pushing", [q["pushing"]], p.contact_joint_speed, segments)
         self._move("push", [q["midway"], q["end"]], p.contact_joint_speed, segments)
         self._move("to_post_push", [q["post_push"]], p.contact_joint_speed, segments)
+        if self.faults is not None:
+            after_push(robot, self.faults, target, action.unit_vector())
+            if self.workspace is not None:
+                check_world(robot, self.workspace, f"after the injected push faults of {action.pddl}")
         self._move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
         robot.set_gripper(robot.arm.gripper.opening_width)

@@ -11,8 +11,12 @@
 
 It stops when the table is clear, after ``loop.max_steps_factor`` x the initial object
 count iterations, after ``loop.max_failed_iterations`` consecutive iterations without a
-feasible action, or at ``loop.episode_time_limit``. Objects that leave the table (ground
+feasible action, at ``loop.episode_time_limit``, when the sensor fails more than
+``loop.capture_retries`` times in a row (``capture_failed``), or when the simulation
+explodes (``physics_error``, :mod:`tcf.sanity`). Objects that leave the table (ground
 truth) are reported as lost; perception no longer sees them, so they are not retried.
+Injected faults (``faults.*``, :mod:`tcf.faults`) wrap the sensor, segmenter, planner and
+reachability checker and act in the executor; the loop recovers from them by replanning.
 
 Outputs in ``run_dir``: ``trace.json`` (rewritten after every iteration, and in a
 ``finally`` when an exception ends the episode), ``summary.json``, ``iter_NN.png``. Frames:
@@ -32,10 +36,13 @@ from omegaconf import DictConfig
 
 from tcf.action_checks import PhysicalChecks
 from tcf.config import LoopConfig
+from tcf.errors import PhysicsError, SensorError
 from tcf.execution import ExecutionParams, Executor, Outcome, classify
+from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionProblem
 from tcf.planning.backtracking import FEASIBLE, Decision
 from tcf.registry import BuildContext, to_dataclass
+from tcf.sanity import Workspace
 from tcf.symbolic import format_fact
 from tcf.trace import EpisodeTrace, write_json_atomic
 
@@ -52,7 +59,8 @@ class EpisodeSummary:
         strategy: the decision strategy (``strategy=...``).
         cleared: no object is left on the table (ground truth) at the end.
         stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
-            ``iteration_cap`` or ``error: ...``.
+            ``iteration_cap``, ``capture_failed``, ``physics_error`` or ``error: ...``.
+        stop_detail: the message behind ``capture_failed`` / ``physics_error`` (else empty).
         objects_initial: objects of the scene.
         objects_removed: objects in the bin at the end (ground truth).
         objects_lost: objects that left the table without reaching the bin.
@@ -67,6 +75,7 @@ class EpisodeSummary:
             ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s;
             ``sim_times``: simulated seconds per subsystem (only ``execution`` advances the
             simulation; perception, state generation, planning and reachability take none).
+        faults: how often each injected fault fired (``faults.*``; empty without).
         run_dir: the output folder.
 
     ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
@@ -79,6 +88,7 @@ class EpisodeSummary:
     strategy: str = "symbolic"
     cleared: bool = False
     stop_reason: str = ""
+    stop_detail: str = ""
     objects_initial: int = 0
     objects_removed: int = 0
     objects_lost: list[str] = field(default_factory=list)
@@ -93,6 +103,7 @@ class EpisodeSummary:
     times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
     sim_time: float = 0.0
     sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
+    faults: dict[str, int] = field(default_factory=dict)
     run_dir: str = ""
 
     def metrics(self) -> dict[str, Any]:
@@ -198,6 +209,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     summary = EpisodeSummary(run_dir=str(run_dir.resolve()))
     trace = EpisodeTrace(run_dir / "trace.json")
     world = make_world(cfg, run_dir, registry)
+    faults: FaultInjector | None = None
     try:
         robot = world.robot
         write_resolved(cfg, world.scene, run_dir)
@@ -220,13 +232,22 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         reach = build("reachability", cfg, ctx, registry)
         strategy = build("strategy", cfg, ctx, registry)
         summary.strategy = str(cfg.strategy.name)
-        guard = PhysicalChecks(reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction,
+        fcfg = to_dataclass(cfg.faults, FaultsConfig) if cfg.get("faults") is not None else FaultsConfig()
+        if fcfg.any:
+            faults = FaultInjector(fcfg, int(cfg.seed))
+        sensor = world.sensor
+        decision_reach = reach  # the executor's own IK (the bin's drop pose) never gets injected failures
+        if faults is not None:
+            trace.meta["faults"] = dict(fcfg.__dict__)
+            sensor, segmenter = FaultySensor(sensor, faults), FaultySegmenter(segmenter, faults)
+            planner, decision_reach = FaultyPlanner(planner, faults), FaultyReachability(reach, faults)
+        guard = PhysicalChecks(decision_reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction,
                                lcfg.min_grip_depth)
         executor = Executor(robot, reach, ExecutionParams(
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
             carry_joint_speed=lcfg.carry_joint_speed,
             move_duration=lcfg.move_duration, drop_height=lcfg.drop_height, release_time=lcfg.release_time,
-            shake=lcfg.shake, release_retries=lcfg.release_retries))
+            shake=lcfg.shake, release_retries=lcfg.release_retries), faults, Workspace.around(world.scene))
         failed_in_row = 0
         it = 0
         while True:
@@ -236,13 +257,20 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             if time.perf_counter() - t_start > lcfg.episode_time_limit:
                 summary.stop_reason = "time_limit"
                 break
-            record = _iteration(it, cfg, lcfg, world, segmenter, checker, planner, guard, executor, run_dir,
-                                summary, perceive_state, write_capture, strategy)
-            summary.iterations = it + 1
-            trace.add(record)
+            if faults is not None:
+                faults.iteration = it
+            record: dict[str, Any] = {"iteration": it, "status": "error"}  # filled in by _iteration
+            try:
+                _iteration(it, cfg, lcfg, world, sensor, segmenter, checker, planner, guard, executor, run_dir,
+                           summary, perceive_state, write_capture, strategy, record)
+            finally:  # a failing iteration still leaves what it got to in the trace
+                if faults is not None:
+                    record["faults"] = faults.events_of(it)
+                summary.iterations = it + 1
+                trace.add(record)
             log.info(
                 "iter %02d: %d objects, %s%s, %d backtracks -> %s",
-                it, len(record["objects"]), record["action"] or "no action",
+                it, len(record.get("objects", [])), record.get("action") or "no action",
                 f" ({record['outcome']['result']})" if record.get("outcome") else "",
                 len(record["decision"]["backtracks"]) if record.get("decision") else 0,
                 record["status"],
@@ -250,6 +278,9 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             it += 1
             if record["status"] == "clear":
                 summary.stop_reason = "table_clear"
+                break
+            if record["status"] in ("capture_failed", "physics_error"):
+                summary.stop_reason, summary.stop_detail = record["status"], record["error"]
                 break
             failed_in_row = 0 if record["status"] == "acted" else failed_in_row + 1
             if failed_in_row >= lcfg.max_failed_iterations:
@@ -269,6 +300,8 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         except Exception as exc:  # the robot died with the error: keep what we have
             log.warning("could not read the final ground truth: %s", exc)
         summary.times["total"] = time.perf_counter() - t_start
+        if faults is not None:
+            summary.faults = faults.counts()
         trace.meta["summary"] = summary.to_dict()
         trace.flush()
         write_json_atomic(run_dir / "summary.json", summary.to_dict())
@@ -282,15 +315,34 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     return summary
 
 
-def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter: Any, checker: Any,
+def _capture(sensor: Any, robot: Any, retries: int, record: dict[str, Any]) -> Any:
+    """The sensor's capture, tried ``retries`` more times after a :class:`SensorError`; None when all fail.
+
+    The failures go to ``record["capture_failures"]``, the last one also to ``record["error"]``.
+    """
+    for attempt in range(retries + 1):
+        try:
+            return sensor.capture(robot)
+        except SensorError as exc:
+            record.setdefault("capture_failures", []).append(exc.one_line())
+            record["error"] = exc.one_line()
+            log.warning("capture %d of %d failed: %s", attempt + 1, retries + 1, exc.one_line())
+    return None
+
+
+def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: Any, segmenter: Any, checker: Any,
                planner: Any, reach: Any, executor: Executor, run_dir: Path, summary: EpisodeSummary,
-               perceive_state: Any, write_capture: Any, strategy: Any) -> dict[str, Any]:
-    """One iteration of Alg. 1; returns its trace record (``status``: clear / acted / no_action)."""
+               perceive_state: Any, write_capture: Any, strategy: Any, record: dict[str, Any]) -> None:
+    """One iteration of Alg. 1, filling its trace ``record`` (``status``: clear / acted / no_action /
+    capture_failed / physics_error) as it goes."""
     robot = world.robot
     times = summary.times
     t0 = time.perf_counter()
-    capture = world.sensor.capture(robot)
+    capture = _capture(sensor, robot, lcfg.capture_retries, record)
     times["capture"] += time.perf_counter() - t0
+    if capture is None:
+        record["status"] = "capture_failed"
+        return
     if it == 0:
         write_capture(capture, run_dir, cfg.output.images, cfg.output.cloud)
     scene_state = perceive_state(capture.cloud, segmenter, checker, cfg)
@@ -301,8 +353,7 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     times["state"] += scene_state.timings["state"]
     perception, state = scene_state.perception, scene_state.state
     truth = {n: [round(float(v), 4) for v in p.translation] for n, p in robot.object_poses().items()}
-    record: dict[str, Any] = {
-        "iteration": it,
+    record.update({
         "objects": [_object_record(o, perception) for o in perception.objects],
         "truth": {"positions": truth, "places": classify(robot)},
         "ignored_over_bin": in_bin_segments,
@@ -312,11 +363,12 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
         "plan": None, "decision": None, "action": None, "outcome": None,
         "timings": {"capture": sum(capture.timings.values()), **scene_state.timings,
                     "perception_stages": dict(perception.timings), "state_stages": dict(state.timings) if state else {}},
-    }
+        "status": "error",  # until the iteration ends
+    })
     if not perception.objects:
         record["status"] = "clear"
         _draw(run_dir, it, capture, perception, None, lcfg)
-        return record
+        return
 
     inner = reach.inner if isinstance(reach, PhysicalChecks) else reach
     if hasattr(inner, "set_obstacles"):
@@ -359,23 +411,28 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, segmenter
     if decision.status != FEASIBLE or decision.action is None or decision.reachability is None:
         record["status"] = "no_action"
         log.info("iter %02d: no feasible action (%s: %s)", it, decision.status, decision.message)
-        return record
+        return
 
     action = decision.action
     obj = next(o for o in perception.objects if o.name == action.obj)
     t0 = time.perf_counter()
     inside = np.asarray(obj.top_centroid, float) - 0.01 * np.asarray(obj.normal, float)
-    outcome: Outcome = executor.execute(action, decision.reachability, inside)
-    times["execution"] += time.perf_counter() - t0
+    record["action"] = action.pddl
     summary.actions[action.kind] += 1
+    try:
+        outcome: Outcome = executor.execute(action, decision.reachability, inside)
+    except PhysicsError as exc:
+        times["execution"] += time.perf_counter() - t0
+        record["status"], record["error"] = "physics_error", exc.one_line()
+        log.error("iter %02d: %s", it, exc.one_line())
+        return
+    times["execution"] += time.perf_counter() - t0
     summary.sim_times["execution"] += outcome.sim_time
     if outcome.result == "in_bin":
         summary.grasps_in_bin += 1
-    record["action"] = action.pddl
     record["outcome"] = outcome.to_dict()
     record["timings"]["execution"] = outcome.time
     record["status"] = "acted"
-    return record
 
 
 def _draw(run_dir: Path, it: int, capture: Any, perception: Any, decision: Decision | None, lcfg: LoopConfig) -> None:

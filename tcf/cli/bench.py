@@ -1,4 +1,4 @@
-"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``clearing``).
+"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -27,6 +27,7 @@ BENCHES = {
     "planning": "tcf.bench.planning:PlanningBenchConfig",
     "sensors": "tcf.bench.sensors:SensorsBenchConfig",
     "clearing": "tcf.bench.clearing:ClearingBenchConfig",
+    "soak": "tcf.bench.soak:SoakBenchConfig",
 }
 
 

@@ -258,3 +258,31 @@ def test_an_exploding_simulation_ends_the_episode_with_physics_error(tmp_path, m
     trace = json.loads((tmp_path / "trace.json").read_text())
     assert trace["iterations"][-1]["status"] == "physics_error" and trace["iterations"][-1]["action"]
     assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "physics_error"
+
+
+def test_ctrl_c_leaves_the_trace_and_the_summary(tmp_path) -> None:
+    """SIGINT mid-episode (a user's Ctrl-C): the iterations done so far and the reason are on disk."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    proc = subprocess.Popen([str(Path(sys.executable).parent / "tcf"), "scene=clutter", "scene.num_objects=4", *FAST,
+                             f"hydra.run.dir={tmp_path}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    trace_path = tmp_path / "trace.json"
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and proc.poll() is None:
+        if trace_path.is_file() and json.loads(trace_path.read_text() or "{}").get("iterations"):
+            break
+        time.sleep(0.2)
+    assert proc.poll() is None, "the episode ended before the test could interrupt it"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0 and "Traceback" not in err
+    trace = json.loads(trace_path.read_text())
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert len(trace["iterations"]) >= 1 and summary["iterations"] == len(trace["iterations"])
+    assert summary["stop_reason"].startswith("error: KeyboardInterrupt")
+    assert trace["meta"]["summary"]["stop_reason"] == summary["stop_reason"]

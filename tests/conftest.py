@@ -1,4 +1,4 @@
-"""Shared helpers for tcf's tests: running the console scripts as a user would."""
+"""Shared helpers for tcf's tests: running the console scripts as a user would; one marker per backend."""
 
 from __future__ import annotations
 
@@ -54,3 +54,23 @@ def tcf_cli():
 def tcf_cli_module():
     """``tcf_cli`` for module-scoped fixtures."""
     return run_command
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Register a marker for every registered backend that ``pyproject.toml`` does not list.
+
+    The backend matrix (tests/test_backend_matrix.py) marks each row with its backends'
+    names (``tcf.testing.pairwise.row_marks``) and markers are strict, so a third party's
+    backend, which joins the matrix by being registered, needs its marker registered here.
+    """
+    from tcf.registry import discover
+    from tcf.testing.pairwise import marker_name
+
+    known = {line.split(":", 1)[0].strip() for line in config.getini("markers")}
+    for spec in discover().specs():
+        marker = marker_name(spec.name)
+        if marker not in known:
+            known.add(marker)
+            config.addinivalue_line(
+                "markers", f"{marker}: needs the {spec.kind} backend {spec.name!r} ({spec.distribution or spec.plugin})"
+            )

@@ -1,32 +1,76 @@
-"""The contract suites over every registered robot backend and depth sensor (ids: backend names).
+"""The backend matrix: every registered backend through its kind's contract, and through short
+episodes in which every pair of backends of two different kinds runs together.
 
-Each backend's own tests run its contract too; this matrix is what makes a newly registered
-backend (a third party's included) go through the same checks without writing a test. A
-backend whose plugin is broken fails here; one that is not installed is not registered and
-so not collected. Sensors are checked on the PyBullet world (the reference renderer).
+Names come from the registry at collection time, so a newly registered backend (a third
+party's included) goes through the same checks without writing a test. A backend whose
+plugin is broken fails here; one that is not installed is not registered and so not
+collected.
+
+- Contracts (``tcf.testing.contracts``), one row per backend: robots, depth sensors (on the
+  PyBullet world, the reference renderer), collision checkers and planners, each with its
+  registered default config. Segmenters and reachability checkers have no contract suite
+  yet; they are covered by the episodes.
+- Episodes: ``tcf robot=.. sensor=.. segmenter=.. collision=.. planner=.. reachability=..``
+  on two separate boxes, two iterations, one row per combination of a pairwise covering
+  array (``tcf.testing.pairwise``; 8 rows for the 96 combinations of Dec 2026).
+
+Every row carries one marker per backend in it (``-m sapien``, ``-m "stereo and ompl"``);
+the episodes are also ``slow`` and ``render`` (``-m "not slow"`` keeps the contracts only).
 """
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any, Callable, Iterator
 
 import pytest
+import yaml
 
-from tcf.registry import BuildContext, discover
-from tcf.testing.contracts import RobotContract, SensorContract
+from tcf.registry import BuildContext, Registry, discover
+from tcf.testing.contracts import CollisionContract, PlannerContract, RobotContract, SensorContract
+from tcf.testing.pairwise import (
+    all_pairs,
+    marker_name,
+    pairwise_rows,
+    row_id,
+    row_marks,
+    uncovered_pairs,
+    unused_values,
+)
 
 REGISTRY = discover()
 ROBOTS = REGISTRY.names("robot")
 SENSORS = REGISTRY.names("sensor")
+COLLISIONS = REGISTRY.names("collision")
+PLANNERS = REGISTRY.names("planner")
+
+#: the kinds an episode combines (strategies are decision logic, not backends: tests/test_strategies_*)
+MATRIX_KINDS = ("robot", "sensor", "segmenter", "collision", "planner", "reachability")
+
+
+def matrix_factors(registry: Registry) -> dict[str, list[str]]:
+    """kind -> registered names, for the kinds of :data:`MATRIX_KINDS` that have a backend."""
+    return {k: registry.names(k) for k in MATRIX_KINDS if registry.names(k)}
+
+
+FACTORS = matrix_factors(REGISTRY)
+ROWS = pairwise_rows(FACTORS)
 
 
 def _create(kind: str, name: str, seed: int = 0) -> Any:
     return REGISTRY.create(kind, REGISTRY.get(kind, name).config(), BuildContext(seed=seed))
 
 
+def _params(kind: str, names: list[str], robot: str | None = None) -> list[Any]:
+    """One ``pytest.param`` per backend name (the id), marked with it and the ``robot`` it runs on."""
+    return [pytest.param(n, marks=row_marks({kind: n, **({"robot": robot} if robot else {})}), id=n) for n in names]
+
+
+# --- contracts -----------------------------------------------------------------------------
 @pytest.mark.render
 class TestEveryRobot(RobotContract):
-    @pytest.fixture(params=ROBOTS)
+    @pytest.fixture(params=_params("robot", ROBOTS))
     def robot(self, request: pytest.FixtureRequest) -> Iterator[Any]:
         backend = _create("robot", request.param)
         yield backend
@@ -43,9 +87,8 @@ def reference_world() -> Iterator[Any]:
 
 
 @pytest.mark.render
-@pytest.mark.pybullet
 class TestEverySensor(SensorContract):
-    @pytest.fixture(params=SENSORS)
+    @pytest.fixture(params=_params("sensor", SENSORS, robot="pybullet"))
     def sensor_name(self, request: pytest.FixtureRequest) -> str:
         return request.param
 
@@ -58,7 +101,143 @@ class TestEverySensor(SensorContract):
         return lambda seed: _create("sensor", sensor_name, seed)
 
 
+class TestEveryCollisionChecker(CollisionContract):
+    @pytest.fixture(params=_params("collision", COLLISIONS))
+    def checker(self, request: pytest.FixtureRequest) -> Any:
+        return _create("collision", request.param)
+
+
+class TestEveryPlanner(PlannerContract):
+    """The planner contract needs optimal planners: every registered planner's default config is."""
+
+    @pytest.fixture(params=_params("planner", PLANNERS))
+    def planner(self, request: pytest.FixtureRequest) -> Any:
+        return _create("planner", request.param)
+
+
 def test_the_matrix_covers_the_shipped_backends() -> None:
-    """The backends this repository ships are registered (so the matrix above runs them)."""
-    assert {"pybullet", "sapien"} <= set(ROBOTS), f"robot backends registered: {ROBOTS}"
-    assert {"kinect", "stereo"} <= set(SENSORS), f"depth sensors registered: {SENSORS}"
+    """The backends this repository ships are registered (so the matrix runs them)."""
+    shipped = {
+        "robot": {"pybullet", "sapien"},
+        "sensor": {"kinect", "stereo"},
+        "segmenter": {"euclidean", "lccp"},
+        "collision": {"coal", "fcl"},
+        "planner": {"fast_downward", "native", "unified_planning"},
+        "reachability": {"ik", "ompl"},
+    }
+    for kind, names in shipped.items():
+        assert names <= set(FACTORS.get(kind, ())), f"{kind} backends registered: {FACTORS.get(kind)}"
+
+
+# --- the pairwise covering array -----------------------------------------------------------
+def _synthetic_registry() -> Registry:
+    """A registry of made-up backends (3 robots, 1 sensor, 4 planners, ...; one odd name)."""
+    from dataclasses import make_dataclass
+
+    registry = Registry()
+    sizes = {"robot": 3, "sensor": 1, "segmenter": 2, "collision": 3, "planner": 4, "reachability": 2}
+    for kind, n in sizes.items():
+        for i in range(n):
+            name = f"{kind}-{i}" if i == 2 else f"{kind}{i}"
+            cfg = make_dataclass(f"Cfg{i}", [("name", str, name)])
+            registry.add(kind, name, factory="nowhere:create", config=cfg)
+    return registry
+
+
+@pytest.mark.parametrize("registry", [REGISTRY, _synthetic_registry()], ids=["registered", "synthetic"])
+def test_pairwise_rows_cover_every_pair(registry: Registry) -> None:
+    factors = matrix_factors(registry)
+    rows = pairwise_rows(factors)
+    assert not uncovered_pairs(rows, factors)
+    assert not unused_values(rows, factors)
+    for row in rows:
+        assert list(row) == list(factors) and all(row[k] in factors[k] for k in factors), row
+    product = 1
+    for names in factors.values():
+        product *= len(names)
+    largest = sorted((len(v) for v in factors.values()), reverse=True)
+    assert largest[0] * largest[1] <= len(rows) < product  # above the lower bound, below the full product
+    assert pairwise_rows(factors) == rows  # deterministic: stable test ids
+    assert len({row_id(r) for r in rows}) == len(rows)
+
+
+def test_pairwise_rows_of_the_registry_are_the_matrix() -> None:
+    assert ROWS == pairwise_rows(matrix_factors(discover()))
+    assert len(all_pairs(FACTORS)) >= len(ROWS)
+
+
+def test_uncovered_pairs_finds_a_missing_pair() -> None:
+    """The check the coverage test relies on does detect a gap (so that test can fail)."""
+    factors = {"robot": ["a", "b"], "sensor": ["x", "y"], "planner": ["p"]}
+    rows = pairwise_rows(factors)
+    assert len(rows) == 4 and not uncovered_pairs(rows, factors)
+    dropped = rows[0]
+    assert uncovered_pairs(rows[1:], factors) == {(("robot", dropped["robot"]), ("sensor", dropped["sensor"]))}
+    assert unused_values([], factors) == {(k, v) for k, vs in factors.items() for v in vs}
+
+
+def test_pairwise_rows_edge_cases() -> None:
+    assert pairwise_rows({}) == []
+    assert pairwise_rows({"robot": ["a", "b"]}) == [{"robot": "a"}, {"robot": "b"}]
+    assert pairwise_rows({"robot": ["a"], "sensor": ["x"]}) == [{"robot": "a", "sensor": "x"}]
+    with pytest.raises(ValueError, match="kind 'sensor' has no names"):
+        pairwise_rows({"robot": ["a"], "sensor": []})
+    with pytest.raises(ValueError, match="repeats a name"):
+        pairwise_rows({"robot": ["a", "a"]})
+
+
+def test_row_ids_and_marks() -> None:
+    row = {"robot": "sapien", "sensor": "stereo", "planner": "fast_downward"}
+    assert row_id(row) == "robot=sapien-sensor=stereo-planner=fast_downward"
+    assert [m.name for m in row_marks(row)] == ["sapien", "stereo", "fast_downward"]
+    assert marker_name("my-robot") == "my_robot" and marker_name("3d") == "_3d"
+
+
+# --- episodes ------------------------------------------------------------------------------
+# Two boxes apart on the thesis table: each one can be grasped into the bin on its own, so
+# every combination has a feasible action in its first iteration.
+TWO_BOXES = {
+    "name": "matrix_two_boxes",
+    "generator": "fixed",
+    "objects": [
+        {"name": "red_box", "shape": "box", "size": [0.05, 0.05, 0.06], "position": [0.50, -0.12, 0.03],
+         "color": [0.85, 0.15, 0.15, 1.0], "mass": 0.1},
+        {"name": "green_box", "shape": "box", "size": [0.08, 0.045, 0.05], "position": [0.58, 0.12, 0.025],
+         "rpy": [0.0, 0.0, 0.5], "color": [0.15, 0.7, 0.2, 1.0], "mass": 0.15},
+    ],
+}  # fmt: skip
+EPISODE = ("loop.max_iterations=2", "loop.images=false", "output.images=false", "output.cloud=false", "seed=0")
+
+
+@pytest.fixture(scope="module")
+def two_boxes(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("matrix") / "two_boxes.yaml"
+    path.write_text(yaml.safe_dump(TWO_BOXES, sort_keys=False))
+    return path
+
+
+@pytest.mark.slow
+@pytest.mark.render
+@pytest.mark.parametrize(
+    "row", [pytest.param(row, marks=row_marks(row), id=row_id(row)) for row in ROWS]
+)  # fmt: skip
+def test_episode(row: dict[str, str], two_boxes: Path, tmp_path: Path, tcf_cli: Callable[..., Any]) -> None:
+    run_dir = tmp_path / "run"
+    selection = [f"{kind}={name}" for kind, name in row.items()]
+    out = tcf_cli("tcf", *selection, f"scene.file={two_boxes}", *EPISODE, f"hydra.run.dir={run_dir}", timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    summary = json.loads((run_dir / "summary.json").read_text())
+    trace = json.loads((run_dir / "trace.json").read_text())
+    assert {k: trace["meta"]["backends"].get(k) for k in row} == row  # the selected backends ran
+    assert summary["objects_initial"] == 2 and 1 <= summary["iterations"] <= 2, summary
+    its = trace["iterations"]
+    assert len(its) == summary["iterations"]
+    decided = [r for r in its if r.get("decision") and r["decision"].get("status")]
+    assert decided, f"no iteration reached a decision: {[r['status'] for r in its]}"
+    # Both boxes are free: the first iteration has a feasible action, and it is executed.
+    first = its[0]
+    assert first["decision"]["status"] == "feasible" and first["status"] == "acted", (
+        first["status"], first["decision"].get("message"), first["objects"],
+    )  # fmt: skip
+    assert first["outcome"]["kind"] in ("grasp", "push") and first["outcome"]["trajectories"]
+    assert sum(summary["actions"].values()) >= 1

@@ -53,6 +53,9 @@ log = logging.getLogger("tcf.faults")
 # One random stream per fault (the second entropy word), so they fire independently.
 _STREAMS = {"push_noise": 1, "neighbour_push": 2, "grasp_slip": 3, "segmentation": 4,
             "missed_capture": 5, "planner_timeout": 6, "ik_failure": 7}
+# The knobs that switch a fault on (the others shape a fault that is on).
+LEVELS = ("push_noise", "push_noise_rotation", "neighbour_push", "grasp_slip", "segmentation_split",
+          "segmentation_merge", "missed_capture", "planner_timeout", "ik_failure")
 SETTLE_TIME = 0.3  # s of simulation after an object is placed by a fault
 
 
@@ -89,12 +92,14 @@ class FaultsConfig:
             raise ConfigError(f"faults.slip_lift_fraction must be in (0, 1], got {self.slip_lift_fraction}",
                               "give e.g. faults.slip_lift_fraction=0.15")
 
+    def levels(self) -> dict[str, float]:
+        """The faults that can fire, with their levels (the shape parameters left out)."""
+        return {name: getattr(self, name) for name in LEVELS if getattr(self, name) > 0}
+
     @property
     def any(self) -> bool:
         """Whether any fault can fire."""
-        return any(getattr(self, name) > 0 for name in (
-            "push_noise", "push_noise_rotation", "neighbour_push", "grasp_slip", "segmentation_split",
-            "segmentation_merge", "missed_capture", "planner_timeout", "ik_failure"))
+        return bool(self.levels())
 
 
 class FaultInjector:

@@ -118,7 +118,7 @@ def run(cfg: DictConfig, bcfg: SoakBenchConfig) -> dict[str, Any]:
     base["output"] = {"images": False, "cloud": False}  # type: ignore[index]
     base["bench"] = None  # type: ignore[index]
     log.info("soak: %d episodes (%d-%d objects) with faults %s on %d workers", len(plan), bcfg.min_objects,
-             bcfg.max_objects, {k: v for k, v in base["faults"].items() if v}, bcfg.n_jobs)  # type: ignore[index,union-attr]
+             bcfg.max_objects, FaultsConfig(**base["faults"]).levels() or "off", bcfg.n_jobs)  # type: ignore[arg-type,index]
     t0 = time.perf_counter()
     rows: list[dict[str, Any]] = []
     with open(run_dir / "soak.csv", "w", newline="") as fh:

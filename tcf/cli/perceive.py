@@ -109,6 +109,14 @@ def perceive_task(cfg: DictConfig) -> dict:
             to_input_frame = camera_in_world.inverse()
             source["extrinsics"] = camera_in_world.to_dict()
         log.info("read %s: %d points (%d finite) in %s", cfg.input.file, len(cloud), cloud.num_valid, source["frame"])
+        invalid = len(cloud) - cloud.num_valid
+        if invalid and cloud.num_valid:
+            # A notice, not an error: organized clouds mark missing depth with NaN. No point at
+            # all left is an error of perception (NoValidPointsError), raised below.
+            log.warning(
+                "%s: %d of %d points are NaN or infinite: ignored (label -1 in labels.npy)",
+                cfg.input.file, invalid, len(cloud),
+            )
     else:
         world = make_world(cfg, run_dir)
         try:

@@ -12,6 +12,7 @@ from tcf.perception.errors import (
     NoValidPointsError,
     PerceptionError,
     SegmenterOutputError,
+    TableNotDominantError,
 )
 from tcf.perception.filtering import statistical_outlier_mask
 from tcf.perception.modelling import model_object, model_objects, pushing_directions, top_surface_mask
@@ -27,6 +28,7 @@ __all__ = [
     "PerceptionError",
     "PerceptionResult",
     "SegmenterOutputError",
+    "TableNotDominantError",
     "Tabletop",
     "extract_tabletop",
     "model_object",

@@ -34,6 +34,11 @@ class PerceptionConfig:
     # The table is the largest connected patch of plane inliers on a grid of this cell (m):
     # other inliers at table height (the robot's base, a distant shelf) must not widen the hull.
     table_component_cell: float = 0.02
+    # The table is horizontal: in ``world`` (or with an explicit ``up``) the largest plane's normal
+    # must be within this of up, else that plane is a wall or a big object's side and the table is
+    # not the dominant surface (an error, not a silently wrong table). Camera-frame clouds without
+    # extrinsics have no known up and are not checked.
+    max_table_tilt_deg: float = 30.0
 
     # --- polygonal prism (Sec. 4.3.1 steps 2-3): height band above the table (m) ---
     # The thesis gives no value; the author's tos_supervoxels uses zmin = 0.02 and zmax = 2.0

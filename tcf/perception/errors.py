@@ -21,6 +21,10 @@ class NoPlaneError(PerceptionError):
     """No table plane with enough inliers was found."""
 
 
+class TableNotDominantError(NoPlaneError):
+    """The largest plane of the cloud is not a table: it is tilted away from up (a wall, a big box side)."""
+
+
 class CloudUnitsError(PerceptionError):
     """The cloud's coordinates are not metres (e.g. millimetres)."""
 

@@ -42,7 +42,13 @@ import numpy as np
 from scipy.spatial import QhullError
 
 from tcf.perception.config import PerceptionConfig
-from tcf.perception.errors import CloudUnitsError, EmptyCloudError, NoPlaneError, NoValidPointsError
+from tcf.perception.errors import (
+    CloudUnitsError,
+    EmptyCloudError,
+    NoPlaneError,
+    NoValidPointsError,
+    TableNotDominantError,
+)
 from tcf.perception.geometry import (
     column_mean,
     dot_rows,
@@ -151,11 +157,41 @@ def _check_spread(points: np.ndarray, cfg: PerceptionConfig) -> None:
 
 def _no_plane(found: int, valid: int, cfg: PerceptionConfig, why: str = "") -> NoPlaneError:
     need = max(cfg.min_plane_points, int(np.ceil(cfg.min_plane_fraction * valid)))
+    # Without a more specific reason the plane exists but is small: say the table must dominate.
+    why = why or (
+        f" (perception.min_plane_fraction={cfg.min_plane_fraction:g}): the table is not the dominant surface in view"
+    )
     return NoPlaneError(
         f"no table plane: the best plane has {found} inliers within {cfg.plane_threshold} m "
         f"({100.0 * found / max(valid, 1):.1f}% of {valid} valid points), at least {need} are needed{why}",
         "check that the table is in the sensor's view and the cloud is in metres; or lower "
         "perception.min_plane_fraction / perception.min_plane_points, or raise perception.plane_threshold",
+    )
+
+
+def _check_tilt(
+    plane: Plane, frame: str, up: np.ndarray | None, found: int, valid: int, cfg: PerceptionConfig
+) -> None:
+    """Raise :class:`TableNotDominantError` when the largest plane is tilted beyond ``max_table_tilt_deg``.
+
+    Only where "up" is known: an explicit ``up``, or the ``world`` frame (z up). RANSAC returns
+    the plane with the most inliers; when that is a wall or the side of a large object the
+    table is not the dominant surface, and taking the wall for the table would put every
+    "object" in the wrong place without a word.
+    """
+    if up is None and frame != "world":
+        return
+    axis = np.asarray(up, float) / np.linalg.norm(up) if up is not None else np.array([0.0, 0.0, 1.0])
+    tilt = float(np.degrees(np.arccos(np.clip(abs(plane.normal @ axis), 0.0, 1.0))))
+    if tilt <= cfg.max_table_tilt_deg:
+        return
+    what = "world +z" if up is None else f"up {np.round(axis, 3).tolist()}"
+    raise TableNotDominantError(
+        f"the largest plane ({found} of {valid} valid points) is tilted {tilt:.0f} deg from {what}, more than "
+        f"perception.max_table_tilt_deg={cfg.max_table_tilt_deg:g}: it is not a table (a wall? a large object's "
+        "side?) and the table is not the dominant surface in view",
+        "crop the cloud to the table and what stands on it, and check the frame (input.frame=world needs z up; "
+        "give input.frame=camera with input.extrinsics otherwise); for a tilted table raise perception.max_table_tilt_deg",
     )
 
 
@@ -179,6 +215,7 @@ def extract_tabletop(
     Raises:
         EmptyCloudError: no points. NoValidPointsError: no finite point.
         CloudUnitsError: the cloud looks like millimetres. NoPlaneError: no plane with enough inliers.
+        TableNotDominantError: the largest plane is tilted from up (``world`` frame or ``up`` given).
     """
     import open3d as o3d
 
@@ -246,6 +283,7 @@ def extract_tabletop(
     inlier_rows = np.flatnonzero(inliers)
     if len(inlier_rows) < max(cfg.min_plane_points, cfg.min_plane_fraction * valid, 3):
         raise _no_plane(len(inlier_rows), valid, cfg)
+    _check_tilt(plane, frame, up, len(inlier_rows), valid, cfg)
     basis = plane_basis(plane.normal)
     q = np.take(p, inlier_rows, axis=0)
     origin = plane.project(column_mean(q)[None])[0]

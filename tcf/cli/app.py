@@ -84,9 +84,19 @@ def describe_error(exc: BaseException, registry: Registry) -> str:
                 return _one_line(
                     f"bad {where}: {first} of plugin {owner[0]} (fix: valid keys are {', '.join(owner[1])})"
                 )
+            schema = None if owner else _node_schema(cause)
+            if isinstance(cause, (ConfigKeyError, ConfigAttributeError)) and schema:
+                import difflib
+
+                section = key.rpartition(".")[0]
+                close = difflib.get_close_matches(str(getattr(cause, "key", "") or key.rpartition(".")[2]), schema, n=1)
+                hint = f"did you mean {(section + '.' if section else '') + close[0]}? " if close else ""
+                return _one_line(
+                    f"bad {where}: {first} (fix: {hint}valid keys of {section or 'the top level'} are {', '.join(schema)})"
+                )
             if isinstance(cause, ValidationError):
                 plugin = f" of plugin {owner[0]}" if owner else ""
-                example = _default_of(registry, owner[0], key) if owner else None
+                example = _default_of(registry, owner[0], key) if owner else (schema or {}).get(key.rpartition(".")[2])
                 fix = f"give a value of the key's type, e.g. {key}={example}" if example else "give a value of the key's type"
                 return _one_line(f"bad {where}: {first} (key {key}{plugin}) (fix: {fix})")
             return _one_line(f"bad {where}: {first}")
@@ -107,6 +117,21 @@ def _default_of(registry: Registry, owner: str, key: str) -> str | None:
             value = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
             return str(value).replace(" ", "")
     return None
+
+
+def _node_schema(exc: OmegaConfBaseException) -> dict[str, str | None] | None:
+    """Keys of the (non-plugin) dataclass node an override error is about, with printable defaults."""
+    import dataclasses
+
+    schema = getattr(exc, "object_type", None)
+    if not (isinstance(schema, type) and dataclasses.is_dataclass(schema)):
+        return None
+    keys: dict[str, str | None] = {}
+    for f in dataclasses.fields(schema):
+        value = f.default if f.default is not dataclasses.MISSING else None
+        # Only scalar defaults make a useful example (KEY=VALUE); nested nodes and None do not.
+        keys[f.name] = str(value).replace(" ", "") if isinstance(value, (bool, int, float, str)) else None
+    return keys
 
 
 def _object_type(exc: OmegaConfBaseException) -> str | None:

@@ -154,9 +154,11 @@ class Registry:
         """The error for selecting an unregistered ``kind``/``name`` (mentions broken plugins of that name)."""
         for b in self.broken:
             if b.plugin == name or b.plugin.split(".")[0] == name:
+                others = ", ".join(self.names(kind)) or "none installed"
                 return PluginUnavailableError(
                     f"{kind} plugin {name!r} (distribution {b.distribution or '?'}) failed to load: {b.error}",
-                    "install the missing package or fix the plugin; `tcf-plugins` shows every plugin's status",
+                    f"install the missing package or fix {b.distribution or name} (`tcf-plugins` shows every "
+                    f"plugin's status), or choose an available {kind}: {others}",
                 )
         choices = ", ".join(self.names(kind)) or "none installed"
         return PluginNotFoundError(
@@ -200,6 +202,13 @@ class Registry:
             raise PluginUnavailableError(
                 f"{spec.kind} backend {spec.name!r}: importing {module_name} failed: {exc}",
                 "reinstall the plugin's dependencies (`make setup`); a native library may be missing",
+            ) from exc
+        except Exception as exc:  # a module that raises on import (RuntimeError, OSError of a native library, ...)
+            dist = spec.distribution or spec.plugin or module_name
+            raise PluginUnavailableError(
+                f"{spec.kind} backend {spec.name!r}: importing {module_name} raised {type(exc).__name__}: {exc}",
+                f"fix or reinstall {dist} (`tcf-plugins` shows every backend's status), "
+                f"or choose another {spec.kind} with {spec.kind}=NAME",
             ) from exc
         try:
             return getattr(module, attr)

@@ -47,6 +47,11 @@ class KinectConfig:
     # rendered and then invalidated (a too-close object reads NaN, it is not seen through).
     clip_near: float = 0.05
     clip_far: float = 6.0
+    # Wall-clock limit (s) of one robot.render() call (any robot backend); past it the capture
+    # raises tcf.errors.TimeLimitError. A guard against a hung renderer, far above the normal
+    # times: PyBullet's tiny renderer 0.1 s, SAPIEN's first picture ~6 s (shader compilation).
+    # A renderer stuck in native code is only reported when it returns (tcf.timeouts).
+    render_timeout: float = 60.0
 
     # --- noise model (tcf_kinect.noise); noise=False gives the noise-free depth, range-limited ---
     noise: bool = True

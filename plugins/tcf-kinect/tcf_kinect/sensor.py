@@ -18,6 +18,7 @@ from tcf.interfaces.robot import RobotBackend
 from tcf.interfaces.sensor import Capture
 from tcf.pose import Pose
 from tcf.registry import BuildContext
+from tcf.timeouts import deadline
 from tcf_kinect.config import KinectConfig
 from tcf_kinect.materials import (
     MATERIAL_MODES,
@@ -50,6 +51,8 @@ def _check_config(cfg: KinectConfig) -> None:
         problems.append(f"sensor.min_range < sensor.max_range is required, got {cfg.min_range}, {cfg.max_range}")
     if not 0.0 < cfg.clip_near < cfg.clip_far:
         problems.append(f"0 < sensor.clip_near < sensor.clip_far is required, got {cfg.clip_near}, {cfg.clip_far}")
+    if not cfg.render_timeout > 0:
+        problems.append(f"sensor.render_timeout must be positive (s), got {cfg.render_timeout}")
     if cfg.baseline <= 0 or cfg.disparity_step_px <= 0:
         problems.append("sensor.baseline and sensor.disparity_step_px must be positive")
     if not 0.0 <= cfg.edge_dropout_prob <= 1.0:
@@ -120,9 +123,12 @@ class KinectSensor:
         return apply_kinect_noise(true, self.rng, self.config, self.intrinsics.fx)
 
     def _render(self, robot: RobotBackend, camera: CameraSpec) -> RenderedFrame:
-        """``robot.render(camera)``, an engine's own exception turned into a :class:`SensorError`."""
+        """``robot.render(camera)`` within ``sensor.render_timeout`` (else :class:`TimeLimitError`),
+        an engine's own exception turned into a :class:`SensorError`."""
         try:
-            return robot.render(camera)
+            with deadline(self.config.render_timeout, what=f"kinect: robot.render of camera {camera.name!r}",
+                          key="sensor.render_timeout"):
+                return robot.render(camera)
         except TcfError:  # already names the problem and its fix (e.g. a RobotError)
             raise
         except Exception as exc:  # an engine's own exception: say which part failed, keep the cause

@@ -74,6 +74,10 @@ class StereoConfig:
     # Renderer clip planes (m).
     clip_near: float = 0.05
     clip_far: float = 6.0
+    # Wall-clock limit (s) of one robot.render() call (a capture renders three: both cameras and
+    # the truth); past it the capture raises tcf.errors.TimeLimitError. A guard against a hung
+    # renderer, far above PyBullet's 0.1 s and SAPIEN's ~6 s first picture (tcf.timeouts).
+    render_timeout: float = 60.0
 
     # --- calibration ----------------------------------------------------------------------
     # A folder with intrinsics.yaml / extrinsics.yaml (OpenCV FileStorage: M1 D1 M2 D2; R T R1

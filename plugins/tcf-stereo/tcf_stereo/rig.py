@@ -57,6 +57,8 @@ def check_config(cfg: StereoConfig) -> None:
         problems.append(f"sensor.cross_check_px must be >= 0 (px, 0 = off), got {cfg.cross_check_px}")
     if cfg.edge_jump_px < 0 or cfg.edge_band_px < 0:
         problems.append("sensor.edge_jump_px (px, 0 = off) and sensor.edge_band_px (px) must be >= 0")
+    if not cfg.render_timeout > 0:
+        problems.append(f"sensor.render_timeout must be positive (s), got {cfg.render_timeout}")
     if cfg.downscale < 1:
         problems.append(f"sensor.downscale must be an integer >= 1, got {cfg.downscale}")
     if cfg.block_size < 1 or cfg.block_size % 2 == 0:

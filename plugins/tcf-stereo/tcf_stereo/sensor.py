@@ -43,6 +43,7 @@ from tcf.interfaces.robot import RobotBackend
 from tcf.interfaces.sensor import Capture
 from tcf.pose import Pose
 from tcf.registry import BuildContext
+from tcf.timeouts import deadline
 from tcf_stereo import calibration as calib_mod
 from tcf_stereo.calibration import StereoCalibration
 from tcf_stereo.config import StereoConfig
@@ -250,8 +251,11 @@ class StereoSensor:
         return bool(self.config.noise and self.config.noise_sigma > 0)
 
     def _render(self, robot: RobotBackend, camera: CameraSpec) -> RenderedFrame:
+        """``robot.render(camera)`` within ``sensor.render_timeout`` (else :class:`TimeLimitError`), checked."""
         try:
-            frame = robot.render(camera)
+            with deadline(self.config.render_timeout, what=f"stereo: robot.render of camera {camera.name!r}",
+                          key="sensor.render_timeout"):
+                frame = robot.render(camera)
         except TcfError:  # already names the problem and its fix (e.g. a RobotError)
             raise
         except Exception as exc:  # an engine's own exception: say which part failed, keep the cause

@@ -246,14 +246,18 @@ def plan_with_backtracking(
                 return done(BACKTRACK_LIMIT, plan, message=f"{max_backtracks} infeasible first actions (loop.max_backtracks)")
             continue
         if result.status not in ("unsolvable", "needs_push"):
-            return done(PLANNER_FAILED, None, message=f"planner {result.planner}: {result.status}")
+            # A timeout or a planner error proves nothing about the goal: no object is dropped for
+            # it, the decision fails cleanly (the loop counts an iteration without an action).
+            return done(PLANNER_FAILED, None, message=planner_failure(result))
         plan = None
         drop = _sub_goal(state, grasps, pushes, checked, check, lazy)
         why = "grasp and pushes unreachable"
         note = ""
         if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
             relational_done = True  # once per decision: the singles' answers do not change
-            drop, removable = _relational_sub_goal(state, planner, workdir, plans, timings, allow_push)
+            drop, removable, failed = _relational_sub_goal(state, planner, workdir, plans, timings, allow_push)
+            if failed is not None:
+                return done(PLANNER_FAILED, None, message=planner_failure(failed) + " (planning a goal object alone)")
             why = "relationally blocked: no plan removes it on its own"
             note = (" and no goal object can be removed on its own (a deadlock)" if not removable
                     else " although each goal object alone can be removed")
@@ -291,6 +295,16 @@ def _sub_goal(state: SymbolicState, grasps: dict, pushes: dict, checked: dict, c
     return drop
 
 
+def planner_failure(result: PlanResult) -> str:
+    """Why a planner call gave no answer: its status and the first line of its note.
+
+    The planners' notes name the limit and its key for a timeout, e.g. ``stopped at the 10 s
+    time limit (planner.time_limit)``.
+    """
+    first = next((line.strip() for line in (result.output or "").splitlines() if line.strip()), "")
+    return f"planner {result.planner}: {result.status}" + (f" ({first[:300]})" if first else "")
+
+
 def _without_pushes(result: PlanResult, allow_push: bool) -> PlanResult:
     """``result``, or (``allow_push`` False and its plan pushes) the same answer as unsolvable."""
     if allow_push or not result.solved or not any(step.strip("( ").startswith("push") for step in result.plan or []):
@@ -300,11 +314,12 @@ def _without_pushes(result: PlanResult, allow_push: bool) -> PlanResult:
 
 def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir: Path | None,
                          plans: list[dict[str, Any]], timings: dict[str, float],
-                         allow_push: bool = True) -> tuple[list[str], list[str]]:
-    """(objects to drop, objects removable on their own), planning for each goal object alone.
+                         allow_push: bool = True) -> tuple[list[str], list[str], PlanResult | None]:
+    """(objects to drop, objects removable on their own, the failed call), planning for each goal object alone.
 
     Nothing is dropped when every object alone is removable (the conflict is between goals)
-    or when none is (nothing would be left to plan for).
+    or when none is (nothing would be left to plan for). A call that times out or fails says
+    nothing about its object: the search stops there and that call is returned third (else None).
     """
     keep, drop = [], []
     for obj in state.goal_objects:
@@ -317,5 +332,7 @@ def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir
         timings["planning"] += time.perf_counter() - t0
         plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
                       "goal": [obj], "workdir": None if call_dir is None else str(call_dir)})
+        if not result.solved and result.status not in ("unsolvable", "needs_push"):
+            return [], keep, result
         (keep if result.solved else drop).append(obj)
-    return (drop if keep and drop else []), keep
+    return (drop if keep and drop else []), keep, None

@@ -213,7 +213,8 @@ class FastDownwardPlanner:
         if code in UNSOLVABLE_CODES:
             return result("unsolvable", note=f"Fast Downward exit code {code}: no plan")
         if code in TIMEOUT_CODES or code in (-signal.SIGXCPU, -signal.SIGKILL, 128 + signal.SIGXCPU):
-            return result("timeout", note=f"Fast Downward exit code {code}: its time limit was reached")
+            return result("timeout", note=f"Fast Downward exit code {code}: its time limit was reached "
+                                          f"({self.cfg.time_limit:g} s, planner.time_limit)")
         meaning = EXIT_MEANINGS.get(code, "unexpected exit code")
         log.debug("fast_downward failed: exit code %s (%s); log in %s", code, meaning, directory / "planner.log")
         return result("error", note=f"Fast Downward exit code {code}: {meaning}")

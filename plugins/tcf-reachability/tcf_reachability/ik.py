@@ -152,7 +152,10 @@ class WaypointSolver:
                 except IkTimeout:
                     result.waypoints.append(WaypointReport(name, False, None))
                     result.failed_waypoint = name
-                    result.reason = f"time limit {self.cfg.time_limit:g} s reached while solving the IK of {name!r}"
+                    # An answer, not an error: like TRAC-IK's timeout in the thesis, the action counts
+                    # as unreachable and the planner backtracks (tcf.planning.backtracking).
+                    result.reason = (f"time limit {self.cfg.time_limit:g} s (reachability.time_limit) reached "
+                                     f"while solving the IK of {name!r}")
                     result.time = time.perf_counter() - t0
                     return result
                 result.waypoints.append(

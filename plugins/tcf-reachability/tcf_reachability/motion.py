@@ -230,7 +230,7 @@ class OmplChecker:
         if not setup.haveExactSolutionPath():
             return None, (
                 f"no collision-free path from q_start to {goal_name!r} found within "
-                f"{cfg.planning_time:g} s ({cfg.planner})"
+                f"{cfg.planning_time:g} s ({cfg.planner}, reachability.planning_time)"
             )
         if cfg.simplify:
             setup.simplifySolution()  # no duration: simplifyMax, until no shortcut improves it

@@ -129,7 +129,7 @@ def test_time_limit_is_enforced(reach_robot) -> None:
     result = checker.check(grasp_action(1.2, 0.0, 0.05), reach_robot.arm.home)
     assert not result.feasible
     assert result.failed_waypoint == "post_grasp"
-    assert result.reason == f"time limit {limit:g} s reached while solving the IK of 'post_grasp'"
+    assert result.reason == f"time limit {limit:g} s (reachability.time_limit) reached while solving the IK of 'post_grasp'"
     assert result.waypoints[-1].q is None
     # The deadline is checked every DLS iteration (~50 us); the slack is for a loaded machine.
     assert result.time < limit + 0.1

@@ -113,7 +113,8 @@ def test_no_path_within_a_tiny_planning_time(scene_robot) -> None:
     result = checker.check(grasp_action(0.5, 0.0, 0.05), scene_robot.arm.home)
     assert not result.feasible
     assert result.failed_waypoint == "post_grasp"
-    assert result.reason == "no collision-free path from q_start to 'post_grasp' found within 1e-06 s (RRTConnect)"
+    assert result.reason == ("no collision-free path from q_start to 'post_grasp' found within 1e-06 s "
+                             "(RRTConnect, reachability.planning_time)")
 
 
 def test_ik_failure_comes_first(checker, scene_robot) -> None:

@@ -19,8 +19,18 @@ Scene sets (``bench.scene_set``):
   (sorted by name) among those with ``bench.num_objects`` objects (all files when 0).
 
 Resuming: a job whose folder already holds a ``clearing_job.json`` with the same parameters
-is not rerun (``bench.resume=false`` reruns it). Experiments put every job in a folder named
-after its overrides, so rerunning an interrupted sweep redoes only the unfinished jobs.
+is not rerun (``bench.resume=false`` reruns it), unless that job raised. Experiments put every
+job in a folder named after its overrides, so rerunning an interrupted sweep redoes only the
+unfinished and the failed jobs.
+
+Failed episodes: a job that raises (a time limit such as ``sensor.render_timeout``, a backend
+error, a bad scene) still writes ``summary.json`` (``stop_reason`` ``error: ...``) and a
+``clearing_job.json`` with its ``error``, then fails (the sweep goes on; ``tcf.cli.app``). An
+episode stopped by ``loop.episode_time_limit`` (``stop_reason`` ``time_limit``) is failed too.
+``results.csv`` gives every row a ``status`` (``ok`` / ``failed``) and its ``failure``;
+``results.md`` counts the failed episodes per row, lists them with their reasons, and takes the
+means over the episodes that did not fail (the completion rate is over all of them: a failed
+episode did not complete).
 
 Times are wall-clock seconds unless called ``sim``; the thesis's subsystems are
 perception = capture + perception + state generation, planning = planning + reachability
@@ -111,14 +121,19 @@ def scene_files(folder: Path, num_objects: int = 0) -> list[Path]:
     return [f for f in files if len(load_scene_file(f, seed=0).objects) == num_objects]
 
 
-def job_config(cfg: DictConfig, bcfg: ClearingBenchConfig) -> tuple[DictConfig, dict[str, Any]]:
-    """The episode's config (its ``scene`` set from the scene set) and the job's parameters."""
-    params: dict[str, Any] = {
+def base_params(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
+    """The job's parameters that do not depend on the scene set (all a failed job may have)."""
+    return {
         "experiment": bcfg.experiment, "strategy": str(cfg.strategy.name), "scene_set": bcfg.scene_set,
         "seed": int(cfg.seed), "planner": str(cfg.planner.name), "robot": str(cfg.robot.name),
         "collision": str(cfg.collision.name), "reachability": str(cfg.reachability.name),
         "segmenter": str(cfg.segmenter.name), "sensor": str(cfg.sensor.name),
     }
+
+
+def job_config(cfg: DictConfig, bcfg: ClearingBenchConfig) -> tuple[DictConfig, dict[str, Any]]:
+    """The episode's config (its ``scene`` set from the scene set) and the job's parameters."""
+    params = base_params(cfg, bcfg)
     if bcfg.scene_set == "clutter":
         if bcfg.num_objects < 1:
             raise ConfigError(f"bench.num_objects must be >= 1 for the clutter set, got {bcfg.num_objects}",
@@ -176,8 +191,7 @@ def actions_to_target(trace_path: Path, target: str | None) -> int | None:
 
 def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     """One episode (or, with ``bench.aggregate``, the aggregation of a sweep folder)."""
-    from tcf.cli.run import run_dir_of_job
-    from tcf.loop import run_episode
+    from tcf.cli.run import failed_summary, run_dir_of_job, run_episode_recorded
 
     if bcfg.reference is not None and bcfg.reference not in REFERENCES:
         raise ConfigError(f"unknown bench.reference {bcfg.reference!r}", f"use one of {', '.join(REFERENCES)} or null")
@@ -185,17 +199,27 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
         out = aggregate(Path(bcfg.aggregate), bcfg.reference, bcfg.plots)
         return {"table": out["table"], "figures": {k: v for k, v in out.items() if k != "table"}}
     run_dir = run_dir_of_job()
-    episode_cfg, params = job_config(cfg, bcfg)
     job_path = run_dir / JOB_FILE
-    if bcfg.resume and job_path.is_file():
-        try:
-            previous = json.loads(job_path.read_text())
-        except ValueError:
-            previous = {}
-        if previous.get("params") == params:
-            log.info("clearing: %s already finished (bench.resume=true): not rerun", run_dir)
-            return _job_output(previous, skipped=True)
-    summary = run_episode(episode_cfg, run_dir).to_dict()
+    params = {**base_params(cfg, bcfg), "num_objects": bcfg.num_objects or None, "arrangement": None}
+    try:
+        episode_cfg, params = job_config(cfg, bcfg)
+        if bcfg.resume and job_path.is_file():
+            try:
+                previous = json.loads(job_path.read_text())
+            except ValueError:
+                previous = {}
+            if previous.get("params") == params and not previous.get("error"):
+                log.info("clearing: %s already finished (bench.resume=true): not rerun", run_dir)
+                return _job_output(previous, skipped=True)
+        summary = run_episode_recorded(episode_cfg, run_dir).to_dict()
+    except Exception as exc:
+        # Recorded as a failed episode (results.csv / results.md), then raised: the sweep reports
+        # the job as failed and goes on (tcf.cli.app), a single run exits non-zero.
+        record = {"params": params, "scene": _scene_name(run_dir), "summary": failed_summary(run_dir, exc),
+                  "iterations": _iteration_times(run_dir / "trace.json"), "target_object": bcfg.target_object,
+                  "actions_to_target": None, "error": f"{type(exc).__name__}: {exc}"}
+        write_json_atomic(job_path, record)
+        raise
     record = {"params": params, "scene": _scene_name(run_dir), "summary": summary,
               "iterations": _iteration_times(run_dir / "trace.json"),
               "target_object": bcfg.target_object,
@@ -229,11 +253,28 @@ def _job_output(record: dict[str, Any], skipped: bool) -> dict[str, Any]:
 # --- aggregation -------------------------------------------------------------------------------
 
 
+#: Stop reasons of an episode that failed rather than ended by its rules (besides ``error: ...``).
+FAILED_STOPS = ("time_limit",)
+
+
+def failure_of(record: dict[str, Any]) -> str:
+    """Why a clearing job's episode failed ("" when it did not): its error, or a time-limit stop."""
+    if record.get("error"):
+        return str(record["error"])
+    stop = str(record.get("summary", {}).get("stop_reason", ""))
+    if stop.startswith("error") or stop in FAILED_STOPS:
+        detail = record.get("summary", {}).get("stop_detail")
+        return f"{stop}: {detail}" if detail else stop
+    return ""
+
+
 def row_of(record: dict[str, Any], job_dir: Path) -> dict[str, Any]:
-    """One ``results.csv`` row: parameters, metrics and times of one episode."""
+    """One ``results.csv`` row: parameters, status (``ok`` / ``failed`` and why), metrics and times of one episode."""
     p, s = record["params"], record["summary"]
     m, t, st = s["metrics"], s["times"], s.get("sim_times", {})
-    row: dict[str, Any] = {**p, "scene": record.get("scene", ""), "objects": s["objects_initial"]}
+    failure = failure_of(record)
+    row: dict[str, Any] = {**p, "scene": record.get("scene", ""), "objects": s["objects_initial"],
+                           "status": "failed" if failure else "ok", "failure": failure}
     row.update({k: m[k] for k in ("completion", "objects_removed", "actions", "grasps", "pushes", "grasp_success_rate",
                                    "action_efficiency", "backtracks", "replans", "objects_lost")})
     row.update(stop_reason=s["stop_reason"], iterations=s["iterations"],
@@ -280,23 +321,29 @@ def _group_key(row: dict[str, Any]) -> tuple:
 
 
 def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Per (strategy, planner, robot, objects): episodes, completion rate and mean +- std of the metrics."""
+    """Per (strategy, planner, robot, objects): episodes, failed episodes, completion rate and mean +- std of the metrics.
+
+    The completion rate is over every episode (a failed one did not complete); the means are
+    over the episodes that did not fail (a crashed or cut-off episode's counts are partial).
+    """
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for row in rows:
         groups.setdefault(_group_key(row), []).append(row)
     out = []
     for key in sorted(groups, key=lambda k: (k[3], str(k[0]), str(k[1]), str(k[2]))):
         g = groups[key]
+        measured = [r for r in g if r.get("status", "ok") == "ok"]
         entry: dict[str, Any] = {"strategy": key[0], "planner": key[1], "robot": key[2], "objects": key[3],
-                                 "episodes": len(g), "completion_rate": sum(bool(r["completion"]) for r in g) / len(g)}
+                                 "episodes": len(g), "failed": len(g) - len(measured),
+                                 "completion_rate": sum(bool(r["completion"]) for r in g) / len(g)}
         for k in ("objects_removed", "actions", "grasps", "pushes", "grasp_success_rate", "action_efficiency",
                   "backtracks", "replans", "objects_lost", "iterations", "time_total", "sim_execution",
                   "actions_to_target"):
-            entry[k] = mean_std([r[k] for r in g])
+            entry[k] = mean_std([r[k] for r in measured])
         for k in SUBSYSTEMS:
-            entry[f"time_{k}"] = mean_std([r[f"time_{k}"] for r in g])
+            entry[f"time_{k}"] = mean_std([r[f"time_{k}"] for r in measured])
         # The thesis's subsystems, over the episodes that finished correctly (Table 7.1's rule).
-        ok = [r for r in g if r["completion"]] or []
+        ok = [r for r in measured if r["completion"]]
         entry["completed"] = len(ok)
         entry["t71"] = {
             "actions": mean_std([r["actions"] for r in ok]),
@@ -315,18 +362,22 @@ def _varying(summary: list[dict[str, Any]], key: str) -> bool:
     return len({e[key] for e in summary}) > 1
 
 
-def markdown(summary: list[dict[str, Any]], reference: str | None, sweep_dir: Path) -> str:
-    """``results.md``: the strategies table, Table 7.1 in our numbers, and the thesis's beside them."""
+def markdown(summary: list[dict[str, Any]], reference: str | None, sweep_dir: Path,
+             failed: list[dict[str, Any]] | None = None) -> str:
+    """``results.md``: the strategies table, Table 7.1 in our numbers, the thesis's beside them, and
+    the ``failed`` rows (``results.csv`` rows with ``status`` failed) with their reasons."""
     extra = [k for k in ("planner", "robot") if _varying(summary, k)]
     lines = [f"# Table clearing results: {sweep_dir}", "",
-             f"{sum(e['episodes'] for e in summary)} episodes. Mean ± sample std over the episodes of each row; "
-             "times are wall-clock seconds, `sim exec` simulated seconds. Metrics are defined in the README.", ""]
-    head = ["objects", "strategy", *extra, "episodes", "completion", "removed", "actions", "grasps", "pushes",
+             f"{sum(e['episodes'] for e in summary)} episodes, {sum(e['failed'] for e in summary)} failed. "
+             "Mean ± sample std over the episodes of each row that did not fail (the completion rate counts "
+             "failed episodes as not completed); times are wall-clock seconds, `sim exec` simulated seconds. "
+             "Metrics are defined in the README.", ""]
+    head = ["objects", "strategy", *extra, "episodes", "failed", "completion", "removed", "actions", "grasps", "pushes",
             "grasp success", "efficiency", "backtracks", "replans", "lost", "total [s]",
             *(["actions to target"] if any(not math.isnan(e["actions_to_target"][0]) for e in summary) else [])]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for e in summary:
-        cells = [str(e["objects"]), e["strategy"], *[str(e[k]) for k in extra], str(e["episodes"]),
+        cells = [str(e["objects"]), e["strategy"], *[str(e[k]) for k in extra], str(e["episodes"]), str(e["failed"]),
                  f"{100 * e['completion_rate']:.0f}%", fmt(e["objects_removed"]), fmt(e["actions"]), fmt(e["grasps"]),
                  fmt(e["pushes"]), fmt(e["grasp_success_rate"]), fmt(e["action_efficiency"]), fmt(e["backtracks"]),
                  fmt(e["replans"]), fmt(e["objects_lost"]), fmt(e["time_total"], 1)]
@@ -355,6 +406,19 @@ def markdown(summary: list[dict[str, Any]], reference: str | None, sweep_dir: Pa
             else:
                 cells += ["-"] * 6
         lines.append("| " + " | ".join(cells) + " |")
+    if failed:
+        lines += ["", "## Failed episodes", "",
+                  "Not in the means above: a time limit or an error ended them (the job's folder has its "
+                  "summary.json, and error.txt when it raised).", "",
+                  "| job | strategy | objects | seed | failure |", "|---|---|---|---|---|"]
+        for r in failed:
+            job = Path(str(r["job_dir"]))
+            try:
+                job = job.relative_to(sweep_dir)
+            except ValueError:
+                pass
+            reason = " ".join(str(r["failure"]).split()).replace("|", "\\|")
+            lines.append(f"| {job} | {r['strategy']} | {r.get('num_objects') or r['objects']} | {r['seed']} | {reason} |")
     return "\n".join(lines) + "\n"
 
 
@@ -427,8 +491,9 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
 def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True) -> dict[str, Any]:
     """Write ``results.csv``, ``results.md`` and the plots of the clearing jobs under ``sweep_dir``.
 
-    Returns ``table`` (results.md's text), ``episodes``, ``results_csv``, ``results_md``,
-    ``plots`` and ``groups`` (per strategy and size: episodes, completion rate, mean actions).
+    Returns ``table`` (results.md's text), ``episodes``, ``failed`` (``job_dir`` and ``failure`` of
+    each failed episode), ``results_csv``, ``results_md``, ``plots`` and ``groups`` (per strategy
+    and size: episodes, failed, completion rate, mean actions).
     """
     sweep_dir = Path(sweep_dir)
     if not sweep_dir.is_dir():
@@ -442,16 +507,18 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
         writer.writeheader()
         writer.writerows(rows)
     summary = summarize(rows)
-    md = markdown(summary, reference, sweep_dir)
+    failed = [r for r in rows if r["status"] == "failed"]
+    md = markdown(summary, reference, sweep_dir, failed)
     md_path = sweep_dir / "results.md"
     md_path.write_text(md)
     written = plot(rows, records, summary, sweep_dir) if plots else []
     groups = [{"strategy": e["strategy"], "planner": e["planner"], "robot": e["robot"], "objects": e["objects"],
-               "episodes": e["episodes"], "completion_rate": round(e["completion_rate"], 4),
-               "actions_mean": round(e["actions"][0], 3),
+               "episodes": e["episodes"], "failed": e["failed"], "completion_rate": round(e["completion_rate"], 4),
+               "actions_mean": None if math.isnan(e["actions"][0]) else round(e["actions"][0], 3),
                **({} if math.isnan(e["actions_to_target"][0]) else
                   {"actions_to_target_mean": round(e["actions_to_target"][0], 3)})} for e in summary]
-    return {"table": md, "episodes": len(rows), "results_csv": str(csv_path), "results_md": str(md_path),
+    return {"table": md, "episodes": len(rows), "failed": [{"job_dir": r["job_dir"], "failure": r["failure"]} for r in failed],
+            "results_csv": str(csv_path), "results_md": str(md_path),
             "plots": [str(sweep_dir / p) for p in written], "groups": groups}
 
 

@@ -5,6 +5,14 @@ Every tcf command is a Hydra app built with :func:`hydra_app`. Errors a user can
 printed as one line ``<prog>: error: <problem> (fix: <what to do>)`` with a non-zero exit;
 ``HYDRA_FULL_ERROR=1`` shows the full traceback instead. :func:`emit_result` prints the
 command's results as the last line of stdout.
+
+Sweeps (``-m``, any launcher): a job that raises does not stop the sweep. It is reported as
+one line ``<prog>: error: job #N (overrides) failed: <problem>``, its traceback is kept in
+``<job dir>/error.txt`` and its last stdout line is ``{"failed": true, "error": ...}``; the
+other jobs run and the sweep's end callbacks (``tcf-bench``'s aggregation) still run. After
+the sweep, if any job failed, one line ``<prog>: error: K of N sweep jobs failed: ...`` and
+exit code 1. (Local launchers: basic, joblib, a local Ray; the jobs report to a file named by
+``TCF_SWEEP_FAILURES``, set by the launching process.)
 """
 
 from __future__ import annotations
@@ -146,10 +154,91 @@ def _is_multirun() -> bool:
     return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
 
 
+#: Environment variable naming the file where a sweep's jobs report how they ended (one JSON
+#: object per line). The launching process sets it; jobs in worker processes inherit it.
+SWEEP_REPORT_ENV = "TCF_SWEEP_FAILURES"
+
+
+def _job_identity() -> tuple[Any, list[str], str]:
+    """(job number, task overrides, job folder) of the running Hydra job."""
+    from hydra.core.hydra_config import HydraConfig
+
+    hc = HydraConfig.get()
+    return hc.job.get("num"), [str(o) for o in hc.overrides.task], str(hc.runtime.output_dir)
+
+
+def _report_job(entry: dict[str, Any]) -> None:
+    """Append one job's outcome to the sweep's report file (a no-op outside a tcf sweep)."""
+    path = os.environ.get(SWEEP_REPORT_ENV)
+    if not path:
+        return
+    try:
+        # One short write in append mode: atomic between the parallel jobs of a local launcher.
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(entry, default=str) + "\n")
+    except OSError as exc:  # the sweep's summary line is a convenience, never a reason to fail a job
+        log.warning("could not report the job to %s: %s", path, exc)
+
+
+def _sweep_job_failed(prog: str, exc: Exception, registry: Registry, full_error: bool) -> dict[str, Any]:
+    """Report a failed sweep job (one stderr line, ``error.txt``, the sweep report) and return its result."""
+    import traceback
+
+    num, overrides, job_dir = _job_identity()
+    line = describe_error(exc, registry)
+    text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    try:
+        with open(os.path.join(job_dir, "error.txt"), "w", encoding="utf-8") as fh:
+            fh.write(f"{prog}: error: {line}\n\n{text}")
+    except OSError:
+        pass
+    if full_error:
+        sys.stderr.write(text)
+    sys.stderr.write(f"{prog}: error: job #{num} ({' '.join(overrides)}) failed: {line}\n")
+    entry = {"job": num, "overrides": overrides, "job_dir": job_dir, "failed": True,
+             "error_type": type(exc).__name__, "error": line}
+    _report_job(entry)
+    result = {"command": prog, **entry, "run_dir": job_dir}
+    emit_result(result)
+    return result
+
+
+def _sweep_outcome(path: str) -> tuple[int, list[dict[str, Any]]]:
+    """(jobs reported, the failed ones) from a sweep report file."""
+    try:
+        lines = open(path, encoding="utf-8").read().splitlines()
+    except OSError:
+        return 0, []
+    entries = []
+    for text in lines:
+        try:
+            entries.append(json.loads(text))
+        except ValueError:
+            continue
+    return len(entries), [e for e in entries if e.get("failed")]
+
+
+def _sweep_failure_line(prog: str, jobs: int, failed: list[dict[str, Any]]) -> str:
+    """The one line printed after a sweep with failed jobs."""
+    shown = "; ".join(f"job #{e.get('job')} ({' '.join(e.get('overrides', []))}): {e.get('error')}" for e in failed[:3])
+    more = f"; and {len(failed) - 3} more" if len(failed) > 3 else ""
+    # Each job's error already carries its own fix: the line ends with where to look.
+    return _one_line(
+        f"{prog}: error: {len(failed)} of {jobs} sweep jobs failed: {shown}{more}; the other jobs finished and "
+        f"were recorded; each failed job's folder holds error.txt and summary.json (first: {failed[0].get('job_dir')})"
+    )
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
-    """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``."""
+    """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``.
+
+    A single run turns an error into one line and a non-zero exit. A sweep (``-m``) keeps
+    going past a failed job (see the module docstring) and exits 1 when any job failed.
+    """
 
     def main() -> None:
+        import tempfile
+
         import hydra
 
         from tcf.config import CONF_DIR, register_configs
@@ -159,22 +248,40 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         full_error = os.environ.get("HYDRA_FULL_ERROR", "") == "1"
         # Hydra re-raises (instead of printing its own multi-line report) when this is set.
         os.environ["HYDRA_FULL_ERROR"] = "1"
+        # Where this command's sweep jobs report (a fresh file: never a parent sweep's).
+        fd, report = tempfile.mkstemp(prefix=f"{prog}-sweep-", suffix=".jsonl")
+        os.close(fd)
+        os.environ[SWEEP_REPORT_ENV] = report
 
         def job(cfg: DictConfig) -> Any:
+            multirun = _is_multirun()
             try:
-                return task(cfg)
+                result = task(cfg)
             except Exception as exc:
-                if full_error or _is_multirun():
-                    raise  # a sweep reports the failed job and its overrides itself
+                if multirun:
+                    # Return instead of raising: Hydra would stop at the end of the batch without its
+                    # on_multirun_end callbacks (the aggregation), and the basic launcher's first
+                    # error would hide the others.
+                    return _sweep_job_failed(prog, exc, registry, full_error)
+                if full_error:
+                    raise
                 # Report here: past this point Hydra adds its own "Error executing job" line.
                 sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
                 raise SystemExit(getattr(exc, "exit_code", 1) or 1) from exc
+            if multirun:
+                num, overrides, job_dir = _job_identity()
+                _report_job({"job": num, "overrides": overrides, "job_dir": job_dir, "failed": False})
+            return result
 
         job.__name__ = task.__name__  # Hydra names the job (and its log file) after the function
         job.__module__ = task.__module__
         app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(job)
         try:
             app()
+            jobs, failed = _sweep_outcome(report)
+            if failed:
+                sys.stderr.write(_sweep_failure_line(prog, jobs, failed) + "\n")
+                sys.exit(1)
         except KeyboardInterrupt:
             sys.stderr.write(f"{prog}: interrupted\n")
             sys.exit(130)
@@ -183,5 +290,10 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
                 raise
             sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
             sys.exit(getattr(exc, "exit_code", 1) or 1)
+        finally:
+            try:
+                os.unlink(report)
+            except OSError:
+                pass
 
     return main

@@ -6,14 +6,17 @@ execute, until the table is clear or a stop rule fires. It writes into the Hydra
 directory ``scene.yaml``, ``config.yaml``, the first capture (``cloud.ply``, ``rgb.png``,
 ``depth.png``, ``capture.json``), ``trace.json``, ``summary.json``, ``iter_NN.png`` and the
 planner files ``iter_NN/plan_KK/``. The last stdout line is a JSON object with the summary
-and the run directory.
+and the run directory. An episode that raises (a time limit, a backend error) still leaves a
+``summary.json`` whose ``stop_reason`` is ``error: <type>: <message>``.
 """
 
 from __future__ import annotations
 
+import json
 import logging
 import time
 from pathlib import Path
+from typing import Any
 
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
@@ -28,13 +31,46 @@ def run_dir_of_job() -> Path:
     return Path(HydraConfig.get().runtime.output_dir)
 
 
-def episode_task(cfg: DictConfig) -> dict:
-    """Run one episode on the configured scene and print its summary."""
+def failed_summary(run_dir: Path, exc: BaseException) -> dict:
+    """``summary.json`` of an episode that raised: the loop's own when it wrote one, else a new one.
+
+    The loop writes it (``stop_reason`` ``error: ...``) once the robot backend is up; an error
+    before that (the scene, the robot, the config) leaves none, so one is written here: every
+    episode of a sweep has a summary saying how it ended.
+    """
+    from tcf.loop import EpisodeSummary
+    from tcf.trace import write_json_atomic
+
+    path = Path(run_dir) / "summary.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        pass
+    summary = EpisodeSummary(stop_reason=f"error: {type(exc).__name__}: {exc}", run_dir=str(Path(run_dir).resolve()))
+    out = summary.to_dict()
+    Path(run_dir).mkdir(parents=True, exist_ok=True)
+    write_json_atomic(path, out)
+    return out
+
+
+def run_episode_recorded(cfg: DictConfig, run_dir: Path) -> Any:
+    """:func:`tcf.loop.run_episode`, with a ``summary.json`` left behind when it raises."""
     from tcf.loop import run_episode
 
+    # A summary from an earlier run in this folder (a rerun sweep job) must not pass for this one.
+    (Path(run_dir) / "summary.json").unlink(missing_ok=True)
+    try:
+        return run_episode(cfg, run_dir)
+    except Exception as exc:
+        failed_summary(run_dir, exc)
+        raise
+
+
+def episode_task(cfg: DictConfig) -> dict:
+    """Run one episode on the configured scene and print its summary."""
     t_start = time.perf_counter()
     run_dir = run_dir_of_job()
-    summary = run_episode(cfg, run_dir)
+    summary = run_episode_recorded(cfg, run_dir)
     result = {
         "command": "tcf",
         "scene": cfg.scene.name,

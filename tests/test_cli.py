@@ -1,4 +1,7 @@
-"""The `tcf` command as a user drives it: Hydra overrides, run files, one-line errors."""
+"""The `tcf` command as a user drives it: Hydra overrides, run files, one-line errors.
+
+Unknown plugins and keys, wrong types and bad scene files are tested in tests/test_bad_input.py.
+"""
 
 from __future__ import annotations
 
@@ -67,29 +70,9 @@ def test_cfg_job_shows_the_composed_config(tcf_cli):
     assert "fov_deg: 60" in out.stdout and "name: pybullet" in out.stdout and "seed: 0" in out.stdout
 
 
-def test_unknown_plugin_is_one_line(tcf_cli):
-    line = one_error_line(tcf_cli("tcf", "robot=does_not_exist"))
-    assert "does_not_exist" in line and "pybullet" in line and line.startswith("tcf: error:")
-
-
-def test_wrong_type_is_one_line(tcf_cli):
-    line = one_error_line(tcf_cli("tcf", "sensor.fov_deg=abc"))
-    assert "sensor.fov_deg" in line and "abc" in line
-
-
-def test_misspelt_plugin_key_is_one_line(tcf_cli):
-    line = one_error_line(tcf_cli("tcf", "sensor.fov_degs=60"))
-    assert "fov_degs" in line and "sensor/kinect" in line and "fov_deg" in line
-
-
 def test_full_error_shows_the_traceback(tcf_cli):
     out = tcf_cli("tcf", "robot=does_not_exist", env={"HYDRA_FULL_ERROR": "1"})
     assert out.returncode != 0 and "Traceback" in out.stderr
-
-
-def test_missing_scene_file_is_one_line(tmp_path, tcf_cli):
-    line = one_error_line(tcf_cli("tcf", f"scene.file={tmp_path / 'nope.yaml'}", f"hydra.run.dir={tmp_path}"))
-    assert "nope.yaml" in line
 
 
 @pytest.fixture(scope="module")

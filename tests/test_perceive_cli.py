@@ -1,4 +1,8 @@
-"""`tcf-perceive` as a user runs it: files in, perception.json / labels.npy / pictures out."""
+"""`tcf-perceive` as a user runs it: files in, perception.json / labels.npy / pictures out.
+
+Bad input files and clouds (missing, corrupt, empty, NaN, no plane, millimetres, huge) are
+tested in tests/test_bad_input.py.
+"""
 
 from __future__ import annotations
 
@@ -9,16 +13,6 @@ import open3d as o3d
 import pytest
 
 pytestmark = [pytest.mark.pybullet, pytest.mark.kinect]
-
-
-def one_error_line(out) -> str:
-    """The one error line (the last stderr line; log lines of the stages that ran may precede it)."""
-    lines = [line for line in out.stderr.strip().splitlines() if line.strip()]
-    assert out.returncode != 0, out.stdout
-    assert "Traceback" not in out.stderr
-    assert lines[-1].startswith("tcf-perceive: error: "), out.stderr
-    assert sum("error:" in line for line in lines) == 1, out.stderr
-    return lines[-1]
 
 
 def write_ply(path, xyz):
@@ -92,38 +86,6 @@ def test_bare_table_is_zero_objects(tmp_path, tcf_cli):
     assert out.result["objects"] == 0
     record = json.loads((tmp_path / "out" / "perception.json").read_text())
     assert record["objects"] == [] and record["predicates"]["facts"] == []
-
-
-def test_missing_file(tmp_path, tcf_cli):
-    line = one_error_line(tcf_cli("tcf-perceive", f"input={tmp_path / 'missing.pcd'}", f"output_dir={tmp_path}"))
-    assert "missing.pcd" in line and "not found" in line
-
-
-def test_unreadable_file(tmp_path, tcf_cli):
-    path = tmp_path / "broken.ply"
-    path.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nend_header\n\x00\x01")
-    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
-    assert "broken.ply" in line
-
-
-def test_empty_cloud(tmp_path, tcf_cli):
-    path = tmp_path / "empty.npz"
-    np.savez(path, xyz=np.zeros((0, 3)))
-    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
-    assert "empty" in line.lower() or "no points" in line.lower()
-
-
-def test_cloud_without_a_plane(tmp_path, tcf_cli):
-    blob = np.random.default_rng(0).normal(0.0, 0.2, (5000, 3)) + [0.6, 0.0, 0.3]
-    path = write_ply(tmp_path / "blob.ply", blob)
-    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
-    assert "plane" in line.lower()
-
-
-def test_millimetre_cloud_is_detected(tmp_path, tcf_cli):
-    path = write_ply(tmp_path / "mm.ply", table_grid() * 1000.0)
-    line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'o'}"))
-    assert "millimetre" in line.lower()
 
 
 @pytest.mark.parametrize("suffix", [".pcd", ".xyz", ".npz"])

@@ -1,4 +1,7 @@
-"""`tcf-plan` as a user drives it: a state file in, the plan and a JSON line out, one-line errors."""
+"""`tcf-plan` as a user drives it: a state file in, the plan and a JSON line out, one-line errors.
+
+Bad state files and bad planner config are tested in tests/test_bad_input.py.
+"""
 
 from __future__ import annotations
 
@@ -16,14 +19,6 @@ DATA = Path(__file__).parent / "data"
 STATE = DATA / "thesis_fig_4_32_state.json"
 
 pytest.importorskip("up_fast_downward")
-
-
-def one_error_line(out) -> str:  # type: ignore[no-untyped-def]
-    lines = [line for line in out.stderr.strip().splitlines() if line.strip()]
-    assert out.returncode != 0
-    assert len(lines) == 1, out.stderr
-    assert "Traceback" not in out.stderr
-    return lines[0]
 
 
 def check_solved(out, run_dir: Path, planner: str) -> dict:  # type: ignore[no-untyped-def]
@@ -94,40 +89,6 @@ def test_unsolvable_and_sub_goal(tmp_path: Path, tcf_cli) -> None:  # type: igno
     path.write_text(json.dumps({"objects": ["o0", "o1", "o2"], "facts": facts, "goal": ["o2"]}))
     out = tcf_cli("tcf-plan", f"state={path}", f"hydra.run.dir={tmp_path / 'b'}", cwd=tmp_path)
     assert out.result["plan"] == ["(grasp o2)"] and out.result["cost"] == 1
-
-
-def test_missing_state_file(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
-    out = tcf_cli("tcf-plan", "state=missing.json", cwd=tmp_path)
-    line = one_error_line(out)
-    assert line.startswith("tcf-plan: error: state file") and "missing.json' not found" in line and "(fix: " in line
-    assert out.stdout.strip() == ""
-
-
-@pytest.mark.parametrize(
-    ("text", "words"),
-    [
-        ('{"objects": ["o0"], "facts": ["(on o0 o1)"', "is not valid JSON"),
-        ('{"objects": ["o0"], "facts": ["(on o0 o9)"]}', "fact (on o0 o9): unknown object 'o9'"),
-        ('{"objects": ["o0"], "push_costs": {"o0 dir1": 0}}', "push cost 'o0 dir1': 0 is not positive"),
-        ('{"objects": ["o0"], "goal": ["o4"]}', "goal object 'o4' is not one of the objects"),
-    ],
-)
-def test_malformed_state_file(text: str, words: str, tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
-    path = tmp_path / "bad.json"
-    path.write_text(text)
-    line = one_error_line(tcf_cli("tcf-plan", f"state={path}", cwd=tmp_path))
-    assert str(path) in line and words in line and "(fix: " in line
-
-
-def test_config_errors(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]
-    line = one_error_line(tcf_cli("tcf-plan", cwd=tmp_path))
-    assert "no state file given" in line and "state=FILE.json" in line
-    line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner=nope", cwd=tmp_path))
-    assert "unknown planner 'nope'" in line and "fast_downward" in line
-    line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner.time_limit=0", cwd=tmp_path))
-    assert "time_limit must be positive" in line
-    line = one_error_line(tcf_cli("tcf-plan", f"state={STATE}", "planner=fast_downward", "planner.bogus=1", cwd=tmp_path))
-    assert "bogus" in line and "valid keys are name, search, grounded" in line
 
 
 def test_planner_error_is_one_line_with_the_fix(tmp_path: Path, tcf_cli) -> None:  # type: ignore[no-untyped-def]

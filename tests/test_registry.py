@@ -80,12 +80,4 @@ def test_broken_plugin_does_not_break_the_others(tmp_path, monkeypatch):
         registry.get("robot", "broken")
 
 
-def test_cli_lists_plugins_and_broken_ones(tmp_path, tcf_cli):
-    write_broken_plugin(tmp_path)
-    out = tcf_cli("tcf-plugins", env={"PYTHONPATH": str(tmp_path)})
-    assert out.returncode == 0, out.stderr
-    rows = {(r["kind"], r["name"]): r for r in out.result["plugins"]}
-    assert rows[("robot", "pybullet")]["available"] and rows[("sensor", "kinect")]["available"]
-    assert rows[("robot", "pybullet")]["distribution"] == "tcf-pybullet"
-    assert not rows[("?", "broken")]["available"] and "fancy_engine" in rows[("?", "broken")]["error"]
-    assert "unavailable" in out.stdout and "pybullet" in out.stdout
+# `tcf-plugins` listing broken plugins, and selecting one: tests/test_bad_input.py.

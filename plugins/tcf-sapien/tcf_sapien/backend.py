@@ -169,6 +169,25 @@ def _shape_vertices(shape: Any) -> np.ndarray:
     return _to_pose(shape.get_local_pose()).apply(verts)
 
 
+def physx_friction(friction: float, reference: float, combine: str = "multiply") -> float:
+    """The PhysX coefficient of a surface of (Bullet-style) ``friction`` (dimensionless).
+
+    PhysX combines two touching surfaces by the mean of their coefficients, Bullet by the
+    product. With ``combine="multiply"`` every surface gets ``2 f r - r^2`` (``r`` =
+    ``reference``, the scene's object friction): the mean of two such values is
+    ``r (f1 + f2) - r^2 = f1 f2 - (f1 - r)(f2 - r)``, the product exactly when either surface
+    has friction ``r`` (every object contact of a scene whose objects share one friction),
+    to first order otherwise. A surface below ``r / 2`` would need a negative coefficient: it
+    gets 0 (its pairs then grip more than Bullet's). ``combine="average"``: ``friction`` as is.
+    """
+    f, r = float(friction), float(reference)
+    if combine == "average":
+        return f
+    if combine != "multiply":
+        raise ValueError(f"combine must be 'multiply' or 'average', got {combine!r}")
+    return max(2.0 * f * r - r * r, 0.0)
+
+
 class SapienRobot:
     """A Franka Panda, a table, a bin and the scene's objects in a SAPIEN (PhysX CPU) world.
 
@@ -295,10 +314,8 @@ class SapienRobot:
             self._arm_model = self._measure_arm(joints)
             self.arm = self._arm_model
 
-        pad = sapien.physx.PhysxMaterial(self.cfg.finger_friction, self.cfg.finger_friction, 0.0)
-        for lk in self._finger_links:
-            for shape in lk.collision_shapes:
-                shape.set_physical_material(pad)
+        self._friction_ref = ObjectSpec.friction  # no scene yet: the spec's default object friction
+        self._set_robot_materials()
         finger_upper = self._finger_q(self.cfg.opening_width)
         for j in self._finger_joints:
             j.set_limits([[0.0, finger_upper]])
@@ -315,6 +332,15 @@ class SapienRobot:
         robot.set_qvel(np.zeros(len(active)))
         self._command_arm(home, np.zeros(7))
         self._command_fingers(finger_upper)
+
+    def _set_robot_materials(self) -> None:
+        """Finger pads ``finger_friction``, the other arm links ``robot_friction`` (PyBullet's
+        values), combined for the current scene's reference friction (:func:`physx_friction`)."""
+        pad, link = self._material(self.cfg.finger_friction), self._material(self.cfg.robot_friction)
+        fingers = {lk.name for lk in self._finger_links}
+        for lk in self._robot.get_links():
+            for shape in lk.collision_shapes:
+                shape.set_physical_material(pad if lk.name in fingers else link)
 
     def _measure_arm(self, joints: dict[str, Any]) -> ArmModel:
         """Build the ArmModel: limits from the URDF, tool frame and gripper from the finger/hand hulls.
@@ -407,8 +433,13 @@ class SapienRobot:
         self._steps = 0
 
     def _material(self, friction: float) -> Any:
-        """A PhysX material with equal static and dynamic friction and no restitution."""
-        return sapien.physx.PhysxMaterial(float(friction), float(friction), 0.0)
+        """The PhysX material of a surface of ``friction`` (static = dynamic, Bullet's sense:
+        see :func:`physx_friction`) with ``cfg.restitution``."""
+        value = physx_friction(friction, self._friction_ref, self.cfg.friction_combine)
+        if value == 0.0 < friction:
+            log.warning("friction %.3f is below half the scene's object friction %.3f: PhysX cannot combine it "
+                        "as a product; its contacts grip more than in PyBullet", friction, self._friction_ref)
+        return sapien.physx.PhysxMaterial(value, value, float(self.cfg.restitution))
 
     def _render_material(self, rgba: list[float]) -> Any:
         """A SAPIEN render material of base colour ``rgba`` (each in [0, 1])."""
@@ -420,6 +451,11 @@ class SapienRobot:
         if len(t.size) != 2 or len(t.center) != 2 or min(t.size) <= 0 or t.thickness <= 0:
             raise SceneLoadError(f"scene {scene.name!r}: table size {t.size}, center {t.center}, "
                                  f"thickness {t.thickness} are not a valid block", "use positive sizes in m")
+        # The reference of the friction combination (physx_friction): the objects' mean friction,
+        # exact when they share one (every generated and thesis scene); the table's without objects.
+        frictions = [float(o.friction) for o in scene.objects]
+        self._friction_ref = float(np.mean(frictions)) if frictions else float(t.friction)
+        self._set_robot_materials()
         half = [t.size[0] / 2, t.size[1] / 2, t.thickness / 2]
         b = self._world.create_actor_builder()
         b.add_box_collision(half_size=half, material=self._material(t.friction))
@@ -471,7 +507,7 @@ class SapienRobot:
             [0, (sy - w) / 2, zc],
         ]
         b = self._world.create_actor_builder()
-        mat = self._material(0.6)  # BinSpec has no friction: the table's default
+        mat = self._material(self.cfg.bin_friction)  # BinSpec has no friction: PyBullet's (Bullet's default)
         vis = self._render_material(list(bs.color)) if self.cfg.render else None
         for half, centre in zip(halves, centres):
             pose = sapien.Pose([float(v) for v in centre])

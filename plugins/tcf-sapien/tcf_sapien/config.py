@@ -34,6 +34,19 @@ class SapienConfig:
     load_settle_time: float = 0.5  # simulated time (s) objects settle after load_scene (stacks come to rest)
     remove_below: float = 0.5  # objects falling this far below the table top (m) leave the scene
 
+    # --- contact materials (the same effective coefficients as the PyBullet backend) ---------
+    # How the coefficients of two touching surfaces combine. "multiply": the product, as
+    # Bullet (the PyBullet backend) combines them: a 0.8 box on the 0.6 table slides with
+    # 0.48. PhysX combines by the mean (0.7 there; measured: a box given 0.5 m/s slid 17 mm
+    # in PhysX, 26 mm in PyBullet), and SAPIEN 3.0 does not expose PhysX's combine mode, so
+    # "multiply" gives each shape the PhysX coefficient whose pairwise mean is the product
+    # (tcf_sapien.backend.physx_friction; exact for every pair that involves a surface of the
+    # scene's object friction). "average": the spec's coefficients as PhysX means them.
+    friction_combine: str = "multiply"
+    robot_friction: float = 0.5  # arm and hand links other than the finger pads; PyBullet: Bullet's default 0.5
+    bin_friction: float = 0.5  # the bin (BinSpec has no friction); PyBullet: Bullet's default 0.5
+    restitution: float = 0.0  # every surface, robot included (SAPIEN's default material has 0.1); PyBullet: 0
+
     # --- the arm ------------------------------------------------------------------------
     urdf: str = "franka_panda/panda.urdf"  # relative to pybullet_data.getDataPath(), or an absolute path
     base_position: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # in world (m): world = base frame
@@ -74,5 +87,9 @@ class SapienConfig:
             )
         if self.time_step <= 0.0:
             raise ValueError(f"time_step must be positive, got {self.time_step}")
+        if self.friction_combine not in ("multiply", "average"):
+            raise ValueError(f"friction_combine must be 'multiply' or 'average', got {self.friction_combine!r}")
+        if min(self.robot_friction, self.bin_friction, self.finger_friction, self.restitution) < 0.0:
+            raise ValueError("robot_friction, bin_friction, finger_friction and restitution must not be negative")
         if self.solver_position_iterations < 1 or self.solver_velocity_iterations < 0:
             raise ValueError("solver_position_iterations must be >= 1 and solver_velocity_iterations >= 0")

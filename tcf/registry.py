@@ -213,7 +213,10 @@ class Registry:
         try:
             return getattr(module, attr)
         except AttributeError:
-            raise PluginError(f"{spec.kind} backend {spec.name!r}: {module_name} has no attribute {attr!r}") from None
+            raise PluginError(
+                f"{spec.kind} backend {spec.name!r}: {module_name} has no attribute {attr!r}",
+                f"fix the factory '{spec.factory}' registered by {spec.distribution or spec.plugin or 'its plugin'}",
+            ) from None
 
     def create(self, kind: str, cfg: Any, ctx: BuildContext | None = None) -> Any:
         """Build the backend selected by ``cfg`` (a dataclass or a mapping with ``name``)."""
@@ -236,7 +239,11 @@ def to_dataclass(cfg: Any, schema: type) -> Any:
         return OmegaConf.to_object(node)
     except OmegaConfBaseException as exc:
         msg = str(exc).splitlines()[0]
-        raise ConfigError(f"invalid config for {schema.__name__}: {msg}") from exc
+        keys = ", ".join(f.name for f in dataclasses.fields(schema))
+        raise ConfigError(
+            f"invalid config for {schema.__name__}: {msg}",
+            f"use only its keys ({keys}) with values of the types it declares",
+        ) from exc
 
 
 def _entry_points() -> list[metadata.EntryPoint]:

@@ -456,7 +456,7 @@ def test_selecting_a_backend_whose_module_raises(broken_site, tmp_path, tcf_cli)
 
 
 def test_library_raises_typed_errors(tmp_path, monkeypatch):
-    from tcf.errors import InputFileError, PluginUnavailableError, TcfError
+    from tcf.errors import ConfigError, InputFileError, PluginUnavailableError, TcfError
     from tcf.perception import NoPlaneError, TableNotDominantError, extract_tabletop
     from tcf.registry import discover
 
@@ -487,3 +487,6 @@ def test_library_raises_typed_errors(tmp_path, monkeypatch):
     registry = discover(autoload=True, extra=[])
     with pytest.raises(PluginUnavailableError, match="importing tcf_lazy_engine raised RuntimeError: engine exploded"):
         registry.create("planner", {"name": "lazy"})
+    with pytest.raises(ConfigError, match="Key 'bogus' not in 'NativeConfig'") as bad_key:
+        registry.create("planner", {"name": "native", "bogus": 1})
+    assert "name, time_limit" in bad_key.value.fix

@@ -268,3 +268,30 @@ def test_cli_planner_timeout_ends_the_episode_cleanly(tcf_cli, tmp_path: Path) -
     trace = json.loads((run / "trace.json").read_text())
     decision = trace["iterations"][0]["decision"]
     assert decision["status"] == "planner_failed" and "planner.max_nodes" in decision["message"]
+
+
+def _planner_children() -> list[str]:
+    """Running (not zombie) Fast Downward processes started by this test process."""
+    import os
+    import subprocess
+
+    out = subprocess.run(["ps", "-eo", "pid=,ppid=,stat=,args="], capture_output=True, text=True).stdout
+    mine = str(os.getpid())
+    return [line for line in out.splitlines()
+            if line.split()[1] == mine and not line.split()[2].startswith("Z") and "downward" in line]
+
+
+@pytest.mark.planner
+@pytest.mark.parametrize("backend", [pytest.param("fast_downward", marks=pytest.mark.fast_downward),
+                                     pytest.param("unified_planning", marks=pytest.mark.unified_planning)])
+def test_outer_deadline_interrupts_a_planner_call_and_leaves_no_process(backend: str) -> None:
+    """An episode deadline cutting a long planner call: TimeLimitError, and no planner process left behind."""
+    pytest.importorskip(f"tcf_{backend}", exc_type=ModuleNotFoundError)
+    from tcf.planning.random_states import random_state
+    from tcf.registry import BuildContext, discover
+
+    planner = discover().create("planner", {"name": backend, "time_limit": 60}, BuildContext())
+    with pytest.raises(TimeLimitError, match="loop.episode_time_limit"):
+        with deadline(1.0, what="episode", key="loop.episode_time_limit"):
+            planner.plan(random_state(14, 1))  # blind search needs more than 10 s here
+    assert _planner_children() == []

@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import re
+import signal
 import time
 from pathlib import Path
 from typing import Any
@@ -65,6 +67,25 @@ def oneshot_engines(env) -> list[str]:  # type: ignore[no-untyped-def]
         except Exception:  # an engine whose package is broken is simply not offered
             continue
     return names
+
+
+def _kill_engine_process(engine: Any) -> None:
+    """Kill the process group of a UP engine's running planner subprocess, if any.
+
+    UP's PDDL planners keep the running ``subprocess.Popen`` in ``engine._process`` (started
+    with ``start_new_session``, so its group id is its pid) and clear it when the call ends.
+    """
+    proc = getattr(engine, "_process", None)
+    if proc is None or not hasattr(proc, "pid"):
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError, OSError):
+        pass
+    try:
+        proc.wait(timeout=5)
+    except Exception:  # never hide the interrupt that brought us here
+        pass
 
 
 class UnifiedPlanningPlanner:
@@ -120,7 +141,13 @@ class UnifiedPlanningPlanner:
         remaining = max(self.cfg.time_limit - timings["write"], 0.01)
         try:
             with OneshotPlanner(name=self.cfg.engine, params=self.params) as engine:
-                answer = engine.solve(problem, timeout=remaining)
+                try:
+                    answer = engine.solve(problem, timeout=remaining)
+                except BaseException:
+                    # Interrupted from outside (an episode deadline, tcf.timeouts; Ctrl-C): UP leaves
+                    # its planner process running until its own limit, so kill it here.
+                    _kill_engine_process(engine)
+                    raise
         except TypeError as exc:  # UP passes params to the engine's __init__
             raise ConfigError(
                 f"planner.params {dict(self.cfg.params)} do not fit engine {self.cfg.engine!r}: {exc}",

@@ -45,7 +45,14 @@ Limits (what this cannot do)
   objects are discarded after the error, and that release the interpreter lock (otherwise the
   wait cannot wake up before the call returns). Never for a non-thread-safe engine that the
   caller keeps using (pybullet's client).
-- One SIGALRM user per process: while a deadline is active, SIGALRM belongs to this module.
+- One SIGALRM user per process: while a deadline is active, SIGALRM belongs to this module
+  (with another handler or timer installed, the watchdog is used). The kernel may deliver the
+  signal to any thread, interrupting a system call there with EINTR (which Python and most
+  libraries retry); the exception itself is raised in the main thread only.
+- Interrupting a library leaves it wherever it was: code in the block should hold nothing it
+  needs afterwards except through ``finally``/``with`` (the episode ends on the error anyway).
+  Verified here: an OMPL ``solve()`` cut through its Python validity checker and the checker
+  used again; the Fast Downward and unified-planning backends killing their planner process.
 - A hard bound on native code needs a process boundary: the Fast Downward planners run in a
   subprocess killed at their limit; a launcher-level timeout bounds a whole sweep job.
 

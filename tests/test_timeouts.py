@@ -295,3 +295,37 @@ def test_outer_deadline_interrupts_a_planner_call_and_leaves_no_process(backend:
         with deadline(1.0, what="episode", key="loop.episode_time_limit"):
             planner.plan(random_state(14, 1))  # blind search needs more than 10 s here
     assert _planner_children() == []
+
+
+@pytest.mark.pybullet
+@pytest.mark.ompl
+def test_outer_deadline_cuts_an_ompl_solve_through_its_python_callback() -> None:
+    """OMPL's C++ solve calls the Python state validity checker: an episode deadline raises there,
+    unwinds through OMPL, and the checker still plans afterwards."""
+    pytest.importorskip("tcf_pybullet", exc_type=ModuleNotFoundError)
+    pytest.importorskip("ompl", exc_type=ModuleNotFoundError)
+    from tcf.registry import BuildContext, discover
+
+    registry = discover()
+    robot = registry.create("robot", registry.get("robot", "pybullet").config(), BuildContext(seed=0))
+    try:
+        checker = registry.create("reachability", {"name": "ompl", "planning_time": 60.0, "try_direct": False},
+                                  BuildContext(seed=0, robot=robot))
+        real = checker.collision.in_collision
+
+        def slow(q):  # type: ignore[no-untyped-def]
+            time.sleep(0.002)  # a slow validity check: the search needs far longer than the deadline
+            return real(q)
+
+        checker.collision.in_collision = slow
+        q0 = robot.arm.home.copy()
+        goal = q0.copy()
+        goal[0] += 1.0
+        with pytest.raises(TimeLimitError, match="loop.episode_time_limit"):
+            with deadline(0.3, what="episode", key="loop.episode_time_limit"):
+                checker.plan(q0, goal)
+        checker.collision.in_collision = real
+        path, why = checker.plan(q0, goal)
+        assert why is None and path is not None
+    finally:
+        robot.close()

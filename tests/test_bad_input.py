@@ -327,6 +327,27 @@ def test_huge_cloud_is_downsampled_with_a_notice(tmp_path, tcf_cli):
     assert out.result["objects"] == 1
 
 
+@pytest.mark.segmenters
+@pytest.mark.coal
+def test_cloud_over_the_input_budget_is_downsampled_with_a_notice(tmp_path, tcf_cli):
+    """Over perception.max_input_points finite points (default 2M) the whole cloud goes on as voxels.
+
+    A 2M-point file is slow to write in a test, so the budget is lowered to 20000 here.
+    """
+    xyz = np.vstack([table_grid(step=0.002), box_points(5000)])  # 90000 table + 5000 box points
+    xyz[:100] = np.nan
+    np.savez(tmp_path / "scan.npz", xyz=xyz)
+    out = perceive(tcf_cli, tmp_path / "scan.npz", tmp_path, "perception.max_input_points=20000")
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr and "error:" not in out.stderr
+    notice = next(line for line in out.stderr.splitlines() if "max_input_points" in line)
+    assert_words(notice, f"{len(xyz) - 100} points > perception.max_input_points 20000", "voxel-downsampled at 0.0030 m")
+    labels = np.load(tmp_path / "out" / "labels.npy")
+    assert labels.shape == (len(xyz),) and (labels[:100] == -1).all()
+    assert (labels[100:-5000] == 0).mean() > 0.95 and (labels[-5000:] == 1).mean() > 0.8
+    assert out.result["objects"] == 1 and out.result["table_inliers"] == int((labels == 0).sum())
+
+
 # --- stereo calibration files (their contents: plugins/tcf-stereo tests) -------------------------
 
 
@@ -490,3 +511,25 @@ def test_library_raises_typed_errors(tmp_path, monkeypatch):
     with pytest.raises(ConfigError, match="Key 'bogus' not in 'NativeConfig'") as bad_key:
         registry.create("planner", {"name": "native", "bogus": 1})
     assert "name, time_limit" in bad_key.value.fix
+
+
+def test_input_budget_keeps_every_array_over_the_input_rows():
+    """The loop indexes the capture with tabletop.table_mask: after the input downsample it still can."""
+    from tcf.cloud import PointCloud
+    from tcf.perception import PerceptionConfig, perceive
+
+    from test_perception import DbscanSegmenter  # tests/ is on sys.path under pytest
+
+    xyz = np.vstack([table_grid(step=0.003), box_points(4000)])
+    xyz[::50] = np.nan
+    full = perceive(PointCloud(xyz), DbscanSegmenter(), PerceptionConfig(), seed=0)
+    small = perceive(PointCloud(xyz), DbscanSegmenter(), PerceptionConfig(max_input_points=10_000), seed=0)
+    assert "input_downsample" in small.timings and "input_downsample" not in full.timings
+    n = len(xyz)
+    top = small.tabletop
+    assert small.labels.shape == top.table_mask.shape == top.object_mask.shape == top.finite_mask.shape == (n,)
+    assert (small.labels[::50] == -1).all() and not top.finite_mask[::50].any()
+    assert ((small.labels == 0) == top.table_mask).all()
+    assert small.segment_indices.max() < n and np.isfinite(xyz[small.segment_indices]).all()
+    assert len(small.objects) == len(full.objects) == 1
+    assert (small.labels == full.labels).mean() > 0.95

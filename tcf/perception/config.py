@@ -73,6 +73,11 @@ class PerceptionConfig:
     # outlier filter, the segmenter and modelling; every input point still gets a label.
     max_points: int = 100_000
     max_points_voxel: float = 0.003  # voxel (m) used then
+    # A whole cloud with more finite points than this (a scanner's, not a depth camera's: a
+    # Kinect frame is 0.3M) is voxel-downsampled at max_points_voxel before the table search,
+    # with a logged notice; every input point still gets its voxel's label. The table search is
+    # linear in the points: 2.8M points cost ~2 s and ~0.7 GB. 0: no limit.
+    max_input_points: int = 2_000_000
     # Unit check: a median absolute deviation of the points above this (m, any axis), or a
     # plane offset above millimetre_offset (m), means the cloud is in millimetres.
     millimetre_spread: float = 5.0

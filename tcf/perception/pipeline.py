@@ -2,6 +2,8 @@
 
 Stages (the keys of ``PerceptionResult.timings``, seconds):
 
+``input_downsample`` only when the cloud has more than ``max_input_points`` finite points
+              (logged): one point per ``max_points_voxel`` voxel goes on, labels are mapped back;
 ``tabletop``  table plane, hull and prism on the whole cloud (:func:`extract_tabletop`);
 ``downsample`` only when the prism holds more than ``max_points`` points (logged);
 ``filter``    statistical outlier removal on the prism points only (why: module docstring of
@@ -16,6 +18,7 @@ by the segmenter, or in a dropped segment), 0 table, k >= 1 object ``o{k-1}``.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 from dataclasses import dataclass, field
@@ -88,6 +91,34 @@ def _check_segment_ids(ids: object, n: int, segmenter: object) -> np.ndarray:
     return arr.astype(np.int32)
 
 
+def _to_input_rows(
+    labels: np.ndarray,
+    top: Tabletop,
+    kept: np.ndarray,
+    rows: np.ndarray,
+    slot: np.ndarray,
+    finite_rows: np.ndarray,
+    n_input: int,
+) -> tuple[np.ndarray, Tabletop, np.ndarray]:
+    """Labels, tabletop masks and segmenter rows of a downsampled cloud, over the input rows.
+
+    ``rows`` are the input rows of the voxel representatives perception ran on, ``slot`` the
+    representative of each finite input row ``finite_rows``; non-finite rows stay -1 / False.
+    """
+    full = np.full(n_input, -1, dtype=np.int32)
+    full[finite_rows] = labels[slot]
+
+    def mask(m: np.ndarray) -> np.ndarray:
+        out = np.zeros(n_input, dtype=bool)
+        out[finite_rows] = m[slot]
+        return out
+
+    top = dataclasses.replace(
+        top, table_mask=mask(top.table_mask), object_mask=mask(top.object_mask), finite_mask=mask(top.finite_mask)
+    )
+    return full, top, rows[kept]
+
+
 def perceive(
     cloud: PointCloud, segmenter: Segmenter, cfg: PerceptionConfig | None = None, seed: int = 0
 ) -> PerceptionResult:
@@ -107,16 +138,34 @@ def perceive(
     cfg = cfg or PerceptionConfig()
     timings: dict[str, float] = {}
     t_start = time.perf_counter()
-    xyz = cloud.xyz
+    xyz, rgb_all = cloud.xyz, cloud.rgb
+    n_input = len(xyz)
+    # A huge cloud goes on as one point per voxel; `rows` are their input rows and `slot` maps
+    # every finite input row (`finite_rows`) to its representative, to label every input point.
+    rows = slot = finite_rows = None
+    if cfg.max_input_points > 0 and n_input > cfg.max_input_points:
+        finite_rows = np.flatnonzero(np.isfinite(xyz[:, 0] + xyz[:, 1] + xyz[:, 2]))
+        if len(finite_rows) > cfg.max_input_points:
+            first, slot = voxel_representatives(xyz[finite_rows], cfg.max_points_voxel)
+            rows = finite_rows[first]
+            log.warning(
+                "perception: %d points > perception.max_input_points %d: voxel-downsampled at %.4f m to %d "
+                "(every point gets its voxel's label)%s",
+                len(finite_rows), cfg.max_input_points, cfg.max_points_voxel, len(rows),
+                "; still over the budget: raise perception.max_points_voxel" if len(rows) > cfg.max_input_points else "",
+            )
+            xyz = xyz[rows]
+            rgb_all = None if rgb_all is None else rgb_all[rows]
+            timings["input_downsample"] = time.perf_counter() - t_start
 
     top = extract_tabletop(xyz, cfg, seed=seed, frame=cloud.frame)
     timings["tabletop"] = time.perf_counter() - t_start
 
     t = time.perf_counter()
     prism = np.flatnonzero(top.object_mask)
-    work, slot = prism, None  # `slot` maps each prism point to its representative in `work`
+    work, prism_slot = prism, None  # `prism_slot` maps each prism point to its representative in `work`
     if len(prism) > cfg.max_points:
-        first, slot = voxel_representatives(xyz[prism], cfg.max_points_voxel)
+        first, prism_slot = voxel_representatives(xyz[prism], cfg.max_points_voxel)
         work = prism[first]
         log.info(
             "perception: %d tabletop points > perception.max_points %d: voxel-downsampled at %.4f m to %d",
@@ -134,7 +183,7 @@ def perceive(
 
     t = time.perf_counter()
     if len(kept):
-        rgb = None if cloud.rgb is None else cloud.rgb[kept]
+        rgb = None if rgb_all is None else rgb_all[kept]
         raw = segmenter.segment(PointCloud(xyz[kept], cloud.frame, rgb), top.plane)
         ids = _check_segment_ids(raw, len(kept), segmenter)
     else:  # a bare table: nothing to segment
@@ -164,7 +213,9 @@ def perceive(
             lut[seg + 1] = label
         work_labels[kept_rows] = lut[ids + 1]
     # Downsampled prism points take their representative's label; otherwise slot is identity.
-    labels[prism] = work_labels if slot is None else work_labels[slot]
+    labels[prism] = work_labels if prism_slot is None else work_labels[prism_slot]
+    if rows is not None:  # back from the voxels of a huge cloud to every input row
+        labels, top, kept = _to_input_rows(labels, top, kept, rows, slot, finite_rows, n_input)
     timings["total"] = time.perf_counter() - t_start
     log.info(
         "perception: %d objects, %d table points, %.1f ms (%s)",

@@ -11,8 +11,10 @@
 
 It stops when the table is clear, after ``loop.max_steps_factor`` x the initial object
 count iterations, after ``loop.max_failed_iterations`` consecutive iterations without a
-feasible action, at ``loop.episode_time_limit``, when the sensor fails more than
-``loop.capture_retries`` times in a row (``capture_failed``), or when the simulation
+feasible action, at ``loop.episode_time_limit`` (also inside an iteration,
+:func:`tcf.timeouts.deadline`), when the sensor fails more than
+``loop.capture_retries`` times in a row (``capture_failed``; a render past
+``sensor.render_timeout`` counts as a failed capture), or when the simulation
 explodes (``physics_error``, :mod:`tcf.sanity`). Objects that leave the table (ground
 truth) are reported as lost; perception no longer sees them, so they are not retried.
 Injected faults (``faults.*``, :mod:`tcf.faults`) wrap the sensor, segmenter, planner and
@@ -36,13 +38,14 @@ from omegaconf import DictConfig
 
 from tcf.action_checks import PhysicalChecks
 from tcf.config import LoopConfig
-from tcf.errors import PhysicsError, SensorError
+from tcf.errors import PhysicsError, SensorError, TimeLimitError
 from tcf.execution import ExecutionParams, Executor, Outcome, classify
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionProblem
 from tcf.planning.backtracking import FEASIBLE, Decision
 from tcf.registry import BuildContext, to_dataclass
 from tcf.sanity import Workspace
+from tcf.timeouts import deadline
 from tcf.symbolic import format_fact
 from tcf.trace import EpisodeTrace, write_json_atomic
 
@@ -60,7 +63,7 @@ class EpisodeSummary:
         cleared: no object is left on the table (ground truth) at the end.
         stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
             ``iteration_cap``, ``capture_failed``, ``physics_error`` or ``error: ...``.
-        stop_detail: the message behind ``capture_failed`` / ``physics_error`` (else empty).
+        stop_detail: the message behind ``capture_failed`` / ``physics_error`` / ``time_limit`` (else empty).
         objects_initial: objects of the scene.
         objects_removed: objects in the bin at the end (ground truth).
         objects_lost: objects that left the table without reaching the bin.
@@ -254,15 +257,21 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             if it >= max_iter:
                 summary.stop_reason = "iteration_cap" if lcfg.max_iterations is not None and it >= lcfg.max_iterations else "step_limit"
                 break
-            if time.perf_counter() - t_start > lcfg.episode_time_limit:
-                summary.stop_reason = "time_limit"
-                break
             if faults is not None:
                 faults.iteration = it
             record: dict[str, Any] = {"iteration": it, "status": "error"}  # filled in by _iteration
             try:
-                _iteration(it, cfg, lcfg, world, sensor, segmenter, checker, planner, guard, executor, run_dir,
-                           summary, perceive_state, write_capture, strategy, record)
+                # The limit also holds inside an iteration: a slow planner, IK or render is cut off.
+                with deadline(lcfg.episode_time_limit - (time.perf_counter() - t_start), what="episode",
+                              key="loop.episode_time_limit"):
+                    _iteration(it, cfg, lcfg, world, sensor, segmenter, checker, planner, guard, executor, run_dir,
+                               summary, perceive_state, write_capture, strategy, record)
+            except TimeLimitError as exc:
+                if exc.key != "loop.episode_time_limit":
+                    raise
+                # Said with the whole episode's limit and time, not the part left to this iteration.
+                whole = TimeLimitError("episode", lcfg.episode_time_limit, exc.key, time.perf_counter() - t_start)
+                record["status"], record["error"] = "time_limit", whole.one_line()
             finally:  # a failing iteration still leaves what it got to in the trace
                 if faults is not None:
                     record["faults"] = faults.events_of(it)
@@ -279,7 +288,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             if record["status"] == "clear":
                 summary.stop_reason = "table_clear"
                 break
-            if record["status"] in ("capture_failed", "physics_error"):
+            if record["status"] in ("capture_failed", "physics_error", "time_limit"):
                 summary.stop_reason, summary.stop_detail = record["status"], record["error"]
                 break
             failed_in_row = 0 if record["status"] == "acted" else failed_in_row + 1
@@ -316,14 +325,16 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
 
 
 def _capture(sensor: Any, robot: Any, retries: int, record: dict[str, Any]) -> Any:
-    """The sensor's capture, tried ``retries`` more times after a :class:`SensorError`; None when all fail.
+    """The sensor's capture, tried ``retries`` more times after a :class:`SensorError` or a render time-out; None when all fail.
 
     The failures go to ``record["capture_failures"]``, the last one also to ``record["error"]``.
     """
     for attempt in range(retries + 1):
         try:
             return sensor.capture(robot)
-        except SensorError as exc:
+        except (SensorError, TimeLimitError) as exc:
+            if isinstance(exc, TimeLimitError) and exc.key == "loop.episode_time_limit":
+                raise
             record.setdefault("capture_failures", []).append(exc.one_line())
             record["error"] = exc.one_line()
             log.warning("capture %d of %d failed: %s", attempt + 1, retries + 1, exc.one_line())

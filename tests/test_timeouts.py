@@ -246,15 +246,33 @@ def test_render_timeout_raises_naming_the_key(pybullet_scene_robot, sensor: str)
 @pytest.mark.kinect
 @pytest.mark.ik
 @pytest.mark.render
-def test_cli_render_timeout_is_one_line_and_a_nonzero_exit(tcf_cli, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+def test_cli_render_timeout_is_a_failed_capture(tcf_cli, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """A render past its limit is a frame that did not arrive: captured again, then a clean stop naming the key."""
     run = tmp_path / "run"
     out = tcf_cli("tcf", "sensor.render_timeout=0.0001", "scene.num_objects=2", "loop.max_iterations=1",
-                  "loop.images=false", "output.images=false", "output.cloud=false", f"hydra.run.dir={run}")
-    assert out.returncode != 0
-    errors = [line for line in out.stderr.splitlines() if line.startswith("tcf: error:")]
-    assert len(errors) == 1 and "sensor.render_timeout" in errors[0] and "Traceback" not in out.stderr
+                  "loop.capture_retries=1", "loop.images=false", "output.images=false", "output.cloud=false",
+                  f"hydra.run.dir={run}")
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
     summary = json.loads((run / "summary.json").read_text())
-    assert summary["stop_reason"].startswith("error: TimeLimitError") and "sensor.render_timeout" in summary["stop_reason"]
+    assert summary["stop_reason"] == "capture_failed" and "sensor.render_timeout" in summary["stop_detail"]
+    failures = json.loads((run / "trace.json").read_text())["iterations"][0]["capture_failures"]
+    assert len(failures) == 2 and all("sensor.render_timeout" in f for f in failures)
+
+
+@pytest.mark.pybullet
+@pytest.mark.kinect
+@pytest.mark.ik
+def test_cli_episode_time_limit_holds_inside_an_iteration(tcf_cli, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    """An episode limit shorter than one iteration: cut mid-iteration, a clean stop, the partial record kept."""
+    run = tmp_path / "run"
+    out = tcf_cli("tcf", "loop.episode_time_limit=6", "scene.num_objects=2", "loop.images=false",
+                  "output.images=false", "output.cloud=false", f"hydra.run.dir={run}")
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["stop_reason"] == "time_limit" and "loop.episode_time_limit" in summary["stop_detail"]
+    assert "time limit of 6 s" in summary["stop_detail"]
+    iterations = json.loads((run / "trace.json").read_text())["iterations"]
+    assert iterations[-1]["status"] == "time_limit" and len(iterations) <= 2
 
 
 @pytest.mark.native

@@ -12,7 +12,10 @@ collected.
   yet; they are covered by the episodes.
 - Episodes: ``tcf robot=.. sensor=.. segmenter=.. collision=.. planner=.. reachability=..``
   on two separate boxes, two iterations, one row per combination of a pairwise covering
-  array (``tcf.testing.pairwise``; 8 rows for the 96 combinations of Dec 2026).
+  array (``tcf.testing.pairwise``) that avoids the pairs of :data:`KNOWN_GAPS`, plus one
+  ``xfail(strict=True)`` row per known gap (Dec 2026: 8 + 1 rows for 96 combinations). Each
+  must exit 0, write summary.json and trace.json with the selected backends, act in its
+  first iteration (both boxes are free) and put at least one box in the bin.
 
 Every row carries one marker per backend in it (``-m sapien``, ``-m "stereo and ompl"``);
 the episodes are also ``slow`` and ``render`` (``-m "not slow"`` keeps the contracts only).
@@ -30,11 +33,11 @@ import yaml
 from tcf.registry import BuildContext, Registry, discover
 from tcf.testing.contracts import CollisionContract, PlannerContract, RobotContract, SensorContract
 from tcf.testing.pairwise import (
-    all_pairs,
     marker_name,
     pairwise_rows,
     row_id,
     row_marks,
+    row_with,
     uncovered_pairs,
     unused_values,
 )
@@ -55,7 +58,36 @@ def matrix_factors(registry: Registry) -> dict[str, list[str]]:
 
 
 FACTORS = matrix_factors(REGISTRY)
-ROWS = pairwise_rows(FACTORS)
+
+
+class KnownGap(AssertionError):
+    """A row ran but put no box in the bin, because of a pair listed in :data:`KNOWN_GAPS`."""
+
+
+#: pairs of backends that run together but do not work together yet -> why (the fix)
+KNOWN_GAPS: dict[tuple[tuple[str, str], tuple[str, str]], str] = {
+    (("robot", "sapien"), ("sensor", "stereo")): (
+        "tcf-sapien renders untextured, evenly lit bodies: stereo block matching finds depth on about 5 % "
+        "of the pixels (60 % on PyBullet's procedural textures), so perception sees fragments and the "
+        "grasps miss (fix: give SAPIEN's bodies textures, as tcf_pybullet.backend.procedural_texture)"
+    ),
+}
+
+
+def _gaps(row: dict[str, str]) -> list[str]:
+    items = set(row.items())
+    return [why for (a, b), why in KNOWN_GAPS.items() if a in items and b in items]
+
+
+#: the registered pairs of :data:`KNOWN_GAPS`, ordered as the factors
+GAPS = [
+    (a, b) if list(FACTORS).index(a[0]) < list(FACTORS).index(b[0]) else (b, a)
+    for a, b in KNOWN_GAPS
+    if a[1] in FACTORS.get(a[0], ()) and b[1] in FACTORS.get(b[0], ())
+]
+#: the episodes: a pairwise covering array without the known gaps, then one row per gap
+COVERING = pairwise_rows(FACTORS, avoid=GAPS)
+ROWS = COVERING + [row_with(gap, COVERING) for gap in GAPS]
 
 
 def _create(kind: str, name: str, seed: int = 0) -> Any:
@@ -161,9 +193,28 @@ def test_pairwise_rows_cover_every_pair(registry: Registry) -> None:
     assert len({row_id(r) for r in rows}) == len(rows)
 
 
-def test_pairwise_rows_of_the_registry_are_the_matrix() -> None:
-    assert ROWS == pairwise_rows(matrix_factors(discover()))
-    assert len(all_pairs(FACTORS)) >= len(ROWS)
+def test_the_matrix_covers_every_pair_once_outside_the_known_gaps() -> None:
+    """Every pair of registered backends runs in a row that is expected to pass, but the gaps,
+    which run in one (xfail) row each."""
+    assert COVERING == pairwise_rows(matrix_factors(discover()), avoid=GAPS)
+    assert uncovered_pairs(COVERING, FACTORS) == set(GAPS)
+    assert not uncovered_pairs(ROWS, FACTORS) and not unused_values(ROWS, FACTORS)
+    assert not any(_gaps(row) for row in COVERING)
+    assert [row for row in ROWS if _gaps(row)] == ROWS[len(COVERING):]
+
+
+def test_pairwise_rows_avoid_pairs() -> None:
+    factors = matrix_factors(_synthetic_registry())
+    avoid = [(("robot", "robot0"), ("planner", "planner1")), (("planner", "planner0"), ("collision", "collision-2")),
+             (("reachability", "reachability1"), ("segmenter", "segmenter0"))]  # fmt: skip
+    rows = pairwise_rows(factors, avoid=avoid)
+    ordered = {(a, b) if list(factors).index(a[0]) < list(factors).index(b[0]) else (b, a) for a, b in avoid}
+    assert uncovered_pairs(rows, factors) == ordered
+    assert not unused_values(rows, factors)
+    gap_row = row_with(avoid[0], rows)
+    assert gap_row["robot"] == "robot0" and gap_row["planner"] == "planner1"
+    with pytest.raises(ValueError, match="no sensor completes the row"):
+        pairwise_rows({"robot": ["a"], "sensor": ["x"], "planner": ["p"]}, avoid=[(("robot", "a"), ("sensor", "x"))])
 
 
 def test_uncovered_pairs_finds_a_missing_pair() -> None:
@@ -216,11 +267,18 @@ def two_boxes(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
+
+def _episode_param(row: dict[str, str]) -> Any:
+    marks = row_marks(row)
+    if _gaps(row):
+        # strict: once the gap is fixed the row passes and fails as XPASS: remove the entry then.
+        marks.append(pytest.mark.xfail(strict=True, raises=KnownGap, reason="; ".join(_gaps(row))))
+    return pytest.param(row, marks=marks, id=row_id(row))
+
+
 @pytest.mark.slow
 @pytest.mark.render
-@pytest.mark.parametrize(
-    "row", [pytest.param(row, marks=row_marks(row), id=row_id(row)) for row in ROWS]
-)  # fmt: skip
+@pytest.mark.parametrize("row", [_episode_param(row) for row in ROWS])
 def test_episode(row: dict[str, str], two_boxes: Path, tmp_path: Path, tcf_cli: Callable[..., Any]) -> None:
     run_dir = tmp_path / "run"
     selection = [f"{kind}={name}" for kind, name in row.items()]
@@ -241,3 +299,7 @@ def test_episode(row: dict[str, str], two_boxes: Path, tmp_path: Path, tcf_cli: 
     )  # fmt: skip
     assert first["outcome"]["kind"] in ("grasp", "push") and first["outcome"]["trajectories"]
     assert sum(summary["actions"].values()) >= 1
+    # ... and at least one of the two boxes reaches the bin.
+    if summary["objects_removed"] < 1:
+        outcomes = [(r["action"], r["outcome"]["result"]) for r in its if r.get("outcome")]
+        raise (KnownGap if _gaps(row) else AssertionError)(f"no box reached the bin: {outcomes}")

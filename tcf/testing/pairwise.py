@@ -16,8 +16,12 @@ new row of don't-cares; don't-cares left at the end get the least used backend. 
 no randomness: the same factors in the same order always give the same rows, so the test
 ids are stable. For the registry of Dec 2026 (2 robots, 2 sensors, 2 segmenters, 2
 collision checkers, 3 planners, 2 reachability checkers: 70 pairs, 96 combinations) it
-gives 8 rows; 7 is the least possible (with 6 rows at most four two-backend kinds can be
-crossed with the three planners).
+gives 8 rows (at least 7 are needed: in 6 rows, each planner in two, at most four
+two-backend kinds can cover all their pairs), also when it avoids robot=sapien x sensor=stereo.
+
+:func:`pairwise_rows` takes pairs to *avoid* (backends known not to work together): no row
+contains them, so one broken pair does not spoil several rows; :func:`row_with` makes the one
+row that tracks such a pair.
 
 :func:`uncovered_pairs` checks any set of rows against the factors (the unit test uses it);
 :func:`row_id` and :func:`row_marks` name and mark a row for ``pytest.param`` so that
@@ -72,20 +76,27 @@ def unused_values(rows: Iterable[Mapping[str, str]], factors: Mapping[str, Seque
     return {(k, v) for k, values in factors.items() for v in values} - used
 
 
-def pairwise_rows(factors: Mapping[str, Sequence[str]]) -> list[Row]:
+def pairwise_rows(
+    factors: Mapping[str, Sequence[str]], avoid: Iterable[tuple[tuple[str, str], tuple[str, str]]] = ()
+) -> list[Row]:
     """A small set of rows (kind -> name) covering every pair of names of two different kinds.
 
     Args:
         factors: kind -> its names, in the order the rows should prefer them (e.g. the
             registry's sorted names). Order matters only for tie-breaking: the result is a
-            pure function of ``factors``.
+            pure function of ``factors`` and ``avoid``.
+        avoid: pairs ``((kind, name), (kind, name))`` no row may contain (combinations known
+            not to work: they are neither covered nor used to cover other pairs; give each
+            its own row, e.g. with :func:`row_with`, to keep track of it).
 
     Returns:
-        Rows with one name for every kind (the dict keys in the order of ``factors``). Every
-        name appears in at least one row; with one kind, one row per name; with no kinds, ``[]``.
+        Rows with one name for every kind (the dict keys in the order of ``factors``); every
+        pair but the avoided ones is covered, and every name appears in at least one row
+        (unless all its pairs are avoided). With one kind, one row per name; no kinds, ``[]``.
 
     Raises:
-        ValueError: a kind has no names, or a name is repeated within a kind.
+        ValueError: a kind has no names, a name is repeated within a kind, or a row cannot be
+            completed without an avoided pair.
     """
     kinds = list(factors)
     values = {k: list(factors[k]) for k in kinds}
@@ -94,40 +105,57 @@ def pairwise_rows(factors: Mapping[str, Sequence[str]]) -> list[Row]:
             raise ValueError(f"kind {k!r} has no names: drop it from the factors or register a backend")
         if len(set(vs)) != len(vs):
             raise ValueError(f"kind {k!r} repeats a name: {vs}")
+    forbidden = {frozenset(p) for p in avoid}
     if not kinds:
         return []
     if len(kinds) == 1:
         return [{kinds[0]: v} for v in values[kinds[0]]]
 
+    def allowed(row: Mapping[str, str | None], k: str, v: str) -> bool:
+        return not any(frozenset({(kr, vr), (k, v)}) in forbidden for kr, vr in row.items() if vr is not None)
+
     # IPO order: the kinds with most names first (stable), so the first two kinds' product
     # (the lower bound on the number of rows) starts the array.
     work = sorted(kinds, key=lambda k: -len(values[k]))
     first, second = work[0], work[1]
-    rows: list[dict[str, str | None]] = [{first: a, second: b} for a in values[first] for b in values[second]]
+    rows: list[dict[str, str | None]] = [
+        {first: a, second: b} for a in values[first] for b in values[second] if allowed({first: a}, second, b)
+    ]
     uses: Counter[tuple[str, str]] = Counter()
     for row in rows:
         uses.update(row.items())
     for i in range(2, len(work)):
         k, previous = work[i], work[:i]
-        # The pairs of the new kind with every earlier kind.
-        todo = {((kp, vp), (k, v)) for kp in previous for vp in values[kp] for v in values[k]}
+        # The pairs of the new kind with every earlier kind, but the avoided ones.
+        todo = {
+            ((kp, vp), (k, v))
+            for kp in previous
+            for vp in values[kp]
+            for v in values[k]
+            if frozenset({(kp, vp), (k, v)}) not in forbidden
+        }
 
         def gain(row: Mapping[str, str | None], v: str, k: str = k, todo: set = todo) -> int:
             return sum(((kp, row.get(kp)), (k, v)) in todo for kp in row if kp != k and row.get(kp) is not None)
 
         # Horizontal growth: each existing row gets the name that covers most new pairs
-        # (then the least used one, then the earlier one).
+        # (then the least used one, then the earlier one); "don't care" if every name would
+        # make an avoided pair.
         for row in rows:
-            v = max(values[k], key=lambda v, row=row: (gain(row, v), -uses[(k, v)], -values[k].index(v)))
+            choices = [v for v in values[k] if allowed(row, k, v)]
+            if not choices:
+                row[k] = None
+                continue
+            v = max(choices, key=lambda v, row=row: (gain(row, v), -uses[(k, v)], -values[k].index(v)))
             row[k] = v
             uses[(k, v)] += 1
             todo -= {((kp, row[kp]), (k, v)) for kp in previous if row.get(kp) is not None}
         # Vertical growth: each pair still missing goes into a row that has the new kind's
-        # name and no name yet for the other kind, or into a new row of "don't care" entries.
+        # name and no name yet for the other kind, or into a new row of don't-cares.
         for (kp, vp), (_, v) in sorted(todo, key=lambda p: (work.index(p[0][0]), values[p[0][0]].index(p[0][1]),
                                                             values[k].index(p[1][1]))):
             for row in rows:
-                if row.get(k) == v and row.get(kp) is None:
+                if row.get(k) == v and row.get(kp) is None and allowed(row, kp, vp):
                     row[kp] = vp
                     break
             else:
@@ -139,11 +167,21 @@ def pairwise_rows(factors: Mapping[str, Sequence[str]]) -> list[Row]:
     for row in rows:
         for k in kinds:
             if row.get(k) is None:
-                v = min(values[k], key=lambda v, k=k: (uses[(k, v)], values[k].index(v)))
+                choices = [v for v in values[k] if allowed(row, k, v)]
+                if not choices:
+                    raise ValueError(f"no {k} completes the row {row} without an avoided pair")
+                v = min(choices, key=lambda v, k=k: (uses[(k, v)], values[k].index(v)))
                 row[k] = v
                 uses[(k, v)] += 1
         complete.append({k: row[k] for k in kinds})  # type: ignore[misc]
     return complete
+
+
+def row_with(pair: tuple[tuple[str, str], tuple[str, str]], rows: Sequence[Mapping[str, str]]) -> Row:
+    """The first of ``rows`` with the two kinds of ``pair`` set to its names (a row for an avoided pair)."""
+    row = dict(rows[0])
+    row.update(dict(pair))
+    return row
 
 
 _NOT_IDENT = re.compile(r"\W")

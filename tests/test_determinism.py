@@ -4,9 +4,11 @@ An episode runs twice through the CLI (``tcf ... seed=3``) on a fixed 3-object c
 seed 5: a stacked pair and a neighbour, so the episode backtracks, pushes and grasps) for
 two iterations, the second time with one thread (``OMP_NUM_THREADS=1``,
 ``OPENBLAS_NUM_THREADS=1``: open3d's and the BLAS's thread pools; the results must not depend
-on the thread count). The two ``summary.json`` and ``trace.json`` files must be equal once the
-wall-clock fields are removed (:data:`WALL_CLOCK`: ``times``, ``timings``, ``time``,
-``seconds``, and the run folders); everything else (objects, point counts, facts, push
+on the thread count) and another string-hash order (``PYTHONHASHSEED`` 1, then 2: sets of
+facts or names iterate in another order, which must not reach a decision). The two
+``summary.json`` and ``trace.json`` files must be equal once the wall-clock fields are
+removed (:data:`WALL_CLOCK`: ``times``, ``timings``, ``time``, ``seconds``, and the run
+folders); everything else (objects, point counts, facts, push
 costs, plans, backtracks, actions, outcomes, simulated times) is compared exactly. A run
 with ``seed=4`` (the scene stays the same; the sensor noise and every other seeded choice
 change) must differ, so the comparison is not vacuous.
@@ -48,7 +50,9 @@ WALL_CLOCK = frozenset({"times", "timings", "time", "seconds", "run_dir", "workd
 SCENE = ("scene=clutter", "scene.num_objects=3", "scene.seed=5")
 EPISODE = ("loop.max_iterations=2", "loop.images=false", "output.images=false", "output.cloud=false")
 SEED, OTHER_SEED = 3, 4
-ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+#: the two runs of a seed: another string-hash order, and the second one on one thread
+FIRST_RUN = {"PYTHONHASHSEED": "1"}
+ONE_THREAD = {"PYTHONHASHSEED": "2", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
 def configured_defaults() -> dict[str, str]:
@@ -136,8 +140,8 @@ class Episodes:
         if key not in self.runs:
             run_dir = self.root / f"{len(self.runs):02d}"
             selection = [f"{k}={v}" for k, v in overrides.items()]
-            out = self.cli("tcf", *selection, *SCENE, f"seed={seed}", *EPISODE, *budget_overrides(backends),
-                           f"hydra.run.dir={run_dir}", timeout=900, env=ONE_THREAD if one_thread else None)  # fmt: skip
+            args = [*selection, *SCENE, f"seed={seed}", *EPISODE, *budget_overrides(backends), f"hydra.run.dir={run_dir}"]
+            out = self.cli("tcf", *args, timeout=900, env=ONE_THREAD if one_thread else FIRST_RUN)
             assert out.returncode == 0, out.stderr[-3000:]
             summary = json.loads((run_dir / "summary.json").read_text())
             trace = json.loads((run_dir / "trace.json").read_text())
@@ -157,7 +161,7 @@ def test_same_seed_same_episode(overrides: dict[str, str], backends: dict[str, s
     first = episodes.run(overrides, backends, SEED)
     second = episodes.run(overrides, backends, SEED, one_thread=True)
     diff = differences(first["summary"], second["summary"])
-    again = f"between two runs of seed {SEED} (the second with one thread)"
+    again = f"between two runs of seed {SEED} (the second with one thread and another PYTHONHASHSEED)"
     assert not diff, f"summary.json differs {again}:\n" + "\n".join(diff)
     for k, (a, b) in enumerate(zip(first["trace"]["iterations"], second["trace"]["iterations"])):
         for key in ("objects", "facts", "plan", "decision", "action", "outcome", "status"):

@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import hashlib
 import logging
-import math
 import os
 import tempfile
 from pathlib import Path
@@ -55,6 +54,9 @@ from tcf.interfaces.robot import ArmModel, TrajectoryResult
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf.scenes.spec import ObjectSpec, SceneSpec
+# The texture generator is tcf's (shared with the other backends, so a body gets the same image in
+# every engine); procedural_texture and texture_size stay importable from here.
+from tcf.textures import body_texture, procedural_texture, texture_size  # noqa: F401
 from tcf.trajectory import checked_waypoints, follow_joint_path
 from tcf_pybullet.config import PybulletConfig
 
@@ -85,38 +87,6 @@ def _resolve_urdf(urdf: str) -> str:
             "set robot.urdf to a file inside pybullet_data (e.g. franka_panda/panda.urdf) or an absolute path",
         )
     return path
-
-
-def texture_size(extent: float, texel: float, max_size: int) -> int:
-    """Texture image side (px, a power of two in [16, max_size]) giving about ``texel`` (m) texels on a
-    face ``extent`` (m) long. PyBullet maps a quarter of the image's width onto each face of a box."""
-    want = max(4.0 * float(extent) / float(texel), 16.0)
-    return int(min(2 ** math.ceil(math.log2(want)), max_size))
-
-
-def procedural_texture(size: int, rgb: list[float], contrast: float, seed: int, feature_texels: float = 3.0) -> np.ndarray:
-    """(size, size, 3) uint8 RGB: the colour ``rgb`` (in [0, 1]) modulated by seeded value noise.
-
-    n = the normalized sum of bicubically upsampled Gaussian noise at wavelengths 1, 2 and 4 times
-    ``feature_texels`` texels, clipped to [-1, 1]; texel = clip(rgb * (1 + c n) + 0.25 c n, 0, 1).
-    The additive part keeps some texture on dark bodies; the mean colour is the body's (up to the
-    clipping)."""
-    import cv2
-
-    rng = np.random.default_rng(seed)
-    n = np.zeros((size, size), np.float32)
-    for octave in (1.0, 2.0, 4.0):
-        cell = max(feature_texels * octave, 1.0)
-        k = int(math.ceil(size / cell)) + 4
-        grid = rng.standard_normal((k, k)).astype(np.float32)
-        up = cv2.resize(grid, (int(round(k * cell)), int(round(k * cell))), interpolation=cv2.INTER_CUBIC)
-        o = int(round(cell))
-        n += up[o : o + size, o : o + size]
-    n /= max(float(n.std()), 1e-6) * 2.0
-    n = np.clip(n, -1.0, 1.0)[..., None]
-    colour = np.asarray(rgb[:3], np.float32)[None, None, :]
-    tex = np.clip(colour * (1.0 + contrast * n) + 0.25 * contrast * n, 0.0, 1.0)
-    return np.rint(tex * 255.0).astype(np.uint8)
 
 
 class PybulletRobot:
@@ -357,17 +327,13 @@ class PybulletRobot:
             return
         import cv2
 
-        size = texture_size(extent, cfg.texture_texel, cfg.texture_max_size)
-        texel = 4.0 * max(float(extent), 1e-3) / size  # the texel edge this size gives on the largest face (m)
-        feature = cfg.texture_feature / texel  # the shortest noise wavelength in texels
-        key = (f"{cfg.texture_seed}|{name}|{[round(float(v), 6) for v in rgba[:3]]}|{size}|"
-               f"{cfg.texture_contrast:.6f}|{feature:.4f}|v2")
-        digest = hashlib.sha1(key.encode()).hexdigest()[:16]
+        texture = body_texture(name, rgba, extent, seed=cfg.texture_seed, contrast=cfg.texture_contrast,
+                               feature=cfg.texture_feature, texel=cfg.texture_texel, max_size=cfg.texture_max_size)
+        digest = hashlib.sha1(texture.key.encode()).hexdigest()[:16]
         folder = Path(cfg.texture_dir) if cfg.texture_dir else Path(tempfile.gettempdir()) / f"tcf-textures-{os.getuid()}"
         path = folder / f"{digest}.png"
         if not path.is_file():
-            seed = int.from_bytes(hashlib.sha1(key.encode()).digest()[:8], "little")
-            tex = procedural_texture(size, rgba, cfg.texture_contrast, seed, feature)
+            tex = texture.image()
             try:
                 folder.mkdir(parents=True, exist_ok=True)
                 tmp = folder / f".{digest}.{os.getpid()}.png"

@@ -29,11 +29,12 @@ backend's body ids (robot 0, table 1, bin 2, objects 3.. in scene order), -1 bac
 
 from __future__ import annotations
 
+import functools
 import glob
 import logging
 import math
 import os
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 import pybullet_data
@@ -46,6 +47,7 @@ from tcf.interfaces.robot import ArmModel, TrajectoryResult
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf.scenes.spec import ObjectSpec, SceneSpec
+from tcf.textures import TEXTURE_SPAN, BodyTexture, body_texture
 from tcf.trajectory import checked_waypoints, follow_joint_path
 from tcf_sapien.config import SapienConfig
 
@@ -186,6 +188,65 @@ def physx_friction(friction: float, reference: float, combine: str = "multiply")
     if combine != "multiply":
         raise ValueError(f"combine must be 'multiply' or 'average', got {combine!r}")
     return max(2.0 * f * r - r * r, 0.0)
+
+
+# --- texture coordinates ----------------------------------------------------------------
+# SAPIEN's box primitive maps a cube-map cross onto its faces (a quarter of the image's width
+# and a third of its height per face, whatever the face's size) and its cylinder has no texture
+# coordinates at all (every vertex at (0, 0): one flat texel). So textured boxes and cylinders
+# are drawn as triangle meshes with the primitive's own unit vertices, normals, triangles and
+# scale (the depth and segmentation stay bit-identical, tests/test_sapien_render.py) and texture
+# coordinates of ours: TEXTURE_SPAN * extent metres span the image on every face and in both
+# directions, the texel edge tcf.textures.body_texture sized the image for (PyBullet's rule).
+# Every face gets its own 1/4 x 1/4 tile of the image (a face is at most extent long), so no
+# two faces of a body repeat the same pattern.
+
+
+def box_uvs(vertices: np.ndarray, normals: np.ndarray, half: Sequence[float], extent: float,
+            shift: float = 0.0) -> np.ndarray:
+    """(N, 2) float32 texture coordinates of a box primitive's vertices (``vertices`` on the unit
+    cube, scaled by ``half``, m): each face's vertices are projected on the face's plane, metres
+    divided by ``TEXTURE_SPAN * extent`` (``extent`` >= every edge, m), into one tile per face;
+    ``shift`` (in image widths) moves all tiles, so the parts of one body differ."""
+    p = np.asarray(vertices, float) * np.asarray(half, float)
+    n = np.asarray(normals, float)
+    span = TEXTURE_SPAN * float(extent)
+    axis = np.argmax(np.abs(n), axis=1)
+    face = 2 * axis + (n[np.arange(len(n)), axis] > 0)  # 0..5: -x, +x, -y, +y, -z, +z
+    b, c = (axis + 1) % 3, (axis + 2) % 3  # the two in-plane axes
+    rows = np.arange(len(p))
+    uv = np.stack([p[rows, b], p[rows, c]], axis=1) + extent / 2.0  # in [0, extent] (m)
+    tile = np.stack([face % 4, face // 4], axis=1) / 4.0
+    return (uv / span + tile + shift).astype(np.float32)
+
+
+def cylinder_uvs(vertices: np.ndarray, normals: np.ndarray, radius: float, half_length: float, extent: float,
+                 shift: float = 0.0) -> np.ndarray:
+    """(N, 2) float32 texture coordinates of a cylinder primitive's vertices (unit cylinder along x,
+    scaled by (half_length, radius, radius), m): the caps projected on their plane, the side
+    unrolled by arc length, metres divided by ``TEXTURE_SPAN * extent``. The side uses |angle|, a
+    mirrored unrolling, because the primitive has no seam vertices: a wrapping coordinate would
+    smear the whole image across the triangles at the seam."""
+    p = np.asarray(vertices, float) * np.array([half_length, radius, radius], float)
+    n = np.asarray(normals, float)
+    span = TEXTURE_SPAN * float(extent)
+    cap = np.abs(n[:, 0]) > 0.5
+    side_u = radius * np.abs(np.arctan2(p[:, 2], p[:, 1]))  # arc length from angle 0 (m), <= pi r
+    uv = np.where(cap[:, None],
+                  np.stack([p[:, 1], p[:, 2]], axis=1) + extent / 2.0 + np.where(n[:, :1] > 0, 2.0, 3.0) * span / 4.0,
+                  np.stack([side_u, p[:, 0] + extent / 2.0], axis=1))
+    return (uv / span + shift).astype(np.float32)
+
+
+@functools.lru_cache(maxsize=32)
+def _texture_rgba(texture: BodyTexture, alpha: float) -> np.ndarray:
+    """The (size, size, 4) uint8 RGBA image of ``texture`` with ``alpha`` (in [0, 1]); cached, since
+    every load_scene builds the bodies again (a 2048 px table image takes a few tenths of a second)."""
+    rgb = texture.image()
+    a = np.full(rgb.shape[:2] + (1,), int(round(255.0 * float(alpha))), np.uint8)
+    out = np.ascontiguousarray(np.concatenate([rgb, a], axis=2))
+    out.setflags(write=False)
+    return out
 
 
 class SapienRobot:
@@ -441,9 +502,73 @@ class SapienRobot:
                         "as a product; its contacts grip more than in PyBullet", friction, self._friction_ref)
         return sapien.physx.PhysxMaterial(value, value, float(self.cfg.restitution))
 
-    def _render_material(self, rgba: list[float]) -> Any:
-        """A SAPIEN render material of base colour ``rgba`` (each in [0, 1])."""
-        return sapien.render.RenderMaterial(base_color=[float(v) for v in rgba])
+    def _render_material(self, rgba: list[float], texture: BodyTexture | None = None) -> Any:
+        """A SAPIEN render material of base colour ``rgba`` (each in [0, 1]), with ``texture`` as its
+        base-colour texture when given (the shader then takes the colour from the texture)."""
+        material = sapien.render.RenderMaterial(base_color=[float(v) for v in rgba])
+        if texture is not None:
+            # srgb=False: the texel values are linear colours, as base_color is, so a textured body
+            # keeps its mean colour. Linear filtering (no mipmaps): the table's texels are larger
+            # than the camera's pixels, the objects' about as large.
+            image = _texture_rgba(texture, float(rgba[3]) if len(rgba) > 3 else 1.0)
+            material.set_base_color_texture(sapien.render.RenderTexture2D(image, "R8G8B8A8Unorm", srgb=False))
+        return material
+
+    def _texture(self, name: str, rgba: list[float], extent: float) -> BodyTexture | None:
+        """The procedural texture of body ``name`` (:func:`tcf.textures.body_texture`, the PyBullet
+        backend's), its largest face ``extent`` (m) long; None when textures are off or there is no renderer."""
+        c = self.cfg
+        if not (c.render and c.textures and c.texture_contrast > 0):
+            return None
+        return body_texture(name, rgba, extent, seed=c.texture_seed, contrast=c.texture_contrast,
+                            feature=c.texture_feature, texel=c.texture_texel, max_size=c.texture_max_size)
+
+    @staticmethod
+    def _box_shape(half: list[float], material: Any, texture: BodyTexture | None, extent: float,
+                   pose: sapien.Pose | None = None, shift: float = 0.0) -> Any:
+        """The render shape of a box of half extents ``half`` (m): SAPIEN's primitive, or with a
+        texture the same unit cube and scale as a mesh with our texture coordinates (:func:`box_uvs`)."""
+        size = np.asarray(half, np.float32)
+        shape = sapien.render.RenderShapeBox(size, material)
+        if texture is not None:
+            verts, normals = np.asarray(shape.get_vertices()), np.asarray(shape.get_vertex_normal())
+            shape = sapien.render.RenderShapeTriangleMesh(
+                verts, np.asarray(shape.get_triangles(), np.uint32), normals,
+                box_uvs(verts, normals, half, extent, shift), material)
+            shape.scale = size
+        shape.local_pose = pose or sapien.Pose()
+        return shape
+
+    @staticmethod
+    def _cylinder_shape(radius: float, half_length: float, material: Any, texture: BodyTexture | None,
+                        extent: float, pose: sapien.Pose) -> Any:
+        """The render shape of a cylinder along its x axis (m): SAPIEN's primitive, or with a texture
+        the same unit cylinder and scale as a mesh with our texture coordinates (:func:`cylinder_uvs`)."""
+        shape = sapien.render.RenderShapeCylinder(float(radius), float(half_length), material)
+        if texture is not None:
+            verts, normals = np.asarray(shape.get_vertices()), np.asarray(shape.get_vertex_normal())
+            shape = sapien.render.RenderShapeTriangleMesh(
+                verts, np.asarray(shape.get_triangles(), np.uint32), normals,
+                cylinder_uvs(verts, normals, radius, half_length, extent), material)
+            shape.scale = np.array([half_length, radius, radius], np.float32)
+        shape.local_pose = pose
+        return shape
+
+    def _build(self, builder: Any, name: str, shapes: list[Any]) -> Any:
+        """Build ``builder``'s entity (collision shapes, body type, initial pose) with the render
+        shapes ``shapes`` and add it to the world: ActorBuilder.build, with shapes it cannot make."""
+        builder.set_name(name)
+        entity = builder.build_entity()
+        if shapes:
+            visual = sapien.render.RenderBodyComponent()
+            for shape in shapes:
+                visual.attach(shape)
+            visual.name = name
+            entity.add_component(visual)
+        entity.name = name
+        entity.pose = builder.initial_pose  # before adding to the scene, as ActorBuilder.build
+        self._world.add_entity(entity)
+        return entity
 
     def _build_scene(self, scene: SceneSpec) -> None:
         """Create the table, bin and object bodies of ``scene`` in the (empty) world."""
@@ -459,11 +584,13 @@ class SapienRobot:
         half = [t.size[0] / 2, t.size[1] / 2, t.thickness / 2]
         b = self._world.create_actor_builder()
         b.add_box_collision(half_size=half, material=self._material(t.friction))
+        shapes = []
         if self.cfg.render:
-            b.add_box_visual(half_size=half, material=self._render_material(list(t.color)))
+            tex = self._texture("table", list(t.color), max(t.size))
+            shapes.append(self._box_shape(half, self._render_material(list(t.color), tex), tex, max(t.size)))
         b.set_physx_body_type("static")
         b.set_initial_pose(sapien.Pose([t.center[0], t.center[1], t.height - t.thickness / 2]))
-        table = b.build(name="table")
+        table = self._build(b, "table", shapes)
         self._register(table, TABLE_ID, "table", t.material)
         self._register(self._make_bin(scene), BIN_ID, "bin", "diffuse")
 
@@ -508,15 +635,17 @@ class SapienRobot:
         ]
         b = self._world.create_actor_builder()
         mat = self._material(self.cfg.bin_friction)  # BinSpec has no friction: PyBullet's (Bullet's default)
-        vis = self._render_material(list(bs.color)) if self.cfg.render else None
-        for half, centre in zip(halves, centres):
+        tex = self._texture("bin", list(bs.color), max(bs.size))
+        vis = self._render_material(list(bs.color), tex) if self.cfg.render else None
+        shapes = []
+        for k, (half, centre) in enumerate(zip(halves, centres)):
             pose = sapien.Pose([float(v) for v in centre])
             b.add_box_collision(pose=pose, half_size=half, material=mat)
-            if vis is not None:
-                b.add_box_visual(pose=pose, half_size=half, material=vis)
+            if vis is not None:  # each part its own place in the image (shift), so the walls differ
+                shapes.append(self._box_shape(half, vis, tex, max(bs.size), pose, shift=0.37 * k))
         b.set_physx_body_type("static")
         b.set_initial_pose(sapien.Pose([bs.center[0], bs.center[1], 0.0]))
-        return b.build(name="bin")
+        return self._build(b, "bin", shapes)
 
     def _make_object(self, obj: ObjectSpec) -> Any:
         """One dynamic body from an ObjectSpec; its frame is the centre of its bounding box."""
@@ -527,13 +656,16 @@ class SapienRobot:
             raise SceneLoadError(f"object {obj.name!r}: mass {obj.mass} kg must be positive")
         b = self._world.create_actor_builder()
         mat = self._material(obj.friction)
-        vis = self._render_material(list(obj.color)) if self.cfg.render else None
+        # Meshes keep their flat colour: their files' texture coordinates (if any) are not ours.
+        tex = self._texture(obj.name, list(obj.color), max(size)) if obj.shape != "mesh" else None
+        vis = self._render_material(list(obj.color), tex) if self.cfg.render else None
+        shapes = []
         try:
             if obj.shape == "box":
                 half = [s / 2 for s in size]
                 b.add_box_collision(half_size=half, material=mat)
                 if vis is not None:
-                    b.add_box_visual(half_size=half, material=vis)
+                    shapes.append(self._box_shape(half, vis, tex, max(size)))
             elif obj.shape == "cylinder":
                 if abs(size[0] - size[1]) > 1e-9:
                     raise SceneLoadError(
@@ -544,7 +676,7 @@ class SapienRobot:
                 axis = sapien.Pose(q=[math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0])
                 b.add_cylinder_collision(pose=axis, radius=size[0] / 2, half_length=size[2] / 2, material=mat)
                 if vis is not None:
-                    b.add_cylinder_visual(pose=axis, radius=size[0] / 2, half_length=size[2] / 2, material=vis)
+                    shapes.append(self._cylinder_shape(size[0] / 2, size[2] / 2, vis, tex, max(size), axis))
             elif obj.shape == "mesh":
                 path = os.path.abspath(obj.mesh) if obj.mesh else ""
                 if not obj.mesh or not os.path.isfile(path):
@@ -564,7 +696,7 @@ class SapienRobot:
                 raise SceneLoadError(f"object {obj.name!r}: unknown shape {obj.shape!r}", "use box, cylinder or mesh")
             b.set_physx_body_type("dynamic")
             b.set_initial_pose(_to_sapien(Pose.from_rpy(obj.position, obj.rpy)))
-            entity = b.build(name=obj.name)
+            entity = self._build(b, obj.name, shapes)
         except SceneLoadError:
             raise
         except Exception as exc:  # SAPIEN raises RuntimeError for unreadable meshes

@@ -76,6 +76,19 @@ class SapienConfig:
     ambient_light: List[float] = field(default_factory=lambda: [0.4, 0.4, 0.4])  # RGB ambient light
     light_direction: List[float] = field(default_factory=lambda: [0.3, 0.2, -1.0])  # direction the sun shines in (world)
     light_color: List[float] = field(default_factory=lambda: [0.8, 0.8, 0.8])  # RGB of the directional light
+    # Procedural textures (what a stereo matcher needs: flat, evenly lit colours have no texture),
+    # the PyBullet backend's keys and defaults: each body's colour (table, bin, objects; not the
+    # arm) is modulated by seeded value noise, colour * (1 + c n) + 0.25 c n, n in [-1, 1]
+    # (wavelengths 1, 2 and 4 x texture_feature), clipped to [0, 1] (tcf.textures). A body gets the
+    # very image PyBullet gives it (same seed, name, colour and size); the pattern never depends
+    # on the run's seed. Boxes and cylinders get texture coordinates with the texel edge
+    # 4 * extent / image side on every face; mesh objects keep their flat colour.
+    textures: bool = True
+    texture_contrast: float = 0.3  # c above; 0 gives flat colours
+    texture_feature: float = 0.006  # shortest noise wavelength on the body (m)
+    texture_texel: float = 0.002  # target texel edge on a body's largest face (m); sets the image size
+    texture_max_size: int = 2048  # largest texture image (px per side)
+    texture_seed: int = 0
 
     def __post_init__(self) -> None:
         if len(self.home) != 7 or len(self.joint_forces) != 7:
@@ -91,5 +104,12 @@ class SapienConfig:
             raise ValueError(f"friction_combine must be 'multiply' or 'average', got {self.friction_combine!r}")
         if min(self.robot_friction, self.bin_friction, self.finger_friction, self.restitution) < 0.0:
             raise ValueError("robot_friction, bin_friction, finger_friction and restitution must not be negative")
+        if (not 0.0 <= self.texture_contrast <= 1.0 or self.texture_texel <= 0 or self.texture_feature <= 0
+                or self.texture_max_size < 16):
+            raise ValueError(
+                "need 0 <= texture_contrast <= 1, texture_texel > 0 and texture_feature > 0 (m), texture_max_size "
+                f">= 16 (px), got {self.texture_contrast}, {self.texture_texel}, {self.texture_feature}, "
+                f"{self.texture_max_size}"
+            )
         if self.solver_position_iterations < 1 or self.solver_velocity_iterations < 0:
             raise ValueError("solver_position_iterations must be >= 1 and solver_velocity_iterations >= 0")

@@ -66,11 +66,8 @@ class KnownGap(AssertionError):
 
 #: pairs of backends that run together but do not work together yet -> why (the fix)
 KNOWN_GAPS: dict[tuple[tuple[str, str], tuple[str, str]], str] = {
-    (("robot", "sapien"), ("sensor", "stereo")): (
-        "tcf-sapien renders untextured, evenly lit bodies: stereo block matching finds depth on about 5 % "
-        "of the pixels (60 % on PyBullet's procedural textures), so perception sees fragments and the "
-        "grasps miss (fix: give SAPIEN's bodies textures, as tcf_pybullet.backend.procedural_texture)"
-    ),
+    # (("robot", "sapien"), ("sensor", "stereo")) was here until tcf-sapien got tcf.textures'
+    # procedural textures (robot.textures): stereo now finds depth on SAPIEN as on PyBullet.
 }
 
 

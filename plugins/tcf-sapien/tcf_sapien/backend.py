@@ -25,6 +25,8 @@ Rendering uses SAPIEN's Vulkan rasterizer (on the CPU through Mesa's lavapipe wh
 is no GPU). Cameras are OpenCV pinholes (x right, y down, z forward); depth is the
 z coordinate in the camera frame (m), NaN on the background; the segmentation holds the
 backend's body ids (robot 0, table 1, bin 2, objects 3.. in scene order), -1 background.
+With ``textures`` (default) the scene bodies carry the procedural images of :mod:`tcf.textures`
+(the PyBullet backend's), which stereo matching needs; they change colours only.
 """
 
 from __future__ import annotations
@@ -195,7 +197,7 @@ def physx_friction(friction: float, reference: float, combine: str = "multiply")
 # and a third of its height per face, whatever the face's size) and its cylinder has no texture
 # coordinates at all (every vertex at (0, 0): one flat texel). So textured boxes and cylinders
 # are drawn as triangle meshes with the primitive's own unit vertices, normals, triangles and
-# scale (the depth and segmentation stay bit-identical, tests/test_sapien_render.py) and texture
+# scale (the depth and segmentation stay bit-identical, tests/test_sapien_textures.py) and texture
 # coordinates of ours: TEXTURE_SPAN * extent metres span the image on every face and in both
 # directions, the texel edge tcf.textures.body_texture sized the image for (PyBullet's rule).
 # Every face gets its own 1/4 x 1/4 tile of the image (a face is at most extent long), so no

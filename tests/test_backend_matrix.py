@@ -13,7 +13,7 @@ collected.
 - Episodes: ``tcf robot=.. sensor=.. segmenter=.. collision=.. planner=.. reachability=..``
   on two separate boxes, two iterations, one row per combination of a pairwise covering
   array (``tcf.testing.pairwise``) that avoids the pairs of :data:`KNOWN_GAPS`, plus one
-  ``xfail(strict=True)`` row per known gap (Dec 2026: 8 + 1 rows for 96 combinations). Each
+  ``xfail(strict=True)`` row per known gap (Dec 2026: 8 rows for 96 combinations, no known gap). Each
   must exit 0, write summary.json and trace.json with the selected backends, act in its
   first iteration (both boxes are free) and put at least one box in the bin.
 

@@ -25,7 +25,7 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
 $(STAMP): pyproject.toml $(addsuffix pyproject.toml,$(PLUGIN_DIRS)) | $(BIN)/python
-	$(BIN)/python -m pip install --quiet --upgrade "pip>=24" "setuptools>=68" wheel
+	$(BIN)/python -m pip install --quiet --upgrade "pip>=24" "setuptools>=77" wheel
 	$(BIN)/python -m pip install --quiet -e ".[test,sweeps]" $(addprefix -e ,$(PLUGIN_DIRS))
 	@# sapien (tcf-sapien) pulls in opencv-python, the GUI build; both it and our
 	@# opencv-python-headless provide cv2. Keep headless: drop the GUI build and restore the

@@ -53,7 +53,7 @@ def test_aggregate_writes_csv_markdown_and_plots(tmp_path: Path) -> None:
     assert groups[("symbolic", 3)]["actions_mean"] == 4.5 and groups[("symbolic", 3)]["completion_rate"] == 1.0
     assert groups[("reactive", 3)]["completion_rate"] == 0.0 and groups[("reactive", 4)]["episodes"] == 1
     md = (tmp_path / "results.md").read_text()
-    assert "| 3 | symbolic | 2 | 100% | 3.00 ± 0.00 | 4.50 ± 0.71 |" in md
+    assert "| 3 | symbolic | 2 | 0 | 100% | 3.00 ± 0.00 | 4.50 ± 0.71 |" in md
     assert "| 3 | reactive | 0/1 | - |" in md  # Table 7.1 counts only finished episodes
     for name in ("actions_vs_objects.png", "completion_rate.png", "time_per_iteration.png"):
         assert (tmp_path / name).stat().st_size > 1000

@@ -1,8 +1,8 @@
 """Sweeps survive a failed job (issue 7), run as a user runs them.
 
 Tiny 2-job sweeps (a 2-object scene, one iteration) in which one job is made to fail by its
-config: an impossible render limit (``sensor.render_timeout=0.0001``: the job raises) or an
-impossible episode limit (``loop.episode_time_limit=0.001``: the episode stops by its rule).
+config: a robot model that does not exist (``robot.urdf=/nonexistent/panda.urdf``: the job
+raises) or an impossible episode limit (``loop.episode_time_limit=0.001``: the episode stops by its rule).
 What is documented (README "Time limits", ``tcf.cli.app``, ``tcf.bench.clearing``):
 
 - every job runs; a job that raises is reported as one stderr line naming its overrides, its
@@ -27,7 +27,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.pybullet, pytest.mark.kinect, pytest
 QUIET = ("loop.max_iterations=1", "loop.images=false", "output.images=false", "output.cloud=false")
 TINY_TCF = ("scene.num_objects=2", *QUIET)
 TINY_BENCH = ("bench=clearing", "bench.num_objects=2", "bench.plots=false", *QUIET)
-RENDER_FAILS = "sensor.render_timeout=60,0.0001"  # job 1 cannot render in 0.1 ms
+JOB_1_RAISES = "robot.urdf=franka_panda/panda.urdf,/nonexistent/panda.urdf"  # job 1 cannot build its robot
 
 
 def rows(sweep: Path) -> list[dict[str, str]]:
@@ -40,19 +40,19 @@ def error_lines(stderr: str, prog: str) -> list[str]:
 
 def test_tcf_sweep_basic_launcher_runs_past_a_job_that_raises(tcf_cli, tmp_path: Path) -> None:
     sweep = tmp_path / "sweep"
-    out = tcf_cli("tcf", "-m", RENDER_FAILS, *TINY_TCF, f"hydra.sweep.dir={sweep}", timeout=600)
+    out = tcf_cli("tcf", "-m", JOB_1_RAISES, *TINY_TCF, f"hydra.sweep.dir={sweep}", timeout=600)
     assert out.returncode == 1, out.stderr[-3000:]
     errors = error_lines(out.stderr, "tcf")
     assert len(errors) == 2, errors  # the job's own line, then the sweep's
-    assert errors[0].startswith("tcf: error: job #1 (") and "sensor.render_timeout=0.0001" in errors[0]
-    assert "exceeded its time limit of 0.0001 s (sensor.render_timeout" in errors[0]
+    assert errors[0].startswith("tcf: error: job #1 (") and "robot.urdf=/nonexistent/panda.urdf" in errors[0]
+    assert "URDF '/nonexistent/panda.urdf' does not exist" in errors[0] and "fix:" in errors[0]
     assert errors[1].startswith("tcf: error: 1 of 2 sweep jobs failed")
     assert "Traceback" not in out.stderr
 
     ok = json.loads((sweep / "0" / "summary.json").read_text())
     assert ok["stop_reason"] == "iteration_cap" and ok["iterations"] == 1
     failed = json.loads((sweep / "1" / "summary.json").read_text())
-    assert failed["stop_reason"].startswith("error: TimeLimitError") and "sensor.render_timeout" in failed["stop_reason"]
+    assert failed["stop_reason"].startswith("error: RobotError") and "panda.urdf" in failed["stop_reason"]
     assert "Traceback" in (sweep / "1" / "error.txt").read_text()
     # One JSON line per job on stdout, the failed one saying so.
     lines = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]
@@ -61,20 +61,20 @@ def test_tcf_sweep_basic_launcher_runs_past_a_job_that_raises(tcf_cli, tmp_path:
 
 def test_bench_sweep_joblib_records_the_failed_job_and_reruns_only_it(tcf_cli, tmp_path: Path) -> None:
     sweep = tmp_path / "joblib"
-    args = ("-m", *TINY_BENCH, RENDER_FAILS, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+    args = ("-m", *TINY_BENCH, JOB_1_RAISES, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
             f"hydra.sweep.dir={sweep}")
     out = tcf_cli("tcf-bench", *args, timeout=600)
     assert out.returncode == 1, out.stderr[-3000:]
     assert error_lines(out.stderr, "tcf-bench")[-1].startswith("tcf-bench: error: 1 of 2 sweep jobs failed")
     # The aggregation ran: the last stdout line is its JSON, with the failed episode.
     assert out.result["aggregate"] is True and out.result["episodes"] == 2
-    assert len(out.result["failed"]) == 1 and "sensor.render_timeout" in out.result["failed"][0]["failure"]
+    assert len(out.result["failed"]) == 1 and "panda.urdf" in out.result["failed"][0]["failure"]
     table = {r["job_dir"].rsplit("/", 1)[-1]: r for r in rows(sweep)}
     assert table["0"]["status"] == "ok" and table["0"]["failure"] == ""
-    assert table["1"]["status"] == "failed" and "TimeLimitError" in table["1"]["failure"]
-    assert table["1"]["stop_reason"].startswith("error: TimeLimitError")
+    assert table["1"]["status"] == "failed" and "RobotError" in table["1"]["failure"]
+    assert table["1"]["stop_reason"].startswith("error: RobotError")
     md = (sweep / "results.md").read_text()
-    assert "2 episodes, 1 failed" in md and "## Failed episodes" in md and "sensor.render_timeout" in md
+    assert "2 episodes, 1 failed" in md and "## Failed episodes" in md and "panda.urdf" in md
     assert json.loads((sweep / "1" / "summary.json").read_text())["stop_reason"].startswith("error:")
 
     again = tcf_cli("tcf-bench", *args, timeout=600)  # the finished job is kept, the failed one rerun

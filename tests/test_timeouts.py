@@ -262,17 +262,34 @@ def test_cli_render_timeout_is_a_failed_capture(tcf_cli, tmp_path: Path) -> None
 @pytest.mark.pybullet
 @pytest.mark.kinect
 @pytest.mark.ik
-def test_cli_episode_time_limit_holds_inside_an_iteration(tcf_cli, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    """An episode limit shorter than one iteration: cut mid-iteration, a clean stop, the partial record kept."""
-    run = tmp_path / "run"
-    out = tcf_cli("tcf", "loop.episode_time_limit=6", "scene.num_objects=2", "loop.images=false",
-                  "output.images=false", "output.cloud=false", f"hydra.run.dir={run}")
-    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr[-2000:]
-    summary = json.loads((run / "summary.json").read_text())
-    assert summary["stop_reason"] == "time_limit" and "loop.episode_time_limit" in summary["stop_detail"]
-    assert "time limit of 6 s" in summary["stop_detail"]
-    iterations = json.loads((run / "trace.json").read_text())["iterations"]
-    assert iterations[-1]["status"] == "time_limit" and len(iterations) <= 2
+def test_episode_time_limit_cuts_a_call_inside_an_iteration(tmp_path: Path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """A capture that would take 10 min under a 15 s episode limit: cut inside it, a clean stop, the record kept."""
+    from hydra import compose, initialize_config_dir
+
+    import tcf.loop as loop
+    from tcf.config import CONF_DIR, register_configs
+    from tcf.registry import get_registry
+
+    register_configs(get_registry())
+    with initialize_config_dir(str(CONF_DIR), version_base=None):
+        cfg = compose("config", overrides=["scene.num_objects=2", "loop.episode_time_limit=15", "loop.images=false",
+                                           "output.images=false", "output.cloud=false"])
+    entered = []
+    original = loop._capture
+
+    def hanging_capture(*args, **kwargs):  # type: ignore[no-untyped-def]
+        entered.append(True)
+        time.sleep(600)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(loop, "_capture", hanging_capture)
+    summary = loop.run_episode(cfg, tmp_path)
+    assert entered, "the iteration started (the world was built within the limit)"
+    assert summary.stop_reason == "time_limit" and "loop.episode_time_limit" in summary.stop_detail
+    assert "time limit of 15 s" in summary.stop_detail
+    record = json.loads((tmp_path / "trace.json").read_text())["iterations"][0]
+    assert record["status"] == "time_limit" and "objects" not in record  # cut before perception
+    assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "time_limit"
 
 
 @pytest.mark.native

@@ -33,6 +33,14 @@ import numpy as np
 TEXTURE_SPAN = 4.0
 
 
+def texture_problem(contrast: float, texel: float, feature: float, max_size: int) -> str | None:
+    """What is wrong with a robot backend's texture settings (texel and feature edges in m, size in px), or None."""
+    if not 0.0 <= contrast <= 1.0 or texel <= 0 or feature <= 0 or max_size < 16:
+        return ("need 0 <= texture_contrast <= 1, texture_texel > 0 and texture_feature > 0 (m), texture_max_size "
+                f">= 16 (px), got {contrast}, {texel}, {feature}, {max_size}")
+    return None
+
+
 def texture_size(extent: float, texel: float, max_size: int) -> int:
     """Texture image side (px, a power of two in [16, max_size]) giving about ``texel`` (m) texels on a
     face ``extent`` (m) long. PyBullet maps a quarter of the image's width onto each face of a box."""

@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import List, Optional
 
+from tcf.textures import texture_problem
+
 # Arm up and back: shoulder tilted back (-1.7 rad), elbow folded, hand pointing down with
 # the tool at about (0.07, 0, 0.41) m, behind the table's near edge (x = 0.25 m). Checked by
 # rendering (tests/test_pybullet_render.py): from cameras above the table and the thesis's
@@ -90,12 +92,8 @@ class PybulletConfig:
                 f"need 0 <= closing_width ({self.closing_width}) < opening_width ({self.opening_width}) <= 0.08 m "
                 "(the Panda hand opens 8 cm at most)"
             )
-        if (not 0.0 <= self.texture_contrast <= 1.0 or self.texture_texel <= 0 or self.texture_feature <= 0
-                or self.texture_max_size < 16):
-            raise ValueError(
-                "need 0 <= texture_contrast <= 1, texture_texel > 0 and texture_feature > 0 (m), texture_max_size "
-                f">= 16 (px), got {self.texture_contrast}, {self.texture_texel}, {self.texture_feature}, "
-                f"{self.texture_max_size}"
-            )
+        problem = texture_problem(self.texture_contrast, self.texture_texel, self.texture_feature, self.texture_max_size)
+        if problem:
+            raise ValueError(problem)
         if self.time_step <= 0.0:
             raise ValueError(f"time_step must be positive, got {self.time_step}")

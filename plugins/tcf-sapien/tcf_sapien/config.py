@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import List
 
+from tcf.textures import texture_problem
+
 # The same home as the PyBullet backend (tcf_pybullet.config.DEFAULT_HOME, checked by
 # tests/test_sapien_arm.py): arm up and back, hand pointing down, the tool at about
 # (0.07, 0, 0.41) m, behind the table's near edge, out of the cameras' view of the table.
@@ -104,12 +106,8 @@ class SapienConfig:
             raise ValueError(f"friction_combine must be 'multiply' or 'average', got {self.friction_combine!r}")
         if min(self.robot_friction, self.bin_friction, self.finger_friction, self.restitution) < 0.0:
             raise ValueError("robot_friction, bin_friction, finger_friction and restitution must not be negative")
-        if (not 0.0 <= self.texture_contrast <= 1.0 or self.texture_texel <= 0 or self.texture_feature <= 0
-                or self.texture_max_size < 16):
-            raise ValueError(
-                "need 0 <= texture_contrast <= 1, texture_texel > 0 and texture_feature > 0 (m), texture_max_size "
-                f">= 16 (px), got {self.texture_contrast}, {self.texture_texel}, {self.texture_feature}, "
-                f"{self.texture_max_size}"
-            )
+        problem = texture_problem(self.texture_contrast, self.texture_texel, self.texture_feature, self.texture_max_size)
+        if problem:
+            raise ValueError(problem)
         if self.solver_position_iterations < 1 or self.solver_velocity_iterations < 0:
             raise ValueError("solver_position_iterations must be >= 1 and solver_velocity_iterations >= 0")

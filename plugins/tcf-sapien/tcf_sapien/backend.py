@@ -126,6 +126,9 @@ def _render_system() -> Any:
     """A SAPIEN RenderSystem (a pooled one if free), or a RobotError naming the Vulkan drivers found and the fix."""
     if _RENDER_POOL:
         return _RENDER_POOL.pop()
+    # SAPIEN names its shaders "default", which it looks up in the working directory first: a
+    # folder called default/ there (a sweep's output, say) breaks every picture. Pin the path.
+    sapien.render.set_camera_shader_dir(os.path.join(os.path.dirname(sapien.__file__), "vulkan_shader", "default"))
     try:
         return sapien.render.RenderSystem()
     except RuntimeError as exc:

@@ -33,8 +33,11 @@ def test_two_object_episode_clears_the_table(tmp_path, tcf_cli) -> None:
     scene = tmp_path / "two_boxes.yaml"
     scene.write_text(TWO_BOXES)
     run_dir = tmp_path / "run"
+    # Run from a folder holding a default/ folder (a sweep named "default", say): SAPIEN looks its
+    # "default" shaders up in the working directory first, and every picture failed there.
+    (tmp_path / "default").mkdir()
     out = tcf_cli("tcf", "robot=sapien", f"scene.file={scene}", "planner=native", "loop.max_iterations=6",
-                  f"hydra.run.dir={run_dir}", timeout=600)
+                  f"hydra.run.dir={run_dir}", cwd=tmp_path, timeout=600)
     assert out.returncode == 0, out.stderr[-3000:]
     assert out.result["robot"] == "sapien"
     summary = json.loads((run_dir / "summary.json").read_text())

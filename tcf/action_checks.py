@@ -94,7 +94,7 @@ class PhysicalChecks:
         self.objects = {o.name: o for o in objects}
         self.points = {o.name: np.asarray(o.points, float) for o in objects}
         self.table = table
-        tops = {o.name: float(o.top_height) for o in objects}
+        tops = {o.name: o.resting_height(table) for o in objects}
         self.supports = {}
         for fact in facts:
             if fact[0] == "on" and fact[2] in tops:
@@ -117,11 +117,6 @@ class PhysicalChecks:
         return (f"{action.obj} is {width * 100:.1f} cm across the closing direction; the open gripper takes "
                 f"{self.max_width * 100:.1f} cm (loop.grasp_width_margin)")
 
-    def _top(self, obj: ObjectModel) -> float:
-        """Height (m) of the object's top surface above the table: the median of its top points
-        (``top_height`` is the highest, noisiest point)."""
-        return float(np.median(self.table.signed_distance(np.asarray(obj.top_points, float))))
-
     def _tip_height(self, pose: Any) -> float:
         """Height (m) above the table of the fingertips of the tool at ``pose``: they are
         ``closing_point_to_tip`` beyond the closing point along the approach (tool z)."""
@@ -135,7 +130,7 @@ class PhysicalChecks:
         pose = dict(action.waypoints).get("grasp")
         if obj is None or pose is None or self.table is None or len(obj.top_points) < 10:
             return None
-        return min(self._top(obj) - self._tip_height(pose), self.gripper.finger_height)
+        return min(obj.top_level(self.table) - self._tip_height(pose), self.gripper.finger_height)
 
     def too_shallow(self, action: Any) -> str | None:
         """Why a grasp ``action`` would close (nearly) above its object, or None."""
@@ -176,7 +171,7 @@ class PhysicalChecks:
         if obj is None or pose is None or end is None or self.table is None or len(obj.top_points) < 10:
             return None
         support = self.supports.get(action.obj, 0.0)
-        top = self._top(obj)
+        top = obj.top_level(self.table)
         lo = max(self._tip_height(pose), support)
         direction = np.asarray(end.translation - pose.translation, float)
         direction = direction - (direction @ self.table.normal) * self.table.normal

@@ -2,8 +2,10 @@
 
 The tool frame has its origin at the fingers' closing point, z along the approach
 direction (out of the palm, towards the object) and y along the closing direction. All
-values are metres. The robot backend's gripper is described by the same parameters, so
-the state generator's gripper model and the simulated gripper agree.
+values are metres. The robot backend measures its own gripper in the same parameters
+(``ArmModel.gripper``). The state generator's gripper model keeps the thesis's dimensions
+(its collision model) but takes the tool frame from the robot: ``closing_point_to_tip``
+is where the robot's tool frame sits on its fingers (``state.tool_from_robot``).
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ import logging
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 from omegaconf import DictConfig
@@ -42,7 +42,7 @@ from tcf.errors import PhysicsError, SensorError, TimeLimitError
 from tcf.execution import ExecutionParams, Executor, Outcome, classify
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionProblem
-from tcf.planning.backtracking import FEASIBLE, Decision
+from tcf.planning.backtracking import FEASIBLE, NO_PLAN, Decision
 from tcf.registry import BuildContext, to_dataclass
 from tcf.sanity import Workspace
 from tcf.timeouts import deadline
@@ -154,7 +154,7 @@ def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfi
     """
     import dataclasses
 
-    from tcf.state.config import StateConfig
+    from tcf.pipeline import state_config
     from tcf.state.generator import generate_state
 
     perception = scene_state.perception
@@ -174,8 +174,7 @@ def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfi
     perception.labels = np.where(labels > 0, lut[np.clip(labels, 0, None)], labels).astype(np.int32)
     perception.objects = renamed
     t0 = time.perf_counter()
-    scfg = to_dataclass(cfg.state, StateConfig)
-    scene_state.state = generate_state(renamed, perception.plane, checker, scfg)
+    scene_state.state = generate_state(renamed, perception.plane, checker, state_config(cfg, robot.arm.gripper))
     scene_state.timings["state"] += time.perf_counter() - t0
     return removed
 
@@ -203,7 +202,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     Raises:
         The typed errors of the backends (after writing the trace and the summary).
     """
-    from tcf.pipeline import build, make_world, perceive_state, write_capture, write_resolved
+    from tcf.pipeline import build, make_world, perceive_state, state_config, write_capture, write_resolved
 
     t_start = time.perf_counter()
     run_dir = Path(run_dir)
@@ -246,6 +245,10 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             planner, decision_reach = FaultyPlanner(planner, faults), FaultyReachability(reach, faults)
         guard = PhysicalChecks(decision_reach, robot.arm.gripper, lcfg.grasp_width_margin, lcfg.push_tipping_friction,
                                lcfg.min_grip_depth)
+        tool = state_config(cfg, robot.arm.gripper).gripper
+        trace.meta["state_gripper"] = dict(tool.__dict__)
+        log.info("state: the tool frame's closing point is %.2f cm above the fingertips (%s; state.tool_from_robot)",
+                 100 * tool.closing_point_to_tip, f"robot {cfg.robot.name}" if cfg.state.tool_from_robot else "state.gripper")
         executor = Executor(robot, reach, ExecutionParams(
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
             carry_joint_speed=lcfg.carry_joint_speed,
@@ -356,7 +359,7 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: A
         return
     if it == 0:
         write_capture(capture, run_dir, cfg.output.images, cfg.output.cloud)
-    scene_state = perceive_state(capture.cloud, segmenter, checker, cfg)
+    scene_state = perceive_state(capture.cloud, segmenter, checker, cfg, robot.arm.gripper)
     in_bin_segments = drop_bin_segments(scene_state, robot, checker, cfg)
     if in_bin_segments:
         log.info("iter %02d: ignored %d segment(s) over the bin", it, len(in_bin_segments))
@@ -390,25 +393,19 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: A
         table_points = capture.cloud.xyz[perception.tabletop.table_mask]
         reach.update(perception.objects, perception.plane, state.state.facts,
                      table_points[~in_bin_footprint(robot, table_points)], lcfg.table_edge_margin)
-    decision: Decision = strategy.decide(DecisionProblem(
-        state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}", lcfg.max_backtracks,
-        lcfg.relational_subgoals))
-    if decision.status != FEASIBLE and isinstance(reach, PhysicalChecks) and reach.rejected_tipping:
-        # A push that may tip its object is a last resort, not forbidden: without one the cluster
-        # deadlocks (a toppled box may still be graspable; a merged stack loses its top box).
-        times["planning"] += decision.timings["planning"]
-        times["reachability"] += decision.timings["reachability"]
-        summary.backtracks += len(decision.backtracks)
-        summary.replans += decision.replans + 1
-        record["tipping_fallback"] = {"first_decision": decision.to_dict()}
-        log.info("iter %02d: no feasible action without tipping pushes; deciding again with them allowed", it)
-        reach.allow_tipping = True
-        try:
-            decision = strategy.decide(DecisionProblem(
-                state, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}" / "tipping_allowed",
-                lcfg.max_backtracks, lcfg.relational_subgoals))
-        finally:
-            reach.allow_tipping = False
+    def decide(state_result: Any, subdir: str) -> Decision:
+        return strategy.decide(DecisionProblem(
+            state_result, planner, reach, robot.joint_positions(), run_dir / f"iter_{it:02d}" / subdir,
+            lcfg.max_backtracks, lcfg.relational_subgoals))
+
+    decision, superseded = decide_with_last_resorts(decide, state, reach)
+    for key, first in superseded:  # the decisions a last resort replaced: counted and traced
+        log.info("iter %02d: %s; decided again (%s)", it, first.message or first.status, key)
+        times["planning"] += first.timings["planning"]
+        times["reachability"] += first.timings["reachability"]
+        summary.backtracks += len(first.backtracks)
+        summary.replans += first.replans + 1
+        record[key] = {"first_decision": first.to_dict()}
     times["planning"] += decision.timings["planning"]
     times["reachability"] += decision.timings["reachability"]
     summary.backtracks += len(decision.backtracks)
@@ -444,6 +441,39 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: A
     record["outcome"] = outcome.to_dict()
     record["timings"]["execution"] = outcome.time
     record["status"] = "acted"
+
+
+def decide_with_last_resorts(decide: Callable[[Any, str], Decision], state: Any,
+                             reach: Any) -> tuple[Decision, list[tuple[str, Decision]]]:
+    """Decide on ``state`` (a StateResult), then, while nothing is feasible, with the last resorts.
+
+    ``decide(state_result, subdir)`` is one strategy decision (planner files under ``subdir``).
+    The last resorts, in this order and each only if the one before found no action:
+
+    1. ``shove_fallback``: the cluster is deadlocked (no plan) and some pushes are blocked only
+       because the gripper's approach would shove a neighbour along (``state.push_approach_step``):
+       decide again on Alg. 4's state, those shoves allowed (they move the cluster; the next
+       picture may show it apart, Fig. 7.2).
+    2. ``tipping_fallback``: the physical checks rejected pushes that may tip their object
+       (:class:`tcf.action_checks.PhysicalChecks`): decide again with them allowed (a toppled
+       box may still be graspable; a merged stack loses its top box).
+
+    Returns the final decision and the superseded ones as ``(key, decision)``.
+    """
+    superseded: list[tuple[str, Decision]] = []
+    decision = decide(state, "")
+    if decision.status == NO_PLAN and state is not None and state.shove_facts():
+        superseded.append(("shove_fallback", decision))
+        state = state.allowing_shoves()
+        decision = decide(state, "shoving_allowed")
+    if decision.status != FEASIBLE and isinstance(reach, PhysicalChecks) and reach.rejected_tipping:
+        superseded.append(("tipping_fallback", decision))
+        reach.allow_tipping = True
+        try:
+            decision = decide(state, "tipping_allowed")
+        finally:
+            reach.allow_tipping = False
+    return decision, superseded
 
 
 def _draw(run_dir: Path, it: int, capture: Any, perception: Any, decision: Decision | None, lcfg: LoopConfig) -> None:

@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tcf.plane import Plane
+
 DIRECTIONS = ("dir1", "dir2", "dir3", "dir4")
 
 
@@ -49,6 +51,20 @@ class ObjectModel:
     top_height: float
     frame: str = "world"
     extra: dict = field(default_factory=dict)
+
+    def top_level(self, table: Plane) -> float:
+        """Median height (m) of ``top_points`` above ``table``: a low, robust estimate of the top
+        (``top_height``, the highest point, is the noisiest)."""
+        return float(np.median(table.signed_distance(np.asarray(self.top_points, float))))
+
+    def resting_height(self, table: Plane) -> float:
+        """Height (m) above ``table`` of the surface an object stacked on this one rests on.
+
+        The top plane's median height when perception found one (``extra["top_refined"]``), else
+        the highest point. Not ``top_height`` alone: a segment edge takes in a few points of the
+        side of the object on top of it, and its highest point then lies centimetres too high.
+        """
+        return self.top_level(table) if self.extra.get("top_refined") else float(self.top_height)
 
     def direction(self, name: str) -> np.ndarray:
         """The unit vector of pushing direction ``dir1``..``dir4``."""

@@ -119,16 +119,28 @@ class SceneState:
     timings: dict[str, float] = field(default_factory=dict)
 
 
-def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig) -> SceneState:
-    """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``."""
+def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
+    """The run's :class:`~tcf.state.config.StateConfig` (``cfg.state``), with the robot's tool frame
+    when ``robot_gripper`` (the robot backend's measured ``GripperParams``) is given."""
+    from tcf.registry import to_dataclass
+    from tcf.state.config import StateConfig
+
+    return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper)
+
+
+def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, robot_gripper: Any = None) -> SceneState:
+    """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``.
+
+    ``robot_gripper``: the robot backend's measured gripper (``robot.arm.gripper``), whose tool
+    frame the state's grasp and push poses then use (``state.tool_from_robot``); None without a robot.
+    """
     from tcf.perception.pipeline import perceive
     from tcf.registry import to_dataclass
     from tcf.perception.config import PerceptionConfig
-    from tcf.state.config import StateConfig
     from tcf.state.generator import generate_state
 
     pcfg = to_dataclass(cfg.perception, PerceptionConfig)
-    scfg = to_dataclass(cfg.state, StateConfig)
+    scfg = state_config(cfg, robot_gripper)
     t0 = time.perf_counter()
     perception = perceive(cloud, segmenter, pcfg, seed=int(cfg.seed))
     t1 = time.perf_counter()

@@ -151,3 +151,40 @@ def test_relational_sub_goal_keeps_the_removable_objects(backends, tmp_path) -> 
     assert decision.status == FEASIBLE and decision.action.pddl == "(grasp o2)"
     assert sorted(decision.dropped) == ["o0", "o1"] and decision.goal == ["o2"]
     assert decision.backtracks == [] and decision.lazy_checks == []
+
+
+def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path) -> None:
+    """Two objects block each other's grasp and every push; one of those blocks, (push o0 dir4), is
+    only a shove (o1 stands in the gripper's approach). The loop's first last resort decides again
+    on Alg. 4's state: that push is chosen, the strict decision is kept as superseded."""
+    from tcf.loop import decide_with_last_resorts
+    from tcf.state.generator import StateResult
+    from tcf.state.predicates import PushResult
+
+    robot, ik, planner = backends
+    facts = {("block_grasp", "o1", "o0"), ("block_grasp", "o0", "o1")}
+    facts |= {("block_push", "o1", "o0", d) for d in DIRECTIONS} | {("block_push", "o0", "o1", d) for d in DIRECTIONS}
+    sr = state_result({"o0": (0.5, 0.0), "o1": (0.5, 0.05)}, facts, {"o0": 1, "o1": 1})
+    results = {(o, d): PushResult(0.06, [1 - int(o[1])], 1, 0.05, shoved=[1] if (o, d) == ("o0", "dir4") else [])
+               for o in ("o0", "o1") for d in DIRECTIONS}
+    state = StateResult(sr.state, sr.grasps, sr.pushes, {k: 0.06 for k in results}, dict(sr.state.push_costs),
+                        {}, 0, push_results=results)
+    assert state.shove_facts() == {("block_push", "o1", "o0", "dir4")}
+    calls = []
+
+    def decide(st, subdir):
+        calls.append(subdir)
+        return plan_with_backtracking(st, planner, ik, robot.arm.home, tmp_path / (subdir or "strict"))
+
+    decision, superseded = decide_with_last_resorts(decide, state, ik)
+    assert calls == ["", "shoving_allowed"]
+    assert [(k, d.status) for k, d in superseded] == [("shove_fallback", NO_PLAN)]
+    assert decision.status == FEASIBLE and decision.action.pddl == "(push o0 dir4)"
+    assert ("block_push", "o1", "o0", "dir4") in state.state.facts  # the caller's state is kept
+
+    # Without a shove among the blocks the deadlock stands: one decision, no last resort.
+    plain = StateResult(sr.state, sr.grasps, sr.pushes, {}, {}, {}, 0,
+                        push_results={k: PushResult(0.06, r.blockers, 1, 0.05) for k, r in results.items()})
+    calls.clear()
+    decision, superseded = decide_with_last_resorts(decide, plain, ik)
+    assert calls == [""] and not superseded and decision.status == NO_PLAN

@@ -159,3 +159,18 @@ def test_modelling_is_deterministic() -> None:
         assert np.array_equal(other.top_points, runs[0].top_points)
         assert np.array_equal(other.directions, runs[0].directions)
         assert np.array_equal(other.hull_vertices, runs[0].hull_vertices)
+
+
+def test_a_support_rests_its_load_on_its_top_plane_not_on_stray_side_points() -> None:
+    """A 6 cm box whose segment took in a strip of the side of the box stacked on it (to 7.7 cm,
+    as SAPIEN's seed-6 default scene): the highest point is 1.7 cm too high, and a grasp of the
+    top box kept its fingertips above it held nothing. The top plane's height is right."""
+    rng = np.random.default_rng(5)
+    pts = box_points(rng, [0.52, -0.115], [0.06, 0.04, 0.06], 0.0, sides=False)  # seen from above
+    strip = np.column_stack([rng.uniform(0.50, 0.54, 60), np.full(60, -0.13), rng.uniform(0.06, 0.077, 60)])
+    obj = model_object(np.vstack([pts, strip]), TABLE, "o1")
+    assert abs(obj.top_height - 0.077) < 0.001
+    assert obj.extra["top_refined"] and abs(obj.resting_height(TABLE) - 0.06) < 0.002
+    assert obj.resting_height(TABLE) == obj.top_level(TABLE)
+    flat = model_object(np.vstack([pts, strip]), TABLE, "o1", PerceptionConfig(refine_top=False))
+    assert flat.resting_height(TABLE) == flat.top_height  # no top plane found: the cautious top

@@ -304,3 +304,70 @@ def test_touching_boxes_slide_along_each_other_but_not_into_each_other(checker):
     blocked = {f[3] for f in facts_of(res, "block_push") if f[1:3] == ("o1", "o0")}
     across = [d for d in DIRECTIONS if abs(objs[0].direction(d)[1]) > 0.9]  # towards / away from b
     assert blocked == set(across)
+
+
+def test_an_object_between_the_pushing_pose_and_the_pushed_one_blocks_the_push(checker):
+    """A 3 cm box touching a long box's rear: the pushing pose (5 cm behind) is clear of it, but the
+    gripper would shove it on its way to the long box (Fig. 7.2). Alg. 4 tests the pushing pose only;
+    state.push_approach_step tests the approach too."""
+    specs = [box("a", [0.13, 0.04, 0.06], [0.5, 0.0]), box("b", [0.04, 0.03, 0.06], [0.5, 0.0355])]
+    objs = object_models_from_specs(specs)
+    away = next(d for d in DIRECTIONS if objs[0].direction(d)[1] < -0.9)  # from b's side towards -y
+
+    def blocked_by_b(cfg: StateConfig) -> bool:
+        return ("block_push", "o1", "o0", away) in generate_state(objs, TABLE, checker, cfg).state.facts
+
+    assert not blocked_by_b(StateConfig(push_approach_step=0.0))
+    assert blocked_by_b(StateConfig())
+    # The loop's last resort: that fact alone is a shove; without it the state is Alg. 4's.
+    res = generate_state(objs, TABLE, checker, StateConfig())
+    assert res.shove_facts() == {("block_push", "o1", "o0", away)}
+    thesis = generate_state(objs, TABLE, checker, StateConfig(push_approach_step=0.0))
+    assert res.allowing_shoves().state.facts == thesis.state.facts
+    assert res.state.facts - thesis.state.facts == res.shove_facts()  # the original is left as it was
+    # A neighbour beside the approach lane, 3 cm clear of it, blocks nothing.
+    far = object_models_from_specs([specs[0], box("b", [0.04, 0.03, 0.06], [0.62, 0.0355])])
+    assert ("block_push", "o1", "o0", away) not in generate_state(far, TABLE, checker, StateConfig()).state.facts
+
+
+def test_a_stacked_box_beside_a_box_as_tall_as_its_support_is_grasped_from_higher_up(checker):
+    """Alg. 3 with the fingertips 5 mm over the support: the open fingers pass 3 mm over the
+    neighbour's top, inside the 2 cm clearance, and the top box was blocked for good (SAPIEN's
+    default scene). Raised so the tips clear the neighbour by 2 cm, the fingers still hold 1.7 cm."""
+    specs = [box("long", [0.13, 0.04, 0.06], [0.5, 0.0]), box("support", [0.06, 0.04, 0.06], [0.5, 0.0405]),
+             box("top", [0.04, 0.03, 0.037], [0.5, 0.0405], z0=0.06)]
+    objs = object_models_from_specs(specs)
+
+    def top_grasp(cfg: StateConfig):
+        res = generate_state(objs, TABLE, checker, cfg)
+        tip = dict(res.grasps["o2"].waypoints)["grasp"]
+        tip_z = (tip.translation + cfg.gripper.closing_point_to_tip * tip.rotation[:, 2])[2]
+        return {f[1] for f in facts_of(res, "block_grasp") if f[2] == "o2"}, tip_z
+
+    blockers, tip_z = top_grasp(StateConfig(raised_grasp_min_hold=None))
+    assert blockers == {"o0"} and tip_z == pytest.approx(0.065, abs=1e-6)
+    blockers, tip_z = top_grasp(StateConfig())
+    assert not blockers and tip_z == pytest.approx(0.06 + 0.02, abs=1e-6)
+    # Asking for more than the 1.7 cm left to hold keeps the thesis grasp and its block.
+    assert top_grasp(StateConfig(raised_grasp_min_hold=0.02))[0] == {"o0"}
+
+
+def test_the_state_plans_with_the_robots_tool_frame(checker):
+    """The robot moves its tool frame (the pads' closing point) to the planned poses: with the
+    Panda's 0.89 cm from closing point to fingertip instead of the thesis's 2.25 cm, a 3 cm box's
+    grasp comes down 1.36 cm lower, its fingertips again 5 mm over the table."""
+    from tcf.gripper import GripperParams
+
+    robot = GripperParams(closing_point_to_tip=0.0089, finger_thickness=0.0265, palm_width=0.2)
+    cfg = StateConfig().with_robot_tool(robot)
+    assert cfg.gripper.closing_point_to_tip == 0.0089
+    assert cfg.gripper.finger_thickness == StateConfig().gripper.finger_thickness  # the collision model stays
+    assert StateConfig(tool_from_robot=False).with_robot_tool(robot).gripper == StateConfig().gripper
+    assert StateConfig().with_robot_tool(None).gripper == StateConfig().gripper  # no robot (a cloud file)
+    objs = object_models_from_specs([box("low", [0.05, 0.04, 0.03], [0.5, 0.0])])
+
+    def closing_z(c: StateConfig) -> float:
+        return dict(generate_state(objs, TABLE, checker, c).grasps["o0"].waypoints)["grasp"].translation[2]
+
+    assert closing_z(StateConfig()) == pytest.approx(0.005 + 0.0225, abs=1e-6)
+    assert closing_z(cfg) == pytest.approx(0.005 + 0.0089, abs=1e-6)

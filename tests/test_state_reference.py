@@ -23,7 +23,8 @@ from tcf.state.gripper_model import GripperModel
 from tcf.state.poses import all_push_geometries, grasp_pose
 from tcf.state.predicates import DIST_TOL, eroded_sides, on_relations, push_cost
 
-TABLE = table_plane(0.0)
+TABLE_Z = 0.0
+TABLE = table_plane(TABLE_Z)
 
 
 def make_checker(name: str):
@@ -62,6 +63,14 @@ def reference_state(objs, table, checker, cfg: StateConfig):
             and min(checker.distance(p, pose, shapes[b], world) for p in open_) < cfg.grasp_clearance - DIST_TOL
         ]
 
+    for a in range(len(objs)):  # the documented raise: over lower blockers, if enough is left to hold
+        low = blockers(a, grasps[a], set(sup[a]))
+        if low and cfg.raised_grasp_min_hold is not None:
+            floor = max(objs[b].top_height for b in low) + cfg.grasp_clearance
+            raised = grasp_pose(objs[a], table, cfg, max(height[a], floor - cfg.tip_clearance))
+            tip_h = (raised.translation + cfg.gripper.closing_point_to_tip * raised.rotation[:, 2])[2] - TABLE_Z
+            if objs[a].top_level(table) - tip_h >= cfg.raised_grasp_min_hold and not blockers(a, raised, set(sup[a])):
+                grasps[a] = raised
     for a in range(len(objs)):
         facts |= {("block_grasp", names[b], names[a]) for b in blockers(a, grasps[a], set(sup[a]))}
     lengths, costs = {}, {}
@@ -92,18 +101,29 @@ def reference_state(objs, table, checker, cfg: StateConfig):
                 if hit and b not in bo:
                     bo.append(b)
                 d_min = min(d_min, 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed))
+            # The documented rule beyond Alg. 4: the closed gripper along its approach to A.
+            gap = cfg.pushing_distance - geoms[d].front_extent
+            if cfg.push_approach_step > 0 and gap > 0:
+                offsets = np.arange(cfg.push_approach_step, gap + 1e-9, cfg.push_approach_step)
+                for b in range(len(objs)):
+                    if b != a and b not in bo and b not in sup[a] and any(
+                            checker.collide(p, Pose(pp.rotation, pp.translation + o * v), shapes[b], world)
+                            for o in (offsets if len(offsets) else [gap]) for p in closed):
+                        bo.append(b)
             facts |= {("block_push", names[b], names[a], d) for b in bo}
             lengths[(names[a], d)] = round(length, 9)
             costs[(names[a], d)] = push_cost(d_min, cfg)
     return facts, lengths, costs
 
 
-@pytest.mark.parametrize("tolerance", [0.0, StateConfig().push_contact_tolerance], ids=["thesis", "contact_tol"])
+@pytest.mark.parametrize("tolerance, approach", [(0.0, 0.0), (StateConfig().push_contact_tolerance, 0.0),
+                                                 (StateConfig().push_contact_tolerance, StateConfig().push_approach_step)],
+                         ids=["thesis", "contact_tol", "defaults"])
 @pytest.mark.parametrize("seed", range(12))
-def test_generator_equals_the_literal_algorithms(seed, tolerance):
+def test_generator_equals_the_literal_algorithms(seed, tolerance, approach):
     checker = make_checker("coal")
     objs = clutter_models(seed)
-    cfg = StateConfig(push_contact_tolerance=tolerance)
+    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach)
     res = generate_state(objs, TABLE, checker, cfg)
     facts, lengths, costs = reference_state(objs, TABLE, checker, cfg)
     assert res.state.facts == facts

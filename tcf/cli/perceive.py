@@ -98,6 +98,7 @@ def perceive_task(cfg: DictConfig) -> dict:
     run_dir.mkdir(parents=True, exist_ok=True)
     ctx = BuildContext(seed=int(cfg.seed), run_dir=run_dir)
     to_input_frame: Pose | None = None
+    robot_gripper = None  # a cloud file comes without a robot: the configured state.gripper as is
     if cfg.input.file:
         if cfg.input.frame not in FRAMES:
             raise ConfigError(f"input.frame={cfg.input.frame!r} is not a known frame", f"use one of {', '.join(FRAMES)}")
@@ -121,13 +122,14 @@ def perceive_task(cfg: DictConfig) -> dict:
         world = make_world(cfg, run_dir)
         try:
             cloud = world.sensor.capture(world.robot).cloud
+            robot_gripper = world.robot.arm.gripper
         finally:
             world.close()
         source = {"scene": world.scene.name, "sensor": cfg.sensor.name, "robot": cfg.robot.name, "frame": cloud.frame}
 
     segmenter = build("segmenter", cfg, ctx)
     checker = build("collision", cfg, ctx)
-    result = perceive_state(cloud, segmenter, checker, cfg)
+    result = perceive_state(cloud, segmenter, checker, cfg, robot_gripper)
     perception = result.perception
     plane = perception.plane if to_input_frame is None else perception.plane.transformed(to_input_frame)
 

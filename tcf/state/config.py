@@ -10,7 +10,7 @@ centroid, 10 cm approach and 30 cm post-grasp (Sec. 5.2).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from tcf.errors import ConfigError
 from tcf.gripper import GripperParams
@@ -22,6 +22,11 @@ class StateConfig:
 
     # --- block_grasp (Sec. 4.4.2, Alg. 3) ---------------------------------------------------
     grasp_clearance: float = 0.02  # a grasp is blocked when the open gripper is closer than this to an object (m)
+    # Beyond Alg. 3: a grasp blocked only by neighbours lower than the object is raised so the
+    # fingertips clear their tops by grasp_clearance, if the fingers then still hold this much of
+    # the object (m). A stacked box beside a box as tall as its support was never graspable: on
+    # SAPIEN's default scene (seed 0) that left the stack deadlocked. None: the thesis rule.
+    raised_grasp_min_hold: float | None = 0.015
 
     # --- block_push and push lengths (Sec. 4.4.4, Alg. 4) -----------------------------------
     push_step: float = 0.03  # rho: the object is translated by this much per test (m)
@@ -34,6 +39,12 @@ class StateConfig:
     # by a few mm (edge noise): tested as perceived, every push of either, even sliding along the
     # shared face, collides at once and two touching objects deadlock each other. 0: the thesis rule.
     push_contact_tolerance: float = 0.005
+    # Beyond Alg. 4: the closed gripper is also tested along its approach, from the pushing pose to
+    # the object (pushing_distance - the fingers' front extent), every this many metres. Alg. 4 tests
+    # the pushing pose only, so an object standing in that gap, e.g. touching the pushed one's rear,
+    # did not block the push, and the gripper shoved both (Fig. 7.2): on the default scene a box
+    # with a stack behind it was pushed, stack and all, five times. 0: the thesis rule.
+    push_approach_step: float = 0.01
 
     # --- push cost (Sec. 3.4.3) -------------------------------------------------------------
     cost_k: float = 100.0  # gain k (1/m)
@@ -96,6 +107,13 @@ class StateConfig:
     tip_clearance: float | None = 0.005
 
     gripper: GripperParams = field(default_factory=GripperParams)
+    # Where the tool frame sits on the fingers is the robot's, not a model choice: the robot moves
+    # its tool frame (the pads' closing point) to the poses planned here. True: with a robot at
+    # hand (tcf, tcf-bench, tcf-perceive on a capture) gripper.closing_point_to_tip is the robot's
+    # measured one (the Panda: 0.89 cm; the thesis's mid-finger 2.25 cm put every fingertip 1.4 cm
+    # lower than the robot did). The other gripper.* values stay the thesis's collision model.
+    # False: gripper.* as configured.
+    tool_from_robot: bool = True
 
     def __post_init__(self) -> None:
         if isinstance(self.gripper, dict):  # plain mappings from YAML / scripts
@@ -111,13 +129,23 @@ class StateConfig:
         if not 0.0 <= self.on_min_fraction <= 1.0:
             problems.append(f"state.on_min_fraction must be in [0, 1], got {self.on_min_fraction}")
         for key in ("grasp_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
-                    "push_contact_tolerance", "predicted_overshoot"):
+                    "push_contact_tolerance", "predicted_overshoot", "push_approach_step"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")
+        if self.raised_grasp_min_hold is not None and not self.raised_grasp_min_hold > 0.0:
+            problems.append(f"state.raised_grasp_min_hold must be positive (m) or null (off), got {self.raised_grasp_min_hold}")
         if not self.on_reference_density > 0.0 or (self.cloud_density is not None and not self.cloud_density > 0.0):
             problems.append("state.on_reference_density and state.cloud_density must be positive (points/m^2)")
         if problems:
             raise ConfigError("; ".join(problems), "fix the state.* values named (SI units)")
+
+    def with_robot_tool(self, robot_gripper: GripperParams | None) -> StateConfig:
+        """This config with the robot's ``closing_point_to_tip`` (m) when ``tool_from_robot``
+        and a robot gripper is given (its measured :class:`~tcf.gripper.GripperParams`), else itself."""
+        if not self.tool_from_robot or robot_gripper is None:
+            return self
+        tool = replace(self.gripper, closing_point_to_tip=float(robot_gripper.closing_point_to_tip))
+        return replace(self, gripper=tool)
 
     @property
     def max_push_steps(self) -> int:

@@ -9,7 +9,7 @@ their waypoints (Ch. 5). It knows no engine: collisions go through the
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -65,6 +65,18 @@ class StateResult:
         out["timings"] = {k: float(v) for k, v in self.timings.items()}
         out["narrow_phase_queries"] = int(self.narrow_phase_queries)
         return out
+
+    def shove_facts(self) -> set[tuple[str, ...]]:
+        """The ``block_push`` facts only the approach test set (the push would shove that blocker along)."""
+        names = self.state.objects
+        return {("block_push", names[b], o, d) for (o, d), r in self.push_results.items() for b in r.shoved}
+
+    def allowing_shoves(self) -> StateResult:
+        """This result with the :meth:`shove_facts` taken out: Alg. 4's state (pushing pose only)."""
+        state = self.state
+        relaxed = SymbolicState(list(state.objects), state.facts - self.shove_facts(), dict(state.push_costs),
+                                None if state.goal is None else list(state.goal))
+        return replace(self, state=relaxed)
 
 
 def _check_inputs(objects: list[ObjectModel], table: Plane) -> None:

@@ -3,13 +3,15 @@
 * ``on``: the projected-point / convex-hull criterion of Eq. 4.4.1, on the table plane,
   pure numpy (no collision checker).
 * ``block_grasp`` (Alg. 3): the open gripper at A's grasp pose collides with, or comes
-  within ``grasp_clearance`` of, B.
+  within ``grasp_clearance`` of, B. A grasp that only lower neighbours block is first raised
+  over them when enough of A is left to hold (:func:`raise_blocked_grasps`).
 * ``block_push`` (Alg. 4) and the push length: A is translated by ``push_step`` along the
   direction until it is graspable -- ignoring the objects already known to block this push
   (the skip set) -- and every object the moved A collides with blocks the push (A's hull
   eroded by ``push_contact_tolerance`` on its sides, see :func:`eroded_sides`); then the
-  closed gripper at the pushing pose blocks it too. The push cost comes from the closed
-  gripper's clearance at the pushing pose.
+  closed gripper at the pushing pose blocks it too, and (beyond Alg. 4, ``push_approach_step``)
+  an object the closed gripper hits on its way from the pushing pose to A. The push cost comes
+  from the closed gripper's clearance at the pushing pose.
 
 All geometry is in ``world`` (m). Objects are convex hulls (``ObjectModel.hull_vertices``),
 built once per object with ``checker.convex``; a pushed object is moved by a translation
@@ -221,8 +223,8 @@ class Workspace:
     pp_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, piece, bound)]: closed gripper, pushing pose
 
     def support_height(self, i: int) -> float:
-        """Height (m) above the table of the surface object i stands on (top of its highest support)."""
-        return max((float(self.objects[j].top_height) for j in self.supports[i]), default=0.0)
+        """Height (m) above the table of the surface object i stands on (its highest support's resting height)."""
+        return max((self.objects[j].resting_height(self.table) for j in self.supports[i]), default=0.0)
 
 
 _GRIPPER_SHAPES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
@@ -264,8 +266,54 @@ def build_workspace(
         ws.grasps.append(grasp_pose(obj, table, cfg, support))
         for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
             ws.pushes[(i, d)] = geom
+    raise_blocked_grasps(ws)
     build_bounds(ws, verts)
     return ws
+
+
+def _open_gripper_blockers(ws: Workspace, a: int, pose: Pose) -> list[int]:
+    """Every object (A's supports aside) closer than the grasp clearance to the open gripper at ``pose``."""
+    distance = ws.checker.distance
+    clearance = ws.cfg.grasp_clearance - DIST_TOL
+    skip = set(ws.supports[a]) | {a}
+    found = []
+    for b in range(len(ws.objects)):
+        if b in skip:
+            continue
+        ws.queries["block_grasp"] += len(ws.open_shapes)
+        if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < clearance for p in ws.open_shapes):
+            found.append(b)
+    return found
+
+
+def raise_blocked_grasps(ws: Workspace) -> list[int]:
+    """Raise the grasps that only lower neighbours block (beyond Alg. 3); returns the raised objects.
+
+    A box stacked on another, beside a third as tall as its support, has the open fingers of
+    its grasp (tips ``tip_clearance`` above the support) next to that third box's top: blocked,
+    though fingers a little higher pass over it. When the fingertips can clear the tops of
+    every blocker by ``grasp_clearance`` and still hold ``raised_grasp_min_hold`` of the
+    object (its :meth:`~tcf.objects.ObjectModel.top_level` minus the tips' height, as the
+    loop's grip-depth check measures it), and nothing blocks the raised grasp, the
+    object's grasp is the raised one (for Alg. 3, Alg. 4's graspability and the grasp action).
+    """
+    cfg = ws.cfg
+    if cfg.raised_grasp_min_hold is None or cfg.tip_clearance is None:
+        return []
+    raised = []
+    for a, obj in enumerate(ws.objects):
+        blockers = _open_gripper_blockers(ws, a, ws.grasps[a])
+        if not blockers:
+            continue
+        floor = max(float(ws.objects[b].top_height) for b in blockers) + cfg.grasp_clearance
+        support = max(ws.support_height(a), floor - cfg.tip_clearance)
+        pose = grasp_pose(obj, ws.table, cfg, support)
+        tip = pose.translation + cfg.gripper.closing_point_to_tip * pose.rotation[:, 2]
+        hold = obj.top_level(ws.table) - float(ws.table.signed_distance(tip[None])[0])
+        if hold >= cfg.raised_grasp_min_hold and not _open_gripper_blockers(ws, a, pose):
+            ws.grasps[a] = pose
+            raised.append(a)
+    return raised
 
 
 def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarray:
@@ -405,6 +453,9 @@ class PushResult:
             ``inf`` when every object is farther than the broad-phase bound ``cost_n``.
         exhausted: no graspable place within ``max_push_length``; the objects blocking the
             grasp there are added to the blockers.
+        shoved: the blockers found only on the gripper's approach from the pushing pose to A
+            (``push_approach_step``, beyond Alg. 4): the push would shove them along with A.
+            Alg. 4's state is the one without their facts (the loop's last resort).
     """
 
     length: float
@@ -412,6 +463,7 @@ class PushResult:
     cost: int
     d_min: float
     exhausted: bool = False
+    shoved: list[int] = field(default_factory=list)
 
 
 def _grasp_blockers(
@@ -505,8 +557,38 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
             queries += 1
             d_min = min(d_min, distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]))
     blockers.extend(b for b in hit if b not in blockers)
-    ws.queries["block_push"] += queries
-    return PushResult(round(length, 9), blockers, push_cost(d_min, cfg), d_min, exhausted)
+    shoved, approach_queries = _approach_blockers(ws, a, geom, blockers)
+    ws.queries["block_push"] += queries + approach_queries
+    return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)
+
+
+def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:
+    """(objects not in ``blockers`` that the closed gripper hits on its way from the pushing pose to ``a``, queries).
+
+    The gripper is tested every ``state.push_approach_step`` (m) over the gap it closes before
+    touching ``a`` (``pushing_distance`` minus the fingers' front extent), against the objects
+    near its pushing pose (the pushing-pose candidates); ``a``'s supports are skipped.
+    """
+    step = ws.cfg.push_approach_step
+    gap = ws.cfg.pushing_distance - geom.front_extent
+    if step <= 0 or gap <= 0:
+        return [], 0
+    pp = geom.pushing_pose
+    offsets = np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])
+    poses = [fast_pose(pp.rotation, pp.translation + o * geom.vector) for o in offsets]
+    collide = ws.checker.collide
+    skip = set(ws.supports[a]) | set(blockers)
+    shoved: list[int] = []
+    queries = 0
+    for b, p, _ in ws.pp_cands.get((a, DIRECTIONS.index(geom.direction)), []):
+        if b in skip or b in shoved:
+            continue
+        for pose in poses:
+            queries += 1
+            if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
+                shoved.append(b)
+                break
+    return shoved, queries
 
 
 def block_push(ws: Workspace) -> tuple[set[Fact], dict[tuple[str, str], PushResult]]:

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from tcf.errors import ConfigError
+
 
 @dataclass
 class PerceptionConfig:
@@ -67,6 +69,15 @@ class PerceptionConfig:
     # tall boxes that LCCP cuts off their tops. 0: off.
     merge_sliver_thickness: float = 0.02
     merge_sliver_gap: float = 0.01
+    # Beyond the thesis: a segment whose points form two colour groups at least this far apart in
+    # CIE a*b* (chroma; shading and the scenes' textures move the lightness) is cut in two when each
+    # group has a connected part of min_object_points points at least merge_sliver_thickness thick
+    # (tcf.perception.color_split): touching objects LCCP merges. 0: off (geometry only, as the thesis;
+    # use it for multi-coloured objects). Points closer than split_color_gap (m) are connected; at
+    # most split_color_max_parts parts per segment. Clouds without colour are left as segmented.
+    split_color_delta: float = 30.0
+    split_color_gap: float = 0.01
+    split_color_max_parts: int = 4
 
     # --- size guards ---
     # Tabletop points above this count are voxel-downsampled (with a logged notice) before the
@@ -82,3 +93,11 @@ class PerceptionConfig:
     # plane offset above millimetre_offset (m), means the cloud is in millimetres.
     millimetre_spread: float = 5.0
     millimetre_offset: float = 100.0
+
+    def __post_init__(self) -> None:
+        if self.split_color_delta < 0 or self.split_color_gap <= 0 or self.split_color_max_parts < 1:
+            raise ConfigError(
+                f"perception.split_color_delta ({self.split_color_delta}) must be >= 0, split_color_gap "
+                f"({self.split_color_gap} m) > 0 and split_color_max_parts ({self.split_color_max_parts}) >= 1",
+                "e.g. perception.split_color_delta=30 (0: no colour split), perception.split_color_gap=0.01",
+            )

@@ -10,6 +10,7 @@ Stages (the keys of ``PerceptionResult.timings``, seconds):
               :mod:`tcf.perception.tabletop`);
 ``segment``   the configured :class:`tcf.interfaces.segmenter.Segmenter` on the kept points;
 ``merge_slivers`` :func:`tcf.perception.slivers.merge_slivers` (thin side-face segments into their object);
+``split_color`` :func:`tcf.perception.color_split.split_by_color` (segments of two colours cut in two);
 ``model``     :func:`model_objects`; ``total`` everything.
 
 Labels are one int32 per *input* point: -1 unassigned (NaN, off the table, outlier, left out
@@ -27,6 +28,7 @@ import numpy as np
 
 from tcf.cloud import PointCloud
 from tcf.interfaces.segmenter import Segmenter
+from tcf.perception.color_split import split_by_color
 from tcf.perception.slivers import merge_slivers
 from tcf.objects import ObjectModel
 from tcf.perception.config import PerceptionConfig
@@ -197,6 +199,15 @@ def perceive(
         if merges:
             log.info("perception: merged %d sliver segment(s) into their neighbours %s", len(merges), merges)
         timings["merge_slivers"] = time.perf_counter() - t
+
+    if cfg.split_color_delta > 0 and len(ids):
+        t = time.perf_counter()
+        ids, splits = split_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids, top.plane,
+                                     cfg.split_color_delta, cfg.split_color_gap, cfg.merge_sliver_thickness,
+                                     cfg.min_object_points, cfg.split_color_max_parts, seed)
+        if splits:
+            log.info("perception: split %d segment(s) by colour (segment, parts) %s", len(splits), splits)
+        timings["split_color"] = time.perf_counter() - t
 
     t = time.perf_counter()
     objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)

@@ -106,6 +106,29 @@ def test_three_objects_in_one_segment_and_the_part_budget() -> None:
     assert split_by_color(xyz, rgb, ids, TABLE, 30.0, max_parts=2)[1] == [(0, 2)]
 
 
+def test_a_stacked_box_side_cut_off_the_box_below_rejoins_its_box() -> None:
+    """LCCP's small-segment merge gives the visible sides of a stacked box to the box below; the
+    colour split cuts them off, and they join the stacked box's top (same colour, far more points)."""
+    below = box_top(0.50, 0.545, 0.00, 0.0425, 0.059, step=0.0015)
+    below = below[~((below[:, 0] > 0.505) & (below[:, 1] > 0.005))]  # under the upper box: hidden
+    front = box_top(0.50, 0.545, 0.0, 0.0, 0.0, step=0.003)[:, :2]  # and its side face towards y < 0
+    below = np.vstack([below, np.c_[np.repeat(front, 19, 0), np.tile(np.arange(0.003, 0.058, 0.003), len(front))]])
+    side_x = box_top(0.505, 0.5425, 0.005, 0.005, 0.0, step=0.004)[:, :2]  # its two visible side faces
+    side_y = box_top(0.505, 0.505, 0.005, 0.0355, 0.0, step=0.004)[:, :2]
+    heights = np.arange(0.062, 0.0935, 0.004)
+    sides = np.vstack([np.c_[np.repeat(f, len(heights), 0), np.tile(heights, len(f))] for f in (side_x, side_y)])
+    top = box_top(0.505, 0.5425, 0.005, 0.0355, 0.0965, step=0.0015)  # its top, seen face-on: dense
+    xyz = np.vstack([below, sides, top])
+    navy = (26, 31, 102)
+    rgb = np.vstack([painted(len(below), (115, 13, 26)), painted(len(sides), navy, np.full(len(sides), 0.7)),
+                     painted(len(top), navy)])
+    ids = np.r_[np.zeros(len(below) + len(sides), int), np.ones(len(top), int)]
+    out, splits = split_by_color(xyz, rgb, ids, TABLE, 30.0)
+    assert splits == []  # the red box is whole again, the sides are the navy box's
+    red, navy = out[: len(below)], out[len(below):]
+    assert len(set(red)) == 1 and set(navy) == {1} and red[0] != 1
+
+
 def test_chroma_ignores_lightness_and_marks_saturated_and_black() -> None:
     ab, usable = chroma(np.array([YELLOW, [169, 152, 27], [255, 255, 255], [3, 3, 3], [255, 255, 60], TEAL],
                                  np.uint8))

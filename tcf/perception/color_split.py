@@ -20,7 +20,10 @@ written here from scipy's k-means and k-d tree:
    smaller than an object);
 3. every point of the segment goes to the component (of the two) with the nearest point, so
    the parts are spatial, not colour, partitions; each part is tried again, up to
-   ``max_parts`` parts per segment.
+   ``max_parts`` parts per segment;
+4. a part that touches another segment of its colour with more than twice its points joins
+   it: a fragment of that object (the visible side of a stacked box, which LCCP's small-segment
+   merge had given to the box below), not an object of its own.
 
 On the default scene's simulated Kinect frames (PyBullet, textured) a lone object's two k-means
 groups (lit top against shaded sides) are at most 22 apart in a*b* (the yellow box), merged
@@ -84,6 +87,11 @@ class _Splitter:
         self.min_points, self.max_parts = min_points, max_parts
         self.rng = np.random.default_rng(seed)
 
+    def mean_chroma(self, rows: np.ndarray) -> np.ndarray:
+        """Mean (a*, b*) of the usable colours of ``rows`` (all of them when none is usable)."""
+        use = rows[self.usable[rows]]
+        return self.ab[use if len(use) else rows].mean(axis=0)
+
     def two_cores(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
         """The two colour components of segment rows ``rows`` (input rows), or None when it is one colour."""
         use = rows[self.usable[rows]]
@@ -134,20 +142,56 @@ def split_by_color(xyz: np.ndarray, rgb: np.ndarray | None, ids: np.ndarray, pla
     (m) the step that connects a part's points, ``min_thickness`` (m) its least footprint thickness
     on ``plane``, ``min_points`` its least point count, ``max_parts`` the most parts per segment;
     ``seed`` seeds the k-means. Returns the new ids (new segments get ids above the largest) and
-    the splits done as ``(segment id, number of parts)``.
+    the splits done as ``(segment id, number of parts)``, not counting the fragments that joined
+    another segment of their colour (step 4 of the module docstring).
     """
     ids = np.asarray(ids).copy()
     if rgb is None or min_delta <= 0 or len(ids) == 0:
         return ids, []
     splitter = _Splitter(xyz, rgb, plane, min_delta, gap, min_thickness, min_points, max_parts, seed)
     next_id = int(ids.max()) + 1
-    splits: list[tuple[int, int]] = []
+    pieces: list[tuple[np.ndarray, int]] = []  # (rows, the segment they were cut from)
     for s in [int(s) for s in np.unique(ids) if s >= 0]:
-        rows = np.flatnonzero(ids == s)
-        parts = splitter.parts(rows, max_parts)
-        for part in parts[1:]:
-            ids[part] = next_id
-            next_id += 1
+        parts = splitter.parts(np.flatnonzero(ids == s), max_parts)
         if len(parts) > 1:
-            splits.append((s, len(parts)))
-    return ids, splits
+            for part in parts[1:]:
+                ids[part] = next_id
+                next_id += 1
+            pieces += [(part, s) for part in parts]
+    if not pieces:
+        return ids, []
+    rejoined = _rejoin_fragments(splitter, ids, pieces)
+    left: dict[int, int] = {}
+    for k, (_, origin) in enumerate(pieces):
+        left[origin] = left.get(origin, 0) + (k not in rejoined)
+    return ids, [(origin, n) for origin, n in left.items() if n > 1]
+
+
+def _rejoin_fragments(splitter: _Splitter, ids: np.ndarray, pieces: list[tuple[np.ndarray, int]]) -> set[int]:
+    """Give each cut-off piece, in place, to the segment it touches most (the most piece points whose
+    nearest point of another segment is within ``gap``) when that segment is of the piece's colour
+    (mean chroma closer than ``min_delta``) and has more than twice its points: a fragment of that
+    object, not an object (the side of a stacked box, cut off the box below it, whose own top LCCP
+    kept apart). Returns the indices of the pieces rejoined."""
+    rejoined: set[int] = set()
+    trees: dict[int, tuple[cKDTree, np.ndarray]] = {}  # per origin: the points of every other segment
+    for k in sorted(range(len(pieces)), key=lambda k: len(pieces[k][0])):
+        rows, origin = pieces[k]
+        if origin not in trees:
+            outside = np.flatnonzero((ids >= 0) & ~np.isin(ids, [int(ids[r[0]]) for r, o in pieces if o == origin]))
+            trees[origin] = (cKDTree(splitter.xyz[outside]), outside)
+        tree, outside = trees[origin]
+        if len(outside) <= 2 * len(rows):
+            continue
+        dist, nearest = tree.query(splitter.xyz[rows], distance_upper_bound=splitter.gap)
+        touched = ids[outside[nearest[np.isfinite(dist)]]]
+        if len(touched) == 0:
+            continue
+        target = int(np.bincount(touched).argmax())
+        members = np.flatnonzero(ids == target)
+        if len(members) <= 2 * len(rows):
+            continue
+        if np.linalg.norm(splitter.mean_chroma(rows) - splitter.mean_chroma(members)) < splitter.min_delta:
+            ids[rows] = target
+            rejoined.add(k)
+    return rejoined

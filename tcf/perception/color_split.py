@@ -79,12 +79,12 @@ class _Splitter:
     """The recursive two-way colour split of one cloud's segments (see the module docstring)."""
 
     def __init__(self, xyz: np.ndarray, rgb: np.ndarray, plane: Plane, min_delta: float, gap: float,
-                 min_thickness: float, min_points: int, max_parts: int, seed: int) -> None:
+                 min_thickness: float, min_points: int, seed: int) -> None:
         self.xyz = np.asarray(xyz, float)
         self.ab, self.usable = chroma(rgb)
         self.plane = plane
         self.min_delta, self.gap, self.min_thickness = min_delta, gap, min_thickness
-        self.min_points, self.max_parts = min_points, max_parts
+        self.min_points = min_points
         self.rng = np.random.default_rng(seed)
 
     def mean_chroma(self, rows: np.ndarray) -> np.ndarray:
@@ -148,7 +148,7 @@ def split_by_color(xyz: np.ndarray, rgb: np.ndarray | None, ids: np.ndarray, pla
     ids = np.asarray(ids).copy()
     if rgb is None or min_delta <= 0 or len(ids) == 0:
         return ids, []
-    splitter = _Splitter(xyz, rgb, plane, min_delta, gap, min_thickness, min_points, max_parts, seed)
+    splitter = _Splitter(xyz, rgb, plane, min_delta, gap, min_thickness, min_points, seed)
     next_id = int(ids.max()) + 1
     pieces: list[tuple[np.ndarray, int]] = []  # (rows, the segment they were cut from)
     for s in [int(s) for s in np.unique(ids) if s >= 0]:

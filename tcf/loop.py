@@ -388,8 +388,10 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: A
     if hasattr(inner, "set_obstacles"):
         inner.set_obstacles([np.asarray(o.hull_vertices, float) for o in perception.objects])
     if isinstance(reach, PhysicalChecks):
-        # Too wide is not excluded from the goal: a merged segment of two objects looks wide,
-        # and pushing it (the planner's answer to the rejected grasp) separates them.
+        # Too wide is not excluded from the goal: a merged segment of two objects looks wide, and
+        # pushing it (the planner's answer to the rejected grasp) may separate them. Two touching
+        # at the same height it moved together, step after step: perception cuts those by colour
+        # (perception.split_color_delta) before they get here.
         table_points = capture.cloud.xyz[perception.tabletop.table_mask]
         reach.update(perception.objects, perception.plane, state.state.facts,
                      table_points[~in_bin_footprint(robot, table_points)], lcfg.table_edge_margin)

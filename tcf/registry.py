@@ -27,7 +27,7 @@ import pluggy
 from tcf.errors import PluginError, PluginNotFoundError, PluginUnavailableError
 from tcf.hookspecs import PROJECT, TcfHookSpecs
 
-KIND_NAMES = ("sensor", "segmenter", "collision", "planner", "reachability", "robot", "strategy")
+KIND_NAMES = ("sensor", "segmenter", "collision", "planner", "reachability", "robot", "strategy", "action")
 ENTRY_POINT_GROUP = "tcf"
 
 

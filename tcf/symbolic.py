@@ -8,15 +8,10 @@ direction) positive integers.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
-PREDICATES = {
-    "removed": 1,
-    "on": 2,
-    "block_grasp": 2,
-    "block_push": 3,
-    "ik_unfeasible_dir": 2,
-    "ik_unfeasible_grasp": 1,
-}
+if TYPE_CHECKING:
+    from tcf.domain import Domain
 
 
 def format_fact(fact: tuple[str, ...]) -> str:
@@ -26,26 +21,69 @@ def format_fact(fact: tuple[str, ...]) -> str:
 
 @dataclass
 class SymbolicState:
-    """Objects, true facts, push costs and the goal objects of one planning problem."""
+    """Objects, true facts, action costs and the goal objects of one planning problem.
+
+    Attributes:
+        objects: the object names (``o0``...).
+        facts: the true facts.
+        push_costs: ``(object, direction)`` -> cost of the thesis's push (1 when omitted).
+        goal: objects to remove; None means every object.
+        costs: ``(kind, object, ...)`` -> cost of the ground actions of other kinds with a
+            per-ground-action cost (1 when omitted).
+        domain: the planning domain (:class:`tcf.domain.Domain`); None: the thesis's grasp and push.
+    """
 
     objects: list[str]
     facts: set[tuple[str, ...]] = field(default_factory=set)
     push_costs: dict[tuple[str, str], int] = field(default_factory=dict)
-    goal: list[str] | None = None  # objects to remove; None means every object
+    goal: list[str] | None = None
+    costs: dict[tuple[str, ...], int] = field(default_factory=dict)
+    domain: Domain | None = field(default=None, compare=False)
 
     @property
     def goal_objects(self) -> list[str]:
         """The objects the goal asks to remove."""
         return list(self.objects) if self.goal is None else list(self.goal)
 
+    @property
+    def planning_domain(self) -> Domain:
+        """The domain this state is planned in (the thesis's when ``domain`` is None)."""
+        if self.domain is not None:
+            return self.domain
+        from tcf.domain import thesis_domain
+
+        return thesis_domain()
+
+    def cost_of(self, name: str, args: tuple[str, ...]) -> int:
+        """The cost of the ground action ``(name *args)`` (constant costs come from its schema)."""
+        schema = self.planning_domain.schema(name)
+        if schema.cost is not None:
+            return int(schema.cost)
+        if name == "push":  # the thesis's push costs keep their own table (state files: push_costs)
+            return int(self.push_costs.get(tuple(args), 1))  # type: ignore[arg-type]
+        return int(self.costs.get((name, *args), 1))
+
+    def copy(self, **changes: Any) -> SymbolicState:
+        """A copy with its own fact set and cost tables; ``changes`` replace fields (e.g. ``goal``)."""
+        fields = {"objects": list(self.objects), "facts": set(self.facts), "push_costs": dict(self.push_costs),
+                  "goal": None if self.goal is None else list(self.goal), "costs": dict(self.costs),
+                  "domain": self.domain}
+        fields.update(changes)
+        return SymbolicState(**fields)
+
     def to_dict(self) -> dict:
         """The ``tcf-plan`` state-file form."""
-        return {
+        out: dict[str, Any] = {
             "objects": list(self.objects),
             "facts": sorted(format_fact(f) for f in self.facts),
             "push_costs": {f"{o} {d}": int(c) for (o, d), c in sorted(self.push_costs.items())},
             "goal": self.goal_objects,
         }
+        if self.costs:
+            out["costs"] = {" ".join(k): int(c) for k, c in sorted(self.costs.items())}
+        if self.domain is not None:
+            out["actions"] = [a.name for a in self.domain.actions]
+        return out
 
 
 @dataclass

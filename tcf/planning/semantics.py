@@ -1,9 +1,11 @@
 """A reference simulator of the table-clearing domain, independent of any planner and of PDDL.
 
-It implements Sec. 3.4.3 / Listing 3.1 directly on sets of fact tuples (see
-:mod:`tcf.planning.pddl` for the rules) so tests can check every plan a planner returns
-(:func:`validate_plan`) and its optimality on small states (:func:`optimal_cost`, a
-uniform-cost search).
+It applies the state's :class:`tcf.domain.Domain` (the schemas of its action kinds,
+Sec. 3.4.3 / Listing 3.1 for the thesis's grasp and push) directly on sets of fact tuples,
+so tests can check every plan a planner returns (:func:`validate_plan`) and its optimality
+on small states (:func:`optimal_cost`, a uniform-cost search). Preconditions: no forbidden
+fact holds (existential variables), every required fact holds, the action is not marked
+unreachable; effects: adds, the schema's deletes, and every ``ik_unfeasible_*`` fact gone.
 """
 
 from __future__ import annotations
@@ -12,74 +14,84 @@ import heapq
 import itertools
 from collections.abc import Iterator
 
+from tcf.domain import GroundAction
 from tcf.planning.errors import InvalidPlanError, PlanParseError
-from tcf.planning.pddl import GRASP_COST, split_action
-from tcf.planning.state import DIRECTIONS, push_cost, validate_state
+from tcf.planning.pddl import split_action
+from tcf.planning.state import validate_state
 from tcf.symbolic import SymbolicState, format_fact
 
 Fact = tuple[str, ...]
 Facts = frozenset[Fact]
 
-_IK = ("ik_unfeasible_dir", "ik_unfeasible_grasp")
+_GROUND_CACHE: dict[int, tuple[SymbolicState, dict[str, GroundAction]]] = {}
 
 
-def _check_action(state: SymbolicState, action: str) -> tuple[str, tuple[str, ...]]:
+def ground_actions(state: SymbolicState) -> dict[str, GroundAction]:
+    """Plan text -> ground action of ``state``'s problem (object-major order; cached per state object)."""
+    key = id(state)
+    hit = _GROUND_CACHE.get(key)
+    if hit is not None and hit[0] is state:
+        return hit[1]
+    out = {g.text: g for g in state.planning_domain.ground(state.objects, state.cost_of)}
+    if len(_GROUND_CACHE) > 64:
+        _GROUND_CACHE.clear()
+    _GROUND_CACHE[key] = (state, out)
+    return out
+
+
+def _ground(state: SymbolicState, action: str) -> GroundAction:
+    domain = state.planning_domain
     name, args = split_action(action)
-    ok = (name == "grasp" and len(args) == 1) or (name == "push" and len(args) == 2 and args[1] in DIRECTIONS)
-    if not ok:
-        raise PlanParseError(f"{action!r} is neither (grasp o) nor (push o d)", "write actions like (push o2 dir1)")
+    parsed = domain.parse_step(action)
+    if parsed is None:
+        raise PlanParseError(domain.not_a_step(action), "write actions like (push o2 dir1)")
     if args[0] not in state.objects:
         raise PlanParseError(f"{action!r}: unknown object {args[0]!r}", f"use one of {', '.join(state.objects)}")
-    return name, args
+    text = parsed[0].text(parsed[1])
+    g = ground_actions(state).get(text)
+    if g is None:
+        bad = [a for a, (_, t) in zip(parsed[1], parsed[0].params) if t == "obj" and a not in state.objects]
+        hint = f"unknown object {bad[0]!r}" if bad else "an object appears twice"
+        raise PlanParseError(f"{action!r}: {hint}", f"use objects of {', '.join(state.objects)}")
+    return g
+
+
+def _why(fact: Fact, obj: str, name: str) -> str:
+    shown = format_fact(fact)
+    if fact[0] == "on" and fact[2] == obj:
+        return f"{shown}: an object stands on {obj}"
+    if fact[0] == "on" and fact[1] == obj:
+        return f"{shown}: {obj} stands on {fact[2]}"
+    if fact[0].startswith("block_") and len(fact) >= 3:
+        return f"{shown}: {fact[1]} blocks {name}ing {fact[2]}" + (f" along {fact[3]}" if len(fact) > 3 else "")
+    return shown
 
 
 def unmet_preconditions(state: SymbolicState, facts: Facts, action: str) -> list[str]:
     """The preconditions of ``action`` that ``facts`` violate, in words (empty = applicable)."""
-    name, args = _check_action(state, action)
-    o = args[0]
-    unmet = []
-    for f in facts:
-        if f[0] == "on" and f[2] == o:
-            unmet.append(f"{format_fact(f)}: an object stands on {o}")
-    if name == "grasp":
-        unmet += [f"{format_fact(f)}: {f[1]} blocks grasping {o}" for f in facts if f[0] == "block_grasp" and f[2] == o]
-        if ("ik_unfeasible_grasp", o) in facts:
-            unmet.append(f"(ik_unfeasible_grasp {o})")
-    else:
-        d = args[1]
-        unmet += [
-            f"{format_fact(f)}: {f[1]} blocks pushing {o} along {d}"
-            for f in facts
-            if f[0] == "block_push" and f[2] == o and f[3] == d
-        ]
-        unmet += [f"{format_fact(f)}: {o} stands on {f[2]}" for f in facts if f[0] == "on" and f[1] == o]
-        if ("ik_unfeasible_dir", o, d) in facts:
-            unmet.append(f"(ik_unfeasible_dir {o} {d})")
+    g = _ground(state, action)
+    unmet = [_why(f, g.obj, g.schema.name) for f in g.forbidden & facts]
+    unmet += [f"{format_fact(f)} does not hold" for f in g.required - facts]
     return sorted(unmet)
 
 
 def applicable(state: SymbolicState, facts: Facts, action: str) -> bool:
     """True when ``action`` can be applied in ``facts`` (the current facts of ``state``'s problem)."""
-    return not unmet_preconditions(state, facts, action)
+    g = _ground(state, action)
+    return not (g.forbidden & facts) and g.required <= facts
 
 
 def apply(state: SymbolicState, facts: Facts, action: str) -> Facts:
     """The facts after ``action`` (its preconditions are not checked: see :func:`applicable`)."""
-    name, args = _check_action(state, action)
-    o = args[0]
-    out = {f for f in facts if f[0] not in _IK}  # any action makes every IK answer stale
-    if name == "grasp":
-        out.add(("removed", o))
-        out = {f for f in out if not (f[0] in ("on", "block_grasp", "block_push") and f[1] == o)}
-    else:
-        out = {f for f in out if not (f[0] in ("block_push", "block_grasp") and (f[1] == o or f[2] == o))}
-    return frozenset(out)
+    g = _ground(state, action)
+    unreachable = set(state.planning_domain.unreachable_predicates)
+    out = {f for f in facts if f[0] not in unreachable and f not in g.deletes}  # any action makes IK answers stale
+    return frozenset(out | g.adds)
 
 
 def cost(state: SymbolicState, action: str) -> int:
-    """The cost of ``action``: 1 for a grasp, the state's push cost for a push."""
-    name, args = _check_action(state, action)
-    return GRASP_COST if name == "grasp" else push_cost(state, args[0], args[1])
+    """The cost of ``action``: its schema's constant, or the state's per-ground-action value."""
+    return _ground(state, action).cost
 
 
 def goal_reached(state: SymbolicState, facts: Facts) -> bool:
@@ -97,7 +109,7 @@ def validate_plan(state: SymbolicState, plan: list[str]) -> int:
         if unmet:
             raise InvalidPlanError(
                 f"step {i} {action} is not applicable: {'; '.join(unmet)}",
-                "the planner's domain differs from Sec. 3.4.3, or the plan is for another state",
+                "the planner's domain differs from the state's (tcf.domain), or the plan is for another state",
             )
         facts = apply(state, facts, action)
         total += cost(state, action)
@@ -109,10 +121,7 @@ def validate_plan(state: SymbolicState, plan: list[str]) -> int:
 
 def actions(state: SymbolicState) -> Iterator[str]:
     """Every ground action of ``state``'s problem."""
-    for o in state.objects:
-        yield f"(grasp {o})"
-        for d in DIRECTIONS:
-            yield f"(push {o} {d})"
+    yield from ground_actions(state)
 
 
 def optimal_cost(state: SymbolicState, max_states: int = 200_000) -> int | None:
@@ -121,7 +130,8 @@ def optimal_cost(state: SymbolicState, max_states: int = 200_000) -> int | None:
     Raises ``RuntimeError`` when more than ``max_states`` states are expanded.
     """
     validate_state(state)
-    all_actions = list(actions(state))
+    ground = list(ground_actions(state).values())
+    unreachable = set(state.planning_domain.unreachable_predicates)
     start: Facts = frozenset(state.facts)
     tie = itertools.count()
     frontier = [(0, next(tie), start)]
@@ -136,10 +146,10 @@ def optimal_cost(state: SymbolicState, max_states: int = 200_000) -> int | None:
         closed.add(facts)
         if len(closed) > max_states:
             raise RuntimeError(f"optimal_cost: more than {max_states} states; use a smaller state")
-        for action in all_actions:
-            if applicable(state, facts, action):
-                nxt = apply(state, facts, action)
-                ng = g + cost(state, action)
+        for a in ground:
+            if not (a.forbidden & facts) and a.required <= facts:
+                nxt = frozenset({f for f in facts if f[0] not in unreachable and f not in a.deletes} | a.adds)
+                ng = g + a.cost
                 if ng < best.get(nxt, ng + 1):
                     best[nxt] = ng
                     heapq.heappush(frontier, (ng, next(tie), nxt))

@@ -8,8 +8,10 @@ The state file is JSON::
      "goal": ["o0", "o2"],
      "description": "optional free text"}
 
-``facts``, ``push_costs``, ``goal`` and ``description`` are optional: omitted push costs are
-1, an omitted goal is every object. Objects are lowercase PDDL names (``o0``...); the
+``facts``, ``push_costs``, ``goal``, ``costs``, ``actions`` and ``description`` are optional:
+omitted push costs are 1, an omitted goal is every object; ``costs`` holds the costs of
+other kinds' ground actions (``{"nudge o0 dir1": 2}``) and ``actions`` the action kinds of
+the domain (``["grasp", "push", "nudge"]``; default the thesis's grasp and push). Objects are lowercase PDDL names (``o0``...); the
 directions are always ``dir1..dir4``. Every problem raises a :class:`StateError` (a
 :class:`StateFileError` for files) naming the fact or key and the fix.
 """
@@ -23,28 +25,14 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from tcf.domain import DIRECTIONS, Domain
 from tcf.planning.errors import StateError, StateFileError
-from tcf.symbolic import PREDICATES, SymbolicState, format_fact
-
-DIRECTIONS: tuple[str, ...] = ("dir1", "dir2", "dir3", "dir4")
-
-# Argument types of each predicate (the domain's signatures, Listing 3.1).
-SIGNATURES: dict[str, tuple[str, ...]] = {
-    "removed": ("obj",),
-    "on": ("obj", "obj"),
-    "block_grasp": ("obj", "obj"),
-    "block_push": ("obj", "obj", "direction"),
-    "ik_unfeasible_dir": ("obj", "direction"),
-    "ik_unfeasible_grasp": ("obj",),
-}
-assert {p: len(s) for p, s in SIGNATURES.items()} == PREDICATES
+from tcf.symbolic import SymbolicState, format_fact
 
 # PDDL names are case-insensitive and Fast Downward lowercases them in plans, so only
 # lowercase names map back unambiguously; no '-' so grounded action names stay parseable.
 NAME_RE = re.compile(r"[a-z][a-z0-9_]*\Z")
-# Names that would clash with the domain's own symbols in the written PDDL.
-RESERVED = frozenset({*DIRECTIONS, *SIGNATURES, "obj", "direction", "grasp", "push", "total-cost", "push-cost"})
-STATE_KEYS = ("objects", "facts", "push_costs", "goal", "description")
+STATE_KEYS = ("objects", "facts", "push_costs", "goal", "costs", "actions", "description")
 
 
 def parse_fact(text: str) -> tuple[str, ...]:
@@ -60,14 +48,18 @@ def parse_fact(text: str) -> tuple[str, ...]:
     return parts
 
 
-def check_fact(fact: tuple[str, ...], objects: Iterable[str]) -> None:
-    """Raise a :class:`StateError` unless ``fact`` is a known predicate over known objects and directions."""
+def check_fact(fact: tuple[str, ...], objects: Iterable[str], domain: Domain | None = None) -> None:
+    """Raise a :class:`StateError` unless ``fact`` is a predicate of ``domain`` (default: the thesis's)
+    over known objects and directions."""
+    from tcf.domain import thesis_domain
+
+    signatures = {p.name: p.types for p in (domain or thesis_domain()).predicates.values()}
     objs = set(objects)
     shown = format_fact(fact)
     pred, args = fact[0], fact[1:]
-    if pred not in SIGNATURES:
-        raise StateError(f"fact {shown}: unknown predicate {pred!r}", f"use one of {', '.join(SIGNATURES)}")
-    sig = SIGNATURES[pred]
+    if pred not in signatures:
+        raise StateError(f"fact {shown}: unknown predicate {pred!r}", f"use one of {', '.join(signatures)}")
+    sig = signatures[pred]
     if len(args) != len(sig):
         usage = "(" + " ".join([pred, *("?o" if t == "obj" else "?d" for t in sig)]) + ")"
         raise StateError(f"fact {shown}: {pred} takes {len(sig)} argument(s), got {len(args)}", f"write {usage}")
@@ -100,6 +92,8 @@ def check_cost(key: str, cost: Any) -> int:
 
 def validate_state(state: SymbolicState) -> SymbolicState:
     """Check names, facts, costs and goal of ``state``; return it unchanged or raise :class:`StateError`."""
+    domain = state.planning_domain
+    reserved = domain.reserved_names
     if not state.objects:
         raise StateError("the state has no objects", 'list them, e.g. "objects": ["o0", "o1"]')
     seen: set[str] = set()
@@ -108,13 +102,13 @@ def validate_state(state: SymbolicState) -> SymbolicState:
             raise StateError(
                 f"object name {name!r} is not a lowercase PDDL name", "use names like o0, o1 (letters, digits, '_')"
             )
-        if name in RESERVED:
+        if name in reserved:
             raise StateError(f"object name {name!r} is reserved by the domain", "rename it, e.g. o0")
         if name in seen:
             raise StateError(f"object {name!r} is listed twice", "list each object once")
         seen.add(name)
     for fact in sorted(state.facts):
-        check_fact(fact, seen)
+        check_fact(fact, seen, domain)
     for (obj, direction), cost in state.push_costs.items():
         key = f"{obj} {direction}"
         if obj not in seen:
@@ -124,6 +118,14 @@ def validate_state(state: SymbolicState) -> SymbolicState:
                 f"push cost {key!r}: unknown direction {direction!r}", f"use one of {', '.join(DIRECTIONS)}"
             )
         check_cost(key, cost)
+    for key, cost in state.costs.items():
+        shown = " ".join(key)
+        parsed = domain.parse_step("(" + shown + ")")
+        if parsed is None or parsed[0].cost is not None or key[1] not in seen:
+            variable = [a.name for a in domain.actions if a.cost is None]
+            raise StateError(f"cost {shown!r} names no ground action with a per-action cost",
+                             f"write 'KIND OBJECT ...' for a kind of {variable} and a known object")
+        check_cost(shown, cost)
     if state.goal is not None:
         for obj in state.goal:
             if obj not in seen:
@@ -135,8 +137,12 @@ def validate_state(state: SymbolicState) -> SymbolicState:
     return state
 
 
-def state_from_dict(data: Mapping[str, Any]) -> SymbolicState:
-    """Build and validate a :class:`SymbolicState` from the state-file form (raises :class:`StateError`)."""
+def state_from_dict(data: Mapping[str, Any], domain: Domain | None = None) -> SymbolicState:
+    """Build and validate a :class:`SymbolicState` from the state-file form (raises :class:`StateError`).
+
+    ``domain``: the planning domain (the run's action kinds); else the file's ``actions``
+    (built through the registry), else the thesis's.
+    """
     if not isinstance(data, Mapping):
         raise StateError(f"the state is a JSON {type(data).__name__}, not an object", 'write {"objects": [...], ...}')
     unknown = sorted(set(data) - set(STATE_KEYS))
@@ -165,14 +171,29 @@ def state_from_dict(data: Mapping[str, Any]) -> SymbolicState:
     description = data.get("description", "")
     if not isinstance(description, str):
         raise StateError("key 'description' is not a string", "write free text or omit it")
+    costs_other = data.get("costs", {})
+    if not isinstance(costs_other, Mapping) or not all(isinstance(k, str) for k in costs_other):
+        raise StateError("key 'costs' is not an object of 'KIND OBJECT ...' keys", 'write "costs": {"nudge o0 dir1": 2}')
+    kinds = data.get("actions")
+    if kinds is not None:
+        if not (isinstance(kinds, list) and all(isinstance(k, str) for k in kinds)):
+            raise StateError("key 'actions' is not a list of action kind names", 'write "actions": ["grasp", "push"]')
+        if domain is None:
+            from tcf.actions.kinds import build_kinds
+
+            domain = build_kinds(kinds).domain
+        elif [a.name for a in domain.actions] != kinds:
+            raise StateError(f"the state's actions {kinds} differ from the run's {[a.name for a in domain.actions]}",
+                             "give the run the same kinds (actions=[...]) or drop the key")
     facts = {parse_fact(f) for f in facts_raw}
     state = SymbolicState(
-        objects=list(objects), facts=facts, push_costs=push_costs, goal=None if goal is None else list(goal)
+        objects=list(objects), facts=facts, push_costs=push_costs, goal=None if goal is None else list(goal),
+        costs={tuple(k.split()): check_cost(k, c) for k, c in costs_other.items()}, domain=domain,
     )
     return validate_state(state)
 
 
-def load_state(path: str | Path) -> SymbolicState:
+def load_state(path: str | Path, domain: Domain | None = None) -> SymbolicState:
     """Read a ``tcf-plan`` state file; a :class:`StateFileError` names the file, the key and the fix."""
     path = Path(path)
     try:
@@ -193,7 +214,7 @@ def load_state(path: str | Path) -> SymbolicState:
             "fix the JSON syntax (see the format in tcf/planning/state.py)",
         ) from None
     try:
-        return state_from_dict(data)
+        return state_from_dict(data, domain)
     except StateError as exc:
         raise StateFileError(f"state file {str(path)!r}: {exc.message}", exc.fix) from None
 

@@ -1,108 +1,73 @@
-"""The native planner: Listing 3.1 solved in-process by A* over bitset states.
+"""The native planner: the state's domain solved in-process by A* over bitset states.
 
 Semantics
 ---------
-Exactly those of :mod:`tcf.planning.semantics` (Listing 3.1 read literally; see
-:mod:`tcf.planning.pddl`). Every precondition is negative and every effect, conditional
-ones included, is "add removed(o)" or "delete facts" (``(when p (not p))`` equals
-``(not p)``), so a ground action is three bit masks over the facts:
+Exactly those of :mod:`tcf.planning.semantics` for the state's :class:`tcf.domain.Domain`
+(the run's action kinds; Listing 3.1's grasp and push by default), so a kind added by a
+plugin is planned without editing this module. The domain is monotone (:mod:`tcf.domain`):
+every precondition is a forbidden fact or a static required one, and every effect adds
+facts no precondition forbids (``removed``) or deletes facts, so a ground action is masks:
 
-    applicable(s)  <=>  s & pre == 0
+    applicable(s)  <=>  s & pre == 0      (static required facts are checked once, when grounding)
     apply(s)        =   (s & keep) | add
 
-- ``grasp o`` (cost 1): pre = every ``on(x,o)``, ``block_grasp(x,o)``, ``ik_unfeasible_grasp(o)``;
-  add ``removed(o)``; delete every ``on(o,x)``, ``block_grasp(o,x)``, ``block_push(o,x,e)``.
-- ``push o d`` (cost push-cost(o,d)): pre = every ``block_push(x,o,d)``, ``on(x,o)``, ``on(o,x)``,
-  ``ik_unfeasible_dir(o,d)``; delete every ``block_push`` and ``block_grasp`` with o in either place.
-- Both delete every ``ik_unfeasible_*`` fact of every object (the IK answers are stale).
-
-Actions on removed objects are allowed (the listing has no ``(not (removed ?o))``) and
-are only pruned where provably useless (below), so an initial state with ``removed``
-facts is planned literally. Goal: ``removed(o)`` for every goal object (sub-goals: only those).
+and every action deletes every ``ik_unfeasible_*`` fact. Goal: ``removed(o)`` for every goal
+object (sub-goals: only those). Actions on removed objects are allowed (the listing has no
+``(not (removed ?o))``); an initial state with ``removed`` facts is planned literally.
 
 Encoding
 --------
-A state is ONE Python int over ``n + 6 n^2 + 5 n`` bits: ``removed`` (bit o), ``on(x,o)``
-(block ``ON + o n``, bit x: the objects standing on o), ``block_grasp(x,o)`` (block
-``BG + o n``: the blockers of o's grasp), ``block_push(x,o,d)`` (block ``BP + (4 o + d) n``:
-the blockers of pushing o along d), then ``ik_unfeasible_grasp(o)`` and
-``ik_unfeasible_dir(o,d)``. Ints hash and compare fast, so the closed set is a dict keyed
-by the state itself. No fact is ever added except ``removed``, so the ik bits are only
-set in the initial state.
+A state is ONE Python int: one bit per ground atom of the domain's predicates (the
+``removed`` atoms first, bit o for object o; self-relations left out). Ints hash and compare
+fast, so the closed set is keyed by the state itself.
 
 Search
 ------
-A* with duplicate detection (best g per state, a popped state is closed: with a
-consistent heuristic its g is optimal). Ties of f are broken by larger g, then by
-insertion order; successors are generated in the fixed order grasp o0, push o0 dir1..dir4,
-grasp o1, ...: the same state gives the same plan. ``max_nodes`` bounds expansions and
-``time_limit`` the wall clock (checked every 256 expansions); both end in status ``timeout``.
+A* with duplicate detection (best g per state; a state reached again more cheaply is
+reopened, so an admissible heuristic keeps the plan optimal). Ties of f are broken by larger
+g, then by insertion order; successors are generated in the domain's ground order (grasp o0,
+push o0 dir1..dir4, grasp o1, ...): the same state gives the same plan. ``max_nodes``
+bounds expansions and ``time_limit`` the wall clock (checked every 256 expansions); both end
+in status ``timeout``.
 
-Pruning (``prune=True``, the default; each rule depends on the state only, so it defines a
-subgraph, and each keeps an optimal path from every state, so A* on it stays optimal):
+Pruning (``prune=True``, the default; each keeps an optimal path from every state):
 
 - Self-loops (``apply(s) == s``) are skipped: they only add cost.
-- **Forced grasp.** If an object o that every plan must grasp (o in F, below) is graspable
-  in s, ``grasp o`` is the only successor. Take an optimal plan and move its first
-  ``grasp o`` to the front: every precondition is negative and every effect deletes a
-  fixed set of facts (plus ``removed(o)``, in no precondition), so every later state holds
-  a subset of the facts it held before (the ik facts die with the first action either
-  way): the plan stays valid, with the same cost and final state.
-- **One push per object.** ``push o d`` has the same effect for every d: only the cheapest
-  applicable direction is generated (ties: the lower direction).
-- **Spent objects.** Once no ik fact is left, no action on a removed object that supports
-  or blocks nothing is generated: such actions delete only facts about o itself, which are
-  preconditions of actions on o only; dropping all of them from a plan keeps it valid and
-  cheaper. (In the initial state they may still be wanted: any action clears ik facts.)
+- **Same effect.** Applicable actions with the same effect masks (a push of o along each
+  direction) lead to the same state: only the cheapest is generated (ties: the first).
+- **Mandatory actions** M(s) (below): if one is applicable it is the only successor. Move
+  its first occurrence in an optimal plan to the front: every precondition is negative and
+  every effect deletes a fixed set of facts (plus adds no forbidden fact), so every later
+  state holds a subset of the facts it held before: the plan stays valid, same cost and
+  final state.
 - **Irrelevant actions.** Backward relevance from the initial state with its ik facts
-  dropped: the grasps of the goal objects are relevant, and so is every action deleting an
-  initial fact in the precondition of a relevant action. In a plan from any state without
-  ik facts (whose facts are a subset of the initial ones), each precondition fact of a
-  relevant action is deleted before it by a relevant action, so the relevant actions
-  alone, in the same order, form a valid plan no dearer: irrelevant actions are not
-  generated once the ik facts are gone (the first action may be any: it clears them).
-  All these rules drop or reorder actions of a plan, so they combine: from every state
-  some optimal plan starts with a generated action.
+  dropped: the achievers of the goal are relevant, and so is every action deleting an
+  initial fact in the precondition of a relevant action. From a state without ik facts the
+  relevant actions alone form a plan no dearer, so irrelevant ones are not generated once
+  the ik facts are gone (the first action may be any: it clears them).
 - **Dead ends** (:meth:`Encoding.dead_end`) get h = infinity: with no ik fact left the
-  problem is monotone (no action adds a precondition fact, so applicable actions stay
-  applicable) and applying everything applicable to a fixpoint decides solvability exactly.
+  problem is monotone and applying everything applicable to a fixpoint decides solvability.
 
-Heuristic ``blocking`` (default) and its proof
-----------------------------------------------
-Let G' be the goal objects not removed in s, and F the objects that must be grasped from s:
-G' plus every object with an ``on``-chain ``x on ... on g``, g in G' (``on(x,o)`` is deleted
-only by ``grasp x``, and must be false when o is grasped). For a plan pi from s let t(o)
-be the time of o's first grasp (o in F). Define the undirected "conflict" edges E(s):
+Mandatory actions and the heuristic ``blocking`` (default)
+---------------------------------------------------------
+M(s) (ik facts ignored: a relaxation): the sole achiever of ``removed(o)`` for each goal
+object o not removed, closed under "the sole deleter of a fact of s that a member of M
+forbids" (the fact must go before that member runs, and no fact is ever added back). For
+the thesis's kinds M is the grasps of the goal objects and of everything standing on them.
+Every plan contains all of M, so cost(M) is a lower bound. Every plan also contains, outside
+M, an action deleting each fact f of s forbidden by a member A of M when no member of M
+deletes f (type 1), and for a 2-cycle (f forbidden by A deleted in M only by B, g forbidden
+by B deleted in M only by A) an action outside M deleting f or g (type 2). Group the actions
+outside M by the object they act on; each such requirement is a hyperedge over groups, and
+the plan's extra actions hit every hyperedge: h = cost(M) + the minimum weight hitting set,
+a group weighing its cheapest action outside M, is **admissible**. For the thesis's kinds
+the hyperedges are the pairs of Sec. "conflict edges" of the thesis domain (a blocker of a
+grasp and the grasped object) and the weights min push cost (object in M's objects) or 1,
+and the hitting set is the exact minimum weight vertex cover (branch on a maximum-degree
+vertex: it or all its neighbours), memoised per call.
 
-1. ``block_grasp(x,o)``, o in F, x not in F. Before t(o) the fact must go; only
-   ``grasp x``, ``push x .``, ``push o .`` delete it: pi acts on x, or pushes o.
-2. ``block_grasp(x,o)`` and (``block_grasp(o,x)`` or ``on(o,x)``), x, o in F. Without a
-   push of x or o, the first fact forces t(x) < t(o) and the second t(o) < t(x): pi pushes x or o.
-
-So the objects V_pi that pi pushes, or acts on at all when outside F, cover E(s). The
-actions "first grasp of each o in F" (cost 1 each) and "one extra action per v in V_pi"
-(a push if v in F, cost >= minpush(v); any action if v not in F, cost >= 1) are pairwise
-distinct, hence ``cost(pi) >= |F| + WVC(s)`` where WVC is the minimum weight vertex cover
-of E(s) with w(v) = min_d push-cost(v,d) for v in F and 1 otherwise. h = |F| + WVC is
-**admissible** (ik facts are ignored: a relaxation, the argument uses only deletions and
-the on / block_grasp preconditions of grasp).
-
-**Consistent**: for every applicable a with s' = a(s), h(s) <= c(a) + h(s').
-
-- ``grasp x``, x in F (cost 1). Applicable, so nothing stands on x and nothing blocks its
-  grasp: x is a top of its on-chains and F(s') = F(s) - {x} (|F| drops by exactly 1). x
-  has no conflict edge in s (type 1 would need ``block_grasp(.,x)``; type 2 too, or
-  ``on(.,x)``), every other edge of s is still there in s' with the same weights (F only
-  lost x), so a cover of E(s') minus x covers E(s): WVC(s) <= WVC(s').
-- any other action, on object y (a push, or the grasp of y not in F, cost >= w(y)):
-  F is unchanged (push changes no ``on``/``removed``; y not in F lies on no chain to G'),
-  and every fact it deletes mentions y, so each edge of E(s) missing from E(s') touches y:
-  a cover C' of E(s') plus y covers E(s): WVC(s) <= WVC(s') + w(y) <= WVC(s') + c(a).
-
-Heuristic ``grasps``: |G'| (each goal object needs its own grasp, and an action removes at
-most one object, cost >= 1: admissible and consistent). ``zero``: uniform-cost search.
-The vertex cover is solved exactly (branch on a maximum-degree vertex: it or all its
-neighbours), memoised per call on the (edges, weights) pair; the graphs are small.
+Heuristic ``grasps``: the goal objects not removed times the cheapest achiever (admissible
+when each action removes at most one object, else 0). ``zero``: uniform-cost search.
 """
 
 from __future__ import annotations
@@ -114,14 +79,13 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from tcf.planning.pddl import GRASP_COST, to_pddl
-from tcf.planning.state import DIRECTIONS, push_cost, validate_state
+from tcf.planning.pddl import to_pddl
+from tcf.planning.state import validate_state
 from tcf.registry import BuildContext
 from tcf.symbolic import PlanResult, SymbolicState
 from tcf_native_planner.config import NativeConfig
 
 PLANNER_NAME = "native"
-_ND = len(DIRECTIONS)
 _TIME_CHECK_EVERY = 256  # expansions between two clock reads
 
 
@@ -142,7 +106,7 @@ class Action:
     keep: int  # AND mask of the effect (deletes)
     add: int  # OR mask of the effect
     cost: int
-    obj: int
+    obj: int  # the object acted on (its group in the heuristic)
 
 
 class Encoding:
@@ -151,60 +115,73 @@ class Encoding:
     def __init__(self, state: SymbolicState) -> None:
         validate_state(state)
         self.state = state
+        domain = state.planning_domain
         self.objects = list(state.objects)
         n = self.n = len(self.objects)
         idx = {o: i for i, o in enumerate(self.objects)}
         self.index = idx
+        atoms: list[tuple[str, ...]] = [("removed", o) for o in self.objects]
+        for pred in domain.predicates.values():
+            if pred.name != "removed":
+                atoms += domain.ground_atoms(pred, self.objects)
+        self.atoms = atoms
+        self.bit = {a: i for i, a in enumerate(atoms)}
         self.full = (1 << n) - 1
-        self.REM = 0
-        self.ON = n
-        self.BG = self.ON + n * n
-        self.BP = self.BG + n * n
-        self.IKG = self.BP + _ND * n * n
-        self.IKD = self.IKG + n
-        self.nbits = self.IKD + _ND * n
-        ik_all = ((1 << (n + _ND * n)) - 1) << self.IKG
-        everything = (1 << self.nbits) - 1
-
-        s = 0
-        for fact in state.facts:
-            s |= 1 << self.fact_bit(fact)
-        self.initial = s
+        unreachable = set(domain.unreachable_predicates)
+        ik_all = 0
+        for i, a in enumerate(atoms):
+            if a[0] in unreachable:
+                ik_all |= 1 << i
+        self.ik_all = ik_all
+        everything = (1 << len(atoms)) - 1
+        self.initial = self.encode(state.facts)
         self.goal = sum(1 << idx[o] for o in state.goal_objects)
 
-        blk = self.full  # one n-bit block
         actions: list[Action] = []
-        for o in range(n):
-            name = self.objects[o]
-            on_above = blk << (self.ON + o * n)  # on(x, o) for all x
-            on_below = sum(1 << (self.ON + x * n + o) for x in range(n))  # on(o, x) for all x
-            bg_of = blk << (self.BG + o * n)  # block_grasp(x, o)
-            bg_by = sum(1 << (self.BG + x * n + o) for x in range(n))  # block_grasp(o, x)
-            bp_of = ((1 << (_ND * n)) - 1) << (self.BP + _ND * o * n)  # block_push(x, o, e)
-            bp_by = sum(1 << (self.BP + (_ND * x + e) * n + o) for x in range(n) for e in range(_ND))
-            pre = on_above | bg_of | (1 << (self.IKG + o))
-            keep = everything & ~(on_below | bg_by | bp_by | ik_all)
-            actions.append(Action(f"(grasp {name})", pre, keep, 1 << (self.REM + o), GRASP_COST, o))
-            for d, dname in enumerate(DIRECTIONS):
-                bp_dir = blk << (self.BP + (_ND * o + d) * n)
-                pre = bp_dir | on_above | on_below | (1 << (self.IKD + _ND * o + d))
-                keep = everything & ~(bp_of | bp_by | bg_of | bg_by | ik_all)
-                cost = push_cost(state, name, dname)
-                actions.append(Action(f"(push {name} {dname})", pre, keep, 0, cost, o))
+        for g in domain.ground(self.objects, state.cost_of):
+            if not g.required <= state.facts:
+                continue  # a static fact it needs is false: never applicable
+            pre = self._mask(g.forbidden)
+            keep = everything & ~(self._mask(g.deletes) | ik_all)
+            actions.append(Action(g.text, pre, keep, self._mask(g.adds), int(g.cost), idx[g.args[0]]))
         self.actions = actions
-        self.ik_all = ik_all
-        self.grasp_index = [5 * o for o in range(n)]  # actions are grasp o, push o dir1..dir4 per object
-        self.push_indices = [list(range(5 * o + 1, 5 * o + 5)) for o in range(n)]
-        # Facts with o as the first argument (o stands on / blocks another object).
-        self.out_facts = [~actions[5 * o].keep & everything & ~ik_all for o in range(n)]
-        # The cheapest push of each object: the weight of covering it while it must be grasped.
-        self.min_push = [min(push_cost(state, self.objects[o], d) for d in DIRECTIONS) for o in range(n)]
-        self._vc_memo: dict[tuple[int, int], int] = {}
+        self._effect_group = self._effect_groups()
+        # achievers of removed(o); the sole one is mandatory while o is a goal object on the table
+        achievers: list[list[int]] = [[] for _ in range(n)]
+        for i, a in enumerate(actions):
+            for o in _bits(a.add & self.full):
+                achievers[o].append(i)
+        self.sole_achiever = [ach[0] if len(ach) == 1 else -1 for ach in achievers]
+        self.min_achiever = [min((actions[i].cost for i in ach), default=0) for ach in achievers]
+        self.single_removal = all((a.add & self.full).bit_count() <= 1 for a in actions)
+        deleters: dict[int, int] = {}  # fact bit -> mask of the actions deleting it (ik facts aside)
+        for i, a in enumerate(actions):
+            for b in _bits(~a.keep & everything & ~ik_all):
+                deleters[b] = deleters.get(b, 0) | (1 << i)
+        self.deleters = deleters
+        self.sole_deleter = {b: m.bit_length() - 1 for b, m in deleters.items() if m & (m - 1) == 0}
+        self.group_actions = [sorted((i for i, a in enumerate(actions) if a.obj == o), key=lambda i: actions[i].cost)
+                              for o in range(n)]
+        self._vc_memo: dict[tuple, int] = {}
         self.relevant = self._relevant_actions(self.initial & ~ik_all)
         self.relevant_actions = [a for a, r in zip(actions, self.relevant) if r]
 
+    def _mask(self, facts) -> int:  # type: ignore[no-untyped-def]
+        m = 0
+        bit = self.bit
+        for f in facts:
+            b = bit.get(f)
+            if b is not None:
+                m |= 1 << b
+        return m
+
+    def _effect_groups(self) -> list[int]:
+        """An id per action; actions with the same effect masks share it."""
+        ids: dict[tuple[int, int], int] = {}
+        return [ids.setdefault((a.keep, a.add), len(ids)) for a in self.actions]
+
     def _relevant_actions(self, s: int) -> list[bool]:
-        """Backward relevance from ``s``: the grasps of the goal objects left, and every action
+        """Backward relevance from ``s``: the achievers of the goal objects left, and every action
         that deletes a fact of ``s`` in the precondition of a relevant action (fixpoint)."""
         relevant = [bool(a.add & self.goal & ~s) for a in self.actions]
         facts = 0
@@ -223,43 +200,11 @@ class Encoding:
     # facts <-> bits ------------------------------------------------------------------
     def fact_bit(self, fact: tuple[str, ...]) -> int:
         """The bit index of ``fact`` (validated facts only)."""
-        n, idx, pred = self.n, self.index, fact[0]
-        if pred == "removed":
-            return self.REM + idx[fact[1]]
-        if pred == "on":
-            return self.ON + idx[fact[2]] * n + idx[fact[1]]
-        if pred == "block_grasp":
-            return self.BG + idx[fact[2]] * n + idx[fact[1]]
-        if pred == "block_push":
-            return self.BP + (_ND * idx[fact[2]] + DIRECTIONS.index(fact[3])) * n + idx[fact[1]]
-        if pred == "ik_unfeasible_grasp":
-            return self.IKG + idx[fact[1]]
-        if pred == "ik_unfeasible_dir":
-            return self.IKD + _ND * idx[fact[1]] + DIRECTIONS.index(fact[2])
-        raise KeyError(pred)
+        return self.bit[tuple(fact)]
 
     def facts(self, s: int) -> frozenset[tuple[str, ...]]:
         """The facts of bit state ``s`` (the inverse of the encoding; for tests and traces)."""
-        n, objs, out = self.n, self.objects, set()
-        for b in _bits(s):
-            if b < self.ON:
-                out.add(("removed", objs[b]))
-            elif b < self.BG:
-                o, x = divmod(b - self.ON, n)
-                out.add(("on", objs[x], objs[o]))
-            elif b < self.BP:
-                o, x = divmod(b - self.BG, n)
-                out.add(("block_grasp", objs[x], objs[o]))
-            elif b < self.IKG:
-                od, x = divmod(b - self.BP, n)
-                o, d = divmod(od, _ND)
-                out.add(("block_push", objs[x], objs[o], DIRECTIONS[d]))
-            elif b < self.IKD:
-                out.add(("ik_unfeasible_grasp", objs[b - self.IKG]))
-            else:
-                o, d = divmod(b - self.IKD, _ND)
-                out.add(("ik_unfeasible_dir", objs[o], DIRECTIONS[d]))
-        return frozenset(out)
+        return frozenset(self.atoms[b] for b in _bits(s))
 
     def encode(self, facts: set[tuple[str, ...]] | frozenset[tuple[str, ...]]) -> int:
         """The bit state of a fact set over this problem's objects."""
@@ -276,15 +221,12 @@ class Encoding:
         """(action index, next state) of the actions A* expands from ``s`` (module docstring).
 
         Without ``prune``: every applicable action except self-loops. With it: only the
-        first applicable grasp of an object every plan must grasp, when there is one;
-        else one push per object (its cheapest applicable direction: every direction has
-        the same effect), and, once no ik fact is left, no irrelevant action and no action
-        on a removed object that blocks nothing.
+        first applicable mandatory action, when there is one; else the cheapest applicable
+        action of each effect, and, once no ik fact is left, no irrelevant action.
         """
-        out: list[tuple[int, int]] = []
-        actions = self.actions
         if not prune:
-            for i, a in enumerate(actions):
+            out: list[tuple[int, int]] = []
+            for i, a in enumerate(self.actions):
                 if not s & a.pre:
                     t = (s & a.keep) | a.add
                     if t != s:  # a self-loop only adds cost
@@ -295,11 +237,29 @@ class Encoding:
             return [forced]
         return self.unforced_successors(s)
 
+    def mandatory(self, s: int) -> int:
+        """M(s) as a mask over action indices (module docstring; ik facts ignored)."""
+        actions, sole = self.actions, self.sole_deleter
+        m = 0
+        todo = []
+        for o in _bits(self.goal & ~s & self.full):
+            i = self.sole_achiever[o]
+            if i >= 0 and not m >> i & 1:
+                m |= 1 << i
+                todo.append(i)
+        plain = s & ~self.ik_all
+        while todo:
+            i = todo.pop()
+            for b in _bits(actions[i].pre & plain):
+                j = sole.get(b, -1)
+                if j >= 0 and j != i and not m >> j & 1:
+                    m |= 1 << j
+                    todo.append(j)
+        return m
+
     def forced_grasp(self, s: int) -> tuple[int, int] | None:
-        """(action index, next state) of the first applicable grasp of an object in F, if any."""
-        f, _ = self.must_grasp(s)
-        for o in _bits(f):
-            i = self.grasp_index[o]
+        """(action index, next state) of the first applicable mandatory action, if any."""
+        for i in _bits(self.mandatory(s)):
             a = self.actions[i]
             if not s & a.pre:
                 t = (s & a.keep) | a.add
@@ -308,30 +268,28 @@ class Encoding:
         return None
 
     def unforced_successors(self, s: int) -> list[tuple[int, int]]:
-        """The pruned successors of a state without a forced grasp (see :meth:`successors`)."""
-        out: list[tuple[int, int]] = []
-        actions = self.actions
+        """The pruned successors of a state without a forced action (see :meth:`successors`)."""
+        best: dict[int, int] = {}  # effect group -> cheapest applicable action
+        actions, groups = self.actions, self._effect_group
         post_root = not s & self.ik_all
         relevant = self.relevant
-        for o in range(self.n):
-            if post_root and (s >> o) & 1 and not s & self.out_facts[o]:
-                continue  # removed and blocks nothing: acting on it only adds cost
-            i = self.grasp_index[o]
-            a = actions[i]
+        order: list[int] = []
+        for i, a in enumerate(actions):
             if (relevant[i] or not post_root) and not s & a.pre:
-                t = (s & a.keep) | a.add
-                if t != s:
-                    out.append((i, t))
-            best_i = -1
-            for j in self.push_indices[o]:
-                a = actions[j]
-                if (relevant[j] or not post_root) and not s & a.pre and (best_i < 0 or a.cost < actions[best_i].cost):
-                    best_i = j
-            if best_i >= 0:
-                a = actions[best_i]
-                t = (s & a.keep) | a.add
-                if t != s:
-                    out.append((best_i, t))
+                g = groups[i]
+                j = best.get(g)
+                if j is None:
+                    best[g] = i
+                    order.append(g)
+                elif a.cost < actions[j].cost:
+                    best[g] = i
+        out: list[tuple[int, int]] = []
+        for g in order:
+            i = best[g]
+            a = actions[i]
+            t = (s & a.keep) | a.add
+            if t != s:
+                out.append((i, t))
         return out
 
     def dead_end(self, s: int) -> bool:
@@ -361,64 +319,93 @@ class Encoding:
         return 0
 
     def h_grasps(self, s: int) -> int:
-        """One grasp per goal object still on the table."""
-        return (self.goal & ~s).bit_count()
-
-    def must_grasp(self, s: int) -> tuple[int, list[int]]:
-        """F (the objects every plan from ``s`` grasps) as a mask, and the ``on`` blocks of ``s``."""
-        n, full = self.n, self.full
-        on_block = s >> self.ON
-        on_above = [(on_block >> (o * n)) & full for o in range(n)]
-        f = self.goal & ~s  # G': s's low n bits are the removed mask
-        todo = f
-        while todo:  # close under "stands on an object of F"
-            low = todo & -todo
-            todo ^= low
-            new = on_above[low.bit_length() - 1] & ~f
-            f |= new
-            todo |= new
-        return f, on_above
+        """The cheapest achiever of each goal object still on the table (0 if an action removes two)."""
+        if not self.single_removal:
+            return 0
+        return sum(self.min_achiever[o] for o in _bits(self.goal & ~s & self.full))
 
     def h_blocking(self, s: int) -> int:
-        """|F| + the minimum weight vertex cover of the conflict edges (module docstring)."""
-        n, full = self.n, self.full
-        f, on_above = self.must_grasp(s)
-        bg_block = s >> self.BG
-        adj = [0] * n
-        edges = 0
-        for o in _bits(f):
-            blockers = (bg_block >> (o * n)) & full
-            if not blockers:
-                continue
-            ob = 1 << o
-            for x in _bits(blockers):
-                xb = 1 << x
-                if xb & f:
-                    # type 2: o also blocks x's grasp, or o stands on x
-                    if not (((bg_block >> (x * n)) & ob) or (on_above[x] & ob)):
+        """cost(M) + the minimum weight hitting set of the conflict hyperedges (module docstring)."""
+        actions = self.actions
+        m = self.mandatory(s)
+        base = sum(actions[i].cost for i in _bits(m))
+        plain = s & ~self.ik_all
+        deleters, sole = self.deleters, self.sole_deleter
+
+        def groups(mask: int) -> int:
+            out = 0
+            for i in _bits(mask):
+                out |= 1 << actions[i].obj
+            return out
+
+        edges: set[int] = set()
+        for a_i in _bits(m):
+            for b in _bits(actions[a_i].pre & plain):
+                dm = deleters.get(b, 0)
+                inside = dm & m
+                if not inside:
+                    e = groups(dm)
+                elif inside & (inside - 1) == 0:  # deleted in M only by B: a 2-cycle needs an extra action
+                    b_i = inside.bit_length() - 1
+                    if b_i == a_i:
                         continue
-                adj[o] |= xb
-                adj[x] |= ob
-                edges |= 1 << (min(o, x) * n + max(o, x))
+                    e = 0
+                    for c in _bits(actions[b_i].pre & plain):
+                        dc = deleters.get(c, 0)
+                        if dc & m == 1 << a_i:
+                            e = groups((dm | dc) & ~m)
+                            break
+                    if not e:
+                        continue
+                else:
+                    continue
+                if e:
+                    edges.add(e)
         if not edges:
-            return f.bit_count()
+            return base
         verts = 0
-        for v in range(n):
-            if adj[v]:
-                verts |= 1 << v
-        key = (edges, f & verts)
+        for e in edges:
+            verts |= e
+        w = {}
+        for v in _bits(verts):
+            w[v] = next((actions[i].cost for i in self.group_actions[v] if not m >> i & 1), 0)
+        key = (frozenset(edges), tuple(sorted(w.items())))
         cover = self._vc_memo.get(key)
         if cover is None:
-            w = [self.min_push[v] if (f >> v) & 1 else 1 for v in range(n)]
-            cover = _min_weight_cover(adj, w, verts, {})
+            if all(e.bit_count() == 2 for e in edges):
+                adj = [0] * self.n
+                for e in edges:
+                    x, y = _bits(e)
+                    adj[x] |= 1 << y
+                    adj[y] |= 1 << x
+                wl = [w.get(v, 0) for v in range(self.n)]
+                cover = _min_weight_cover(adj, wl, verts, {})
+            else:
+                cover = _min_weight_hitting_set(tuple(sorted(edges)), w, {})
             if len(self._vc_memo) > 500_000:
                 self._vc_memo.clear()
             self._vc_memo[key] = cover
-        return f.bit_count() + cover
+        return base + cover
 
     def heuristic(self, name: str) -> Callable[[int], int]:
         """The heuristic function called ``name``."""
         return {"blocking": self.h_blocking, "grasps": self.h_grasps, "zero": self.h_zero}[name]
+
+
+def _min_weight_hitting_set(edges: tuple[int, ...], w: dict[int, int], memo: dict[tuple[int, ...], int]) -> int:
+    """Exact minimum weight set of groups meeting every hyperedge (group bit masks)."""
+    if not edges:
+        return 0
+    if edges in memo:
+        return memo[edges]
+    e = min(edges, key=lambda x: x.bit_count())
+    best = None
+    for v in _bits(e):
+        rest = tuple(x for x in edges if not x >> v & 1)
+        c = w[v] + _min_weight_hitting_set(rest, w, memo)
+        best = c if best is None else min(best, c)
+    memo[edges] = best or 0
+    return best or 0
 
 
 def _min_weight_cover(adj: list[int], w: list[int], alive: int, memo: dict[int, int]) -> int:
@@ -500,7 +487,7 @@ def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float, prune:
         else:
             succ = enc.unforced_successors(s) if prune else successors(s, False)
         for i, t in succ:
-            if t in closed or t in dead:
+            if t in dead:
                 continue
             generated += 1
             ng = g + actions[i].cost
@@ -510,8 +497,9 @@ def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float, prune:
                     dead.add(t)
                     continue
                 ht = h(t)
-            elif ng < known[0]:
+            elif ng < known[0]:  # cheaper: (re)open it (never with a consistent heuristic)
                 ht = known[1]
+                closed.discard(t)
             else:
                 continue
             best[t] = (ng, ht)

@@ -1,29 +1,28 @@
-"""The table-clearing domain (thesis Sec. 3.4.3) built with the unified-planning API.
+"""The table-clearing domain built with the unified-planning API, from the state's :class:`tcf.domain.Domain`.
 
-Same semantics as :mod:`tcf.planning.pddl` (see there), expressed as UP objects rather
-than PDDL text: fluents for the six predicates, two :class:`InstantaneousAction` with
-conditional ``forall`` effects, and the quality metric :class:`MinimizeActionCosts` with
-cost 1 for ``grasp`` and the static fluent ``push_cost(o, d)`` for ``push``. UP expresses
-parameter-dependent action costs exactly so: an expression over the action's parameters,
-here a fluent never changed by any action (kind STATIC_FLUENTS_IN_ACTIONS_COST). The
+Same semantics as :mod:`tcf.planning.pddl` (see there), expressed as UP objects rather than
+PDDL text: one Boolean fluent per predicate, one :class:`InstantaneousAction` per action
+kind (forbidden atoms as ``Not(Exists(...))``, deletes as conditional ``forall`` effects,
+every ``ik_unfeasible_*`` fact cleared), and the quality metric
+:class:`MinimizeActionCosts`: a kind's constant cost, or a static integer fluent over its
+parameters (``push_cost(o, d)``) for a per-ground-action cost. UP expresses
+parameter-dependent action costs exactly so (kind STATIC_FLUENTS_IN_ACTIONS_COST). The
 fluent is an unbounded ``IntType()``: a bounded type would add the BOUNDED_TYPES feature,
-which Fast Downward's UP engine does not declare.
+which Fast Downward's UP engine does not declare. A kind added by a plugin is modelled
+without editing this module.
 """
 
 from __future__ import annotations
 
-from unified_planning.model import (
-    Fluent,
-    InstantaneousAction,
-    Object,
-    Problem,
-    Variable,
-)
+import itertools
+
+from unified_planning.model import Fluent, InstantaneousAction, Object, Problem, Variable
 from unified_planning.model.metrics import MinimizeActionCosts
 from unified_planning.shortcuts import And, BoolType, Exists, Int, IntType, Not, UserType, get_environment
 
-from tcf.planning.pddl import GRASP_COST, PROBLEM_NAME
-from tcf.planning.state import DIRECTIONS, push_cost, validate_state
+from tcf.domain import ActionSchema, Atom, Domain, thesis_domain
+from tcf.planning.pddl import PROBLEM_NAME
+from tcf.planning.state import validate_state
 from tcf.symbolic import SymbolicState
 
 
@@ -34,91 +33,87 @@ def quiet_environment():  # type: ignore[no-untyped-def]
     return env
 
 
+def _fluent_name(name: str) -> str:
+    return name.replace("-", "_")
+
+
 class TableClearingModel:
-    """The domain's types, fluents and actions, built once and reused for every problem."""
+    """The domain's types, fluents and actions, built once per domain and reused for every problem."""
 
-    def __init__(self) -> None:
+    def __init__(self, domain: Domain | None = None) -> None:
         self.env = quiet_environment()
-        Obj, Dir = UserType("obj"), UserType("direction")
-        self.obj_type, self.dir_type = Obj, Dir
+        self.domain = domain or thesis_domain()
+        self.types = {"obj": UserType("obj"), "direction": UserType("direction")}
+        self.obj_type, self.dir_type = self.types["obj"], self.types["direction"]
         B = BoolType()
-        self.removed = Fluent("removed", B, o=Obj)
-        self.on = Fluent("on", B, o1=Obj, o2=Obj)
-        self.block_grasp = Fluent("block_grasp", B, o1=Obj, o2=Obj)
-        self.block_push = Fluent("block_push", B, o1=Obj, o2=Obj, d=Dir)
-        self.ik_unfeasible_dir = Fluent("ik_unfeasible_dir", B, o=Obj, d=Dir)
-        self.ik_unfeasible_grasp = Fluent("ik_unfeasible_grasp", B, o=Obj)
-        self.push_cost = Fluent("push_cost", IntType(), o=Obj, d=Dir)
-        self.fluents = {
-            "removed": self.removed,
-            "on": self.on,
-            "block_grasp": self.block_grasp,
-            "block_push": self.block_push,
-            "ik_unfeasible_dir": self.ik_unfeasible_dir,
-            "ik_unfeasible_grasp": self.ik_unfeasible_grasp,
+        self.fluents = {}
+        for pred in self.domain.predicates.values():
+            params = {f"a{k}": self.types[t] for k, t in enumerate(pred.types)}
+            self.fluents[pred.name] = Fluent(pred.name, B, **params)
+        self.cost_fluents = {
+            a.name: Fluent(_fluent_name(a.cost_function), IntType(), **{v.lstrip("?"): self.types[t] for v, t in a.params})
+            for a in self.domain.actions if a.cost is None
         }
-        self.grasp = self._grasp()
-        self.push = self._push()
+        self.actions = {a.name: self._action(a) for a in self.domain.actions}
 
-    def _clear_ik(self, action: InstantaneousAction, x: Variable, e: Variable) -> None:
-        """Every ik_unfeasible fact of every object is stale after any action (Sec. 3.5)."""
-        action.add_effect(self.ik_unfeasible_dir(x, e), False, self.ik_unfeasible_dir(x, e), forall=[x, e])
-        action.add_effect(self.ik_unfeasible_grasp(x), False, self.ik_unfeasible_grasp(x), forall=[x])
+    def _action(self, schema: ActionSchema) -> InstantaneousAction:
+        types = self.domain.variable_types(schema)
+        a = InstantaneousAction(schema.name, **{v.lstrip("?"): self.types[t] for v, t in schema.params})
+        terms = {v: a.parameter(v.lstrip("?")) for v in schema.param_names}
+        variables = {v: Variable(v.lstrip("?"), self.types[t]) for v, t in types.items() if v not in terms}
 
-    def _grasp(self) -> InstantaneousAction:
-        a = InstantaneousAction("grasp", o=self.obj_type)
-        o = a.parameter("o")
-        x, e = Variable("x", self.obj_type), Variable("e", self.dir_type)
-        a.add_precondition(Not(Exists(self.on(x, o), x)))
-        a.add_precondition(Not(Exists(self.block_grasp(x, o), x)))
-        a.add_precondition(Not(self.ik_unfeasible_grasp(o)))
-        a.add_effect(self.removed(o), True)
-        a.add_effect(self.on(o, x), False, self.on(o, x), forall=[x])
-        a.add_effect(self.block_grasp(o, x), False, self.block_grasp(o, x), forall=[x])
-        a.add_effect(self.block_push(o, x, e), False, self.block_push(o, x, e), forall=[x, e])
-        self._clear_ik(a, x, e)
-        return a
+        def expr(atom: Atom):  # type: ignore[no-untyped-def]
+            return self.fluents[atom.predicate](*(terms.get(x) or variables[x] for x in atom.args))
 
-    def _push(self) -> InstantaneousAction:
-        a = InstantaneousAction("push", o=self.obj_type, d=self.dir_type)
-        o, d = a.parameter("o"), a.parameter("d")
-        x, e = Variable("x", self.obj_type), Variable("e", self.dir_type)
-        a.add_precondition(Not(Exists(self.block_push(x, o, d), x)))
-        a.add_precondition(Not(Exists(self.on(x, o), x)))
-        a.add_precondition(Not(Exists(self.on(o, x), x)))
-        a.add_precondition(Not(self.ik_unfeasible_dir(o, d)))
-        a.add_effect(self.block_push(o, x, e), False, self.block_push(o, x, e), forall=[x, e])
-        a.add_effect(self.block_push(x, o, e), False, self.block_push(x, o, e), forall=[x, e])
-        a.add_effect(self.block_grasp(o, x), False, self.block_grasp(o, x), forall=[x])
-        a.add_effect(self.block_grasp(x, o), False, self.block_grasp(x, o), forall=[x])
-        self._clear_ik(a, x, e)
+        for atom in schema.forbidden:
+            free = [variables[v] for v in atom.variables() if v in variables]
+            a.add_precondition(Not(Exists(expr(atom), *free)) if free else Not(expr(atom)))
+        for atom in schema.required:
+            a.add_precondition(expr(atom))
+        if schema.unreachable_atom is not None:
+            a.add_precondition(Not(expr(schema.unreachable_atom)))
+        for atom in schema.adds:
+            a.add_effect(expr(atom), True)
+        for atom in schema.deletes:
+            free = [variables[v] for v in atom.variables() if v in variables]
+            a.add_effect(expr(atom), False, expr(atom), forall=free)
+        for name in self.domain.unreachable_predicates:  # every IK answer is stale after any action (Sec. 3.5)
+            pred = self.domain.predicates[name]
+            qs = [Variable(f"u{k}", self.types[t]) for k, t in enumerate(pred.types)]
+            atom = self.fluents[name](*qs)
+            a.add_effect(atom, False, atom, forall=qs)
         return a
 
     def problem(self, state: SymbolicState) -> Problem:
-        """The UP problem of ``state`` (validated): objects, initial facts, push costs, goal, metric."""
+        """The UP problem of ``state`` (validated): objects, initial facts, action costs, goal, metric."""
         validate_state(state)
         problem = Problem(PROBLEM_NAME, self.env)
         for fluent in self.fluents.values():
             problem.add_fluent(fluent, default_initial_value=False)
-        problem.add_fluent(self.push_cost, default_initial_value=1)
-        problem.add_action(self.grasp)
-        problem.add_action(self.push)
+        for fluent in self.cost_fluents.values():
+            problem.add_fluent(fluent, default_initial_value=1)
+        for action in self.actions.values():
+            problem.add_action(action)
         objs = {name: Object(name, self.obj_type, self.env) for name in state.objects}
-        dirs = {name: Object(name, self.dir_type, self.env) for name in DIRECTIONS}
+        dirs = {name: Object(name, self.dir_type, self.env) for name in self.domain.directions}
         problem.add_objects([*objs.values(), *dirs.values()])
+        consts = {**objs, **dirs}
         for fact in sorted(state.facts):
-            args = [objs[a] if a in objs else dirs[a] for a in fact[1:]]
-            problem.set_initial_value(self.fluents[fact[0]](*args), True)
-        for o in state.objects:
-            for d in DIRECTIONS:
-                c = push_cost(state, o, d)
+            problem.set_initial_value(self.fluents[fact[0]](*[consts[a] for a in fact[1:]]), True)
+        costs = {}
+        for schema in self.domain.actions:
+            action = self.actions[schema.name]
+            if schema.cost is not None:
+                costs[action] = Int(schema.cost)
+                continue
+            fluent = self.cost_fluents[schema.name]
+            for args in itertools.product(*(self.domain.values(t, state.objects) for _, t in schema.params)):
+                c = state.cost_of(schema.name, args)
                 if c != 1:
-                    problem.set_initial_value(self.push_cost(objs[o], dirs[d]), c)
-        problem.add_goal(And(*[self.removed(objs[o]) for o in state.goal_objects]))
-        push_cost_expr = self.push_cost(self.push.parameter("o"), self.push.parameter("d"))
-        problem.add_quality_metric(
-            MinimizeActionCosts({self.grasp: Int(GRASP_COST), self.push: push_cost_expr}, environment=self.env)
-        )
+                    problem.set_initial_value(fluent(*[consts[x] for x in args]), c)
+            costs[action] = fluent(*action.parameters)
+        problem.add_goal(And(*[self.fluents["removed"](objs[o]) for o in state.goal_objects]))
+        problem.add_quality_metric(MinimizeActionCosts(costs, environment=self.env))
         return problem
 
 

@@ -94,6 +94,7 @@ class UnifiedPlanningPlanner:
     def __init__(self, cfg: UnifiedPlanningConfig) -> None:
         self.cfg = cfg
         self.model = TableClearingModel()
+        self._models = {self.model.domain: self.model}
         engines = oneshot_engines(self.model.env)
         if cfg.engine not in engines:
             raise ConfigError(
@@ -118,7 +119,11 @@ class UnifiedPlanningPlanner:
     def plan(self, state: SymbolicState, workdir: Path | None = None) -> PlanResult:
         """Plan from ``state``; UP's PDDL rendering and the engine log go to ``workdir`` when given."""
         t0 = time.perf_counter()
-        problem = self.model.problem(state)  # validates the state (StateError)
+        domain = state.planning_domain
+        model = self._models.get(domain)
+        if model is None:  # another run's action kinds: one model per domain
+            model = self._models[domain] = TableClearingModel(domain)
+        problem = model.problem(state)  # validates the state (StateError)
         if workdir is not None:
             workdir = Path(workdir)
             workdir.mkdir(parents=True, exist_ok=True)

@@ -48,10 +48,10 @@ def test_model_uses_static_push_cost_fluent_and_conditional_effects() -> None:
     assert kind.has_static_fluents_in_actions_cost()
     assert "BOUNDED_TYPES" not in kind.features  # Fast Downward's engine does not declare it
     (metric,) = problem.quality_metrics
-    assert str(metric.get_action_cost(model.push)) == "push_cost(o, d)"
+    assert str(metric.get_action_cost(model.actions["push"])) == "push_cost(o, d)"
     o0, o2, dir1, dir2 = (problem.object(n) for n in ("o0", "o2", "dir1", "dir2"))
-    assert problem.initial_value(model.push_cost(o0, dir1)).int_constant_value() == 1
-    assert problem.initial_value(model.push_cost(o2, dir2)).int_constant_value() == 5
+    assert problem.initial_value(model.cost_fluents["push"](o0, dir1)).int_constant_value() == 1
+    assert problem.initial_value(model.cost_fluents["push"](o2, dir2)).int_constant_value() == 5
 
 
 def test_credits_are_silenced(capfd: pytest.CaptureFixture[str]) -> None:

@@ -1,61 +1,37 @@
 """Parameters of the PyBullet robot backend (the Hydra structured config of ``robot=pybullet``).
 
-SI units throughout: metres, radians, seconds, kilograms, newtons (newton-metres for the
-revolute joints). Only OmegaConf-friendly types, and no heavy import: this module is
-imported when plugins are listed and configs are composed.
+The keys every simulated Panda shares (time step, the arm, the gripper, textures) are
+:class:`tcf.sim.config.SimRobotConfig`'s; this module adds PyBullet's own. SI units
+throughout: metres, radians, seconds, kilograms, newtons (newton-metres for the revolute
+joints). Only OmegaConf-friendly types, and no heavy import: this module is imported when
+plugins are listed and configs are composed.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import List, Optional
 
-from tcf.textures import texture_problem
-
-# Arm up and back: shoulder tilted back (-1.7 rad), elbow folded, hand pointing down with
-# the tool at about (0.07, 0, 0.41) m, behind the table's near edge (x = 0.25 m). Checked by
-# rendering (tests/test_pybullet_render.py): from cameras above the table and the thesis's
-# Kinect pose, all looking at (0.55, 0, 0), no robot pixel covers the table top.
-# Joint order: panda_joint1..7 (rad).
-DEFAULT_HOME = [0.0, -1.7, 0.0, -2.8, 0.0, 1.1, 0.785398]
+from tcf.sim.config import SimRobotConfig
+from tcf.sim.panda import DEFAULT_HOME  # noqa: F401  (importable from here, as before)
 
 
 @dataclass
-class PybulletConfig:
-    """PyBullet backend parameters (SI units; see the comments for each field)."""
+class PybulletConfig(SimRobotConfig):
+    """PyBullet backend parameters (SI units; see the comments for each field and SimRobotConfig's)."""
 
     name: str = "pybullet"
 
     # --- engine -------------------------------------------------------------------------
-    time_step: float = 1.0 / 240.0  # physics step (s); PyBullet's tuned default
     solver_iterations: int = 150  # constraint solver iterations per step (more = stiffer grasps)
-    gravity: List[float] = field(default_factory=lambda: [0.0, 0.0, -9.81])  # in world (m/s^2)
-    load_settle_time: float = 0.5  # simulated time (s) objects settle after load_scene (stacks come to rest)
-    remove_below: float = 0.5  # objects falling this far below the table top (m) leave the scene
 
     # --- the arm ------------------------------------------------------------------------
-    urdf: str = "franka_panda/panda.urdf"  # relative to pybullet_data.getDataPath(), or an absolute path
-    base_position: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # in world (m): world = base frame
-    base_rpy: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # roll, pitch, yaw (rad)
-    home: List[float] = field(default_factory=lambda: list(DEFAULT_HOME))  # arm joints (rad), out of the camera's view
-    joint_forces: List[float] = field(
-        default_factory=lambda: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]
-    )  # per-joint motor torque limits (N m), the Panda's datasheet efforts
     position_gain: float = 0.3  # PyBullet position-control gain (kp, dimensionless)
     velocity_gain: float = 1.0  # PyBullet velocity-control gain (kd, dimensionless)
-    max_joint_velocity: float = 1.0  # trajectories are slowed so no joint exceeds this (rad/s)
-    reach_tolerance: float = 0.01  # a trajectory is reached when max |q - q_goal| is below this (rad)
-    settle_timeout: float = 1.0  # extra time after a trajectory for the joints to converge (s)
 
     # --- the gripper --------------------------------------------------------------------
-    opening_width: float = 0.07  # the finger opening is limited to this (m), the thesis gripper
-    closing_width: float = 0.03  # the thesis gripper's closed width (m), used by the planner's model
-    gripper_force: float = 40.0  # force limit of each finger's motor (N)
-    gripper_velocity: float = 0.1  # maximum speed of each finger (m/s)
-    gripper_timeout: float = 1.5  # set_gripper steps at most this long (s)
     finger_coupling: bool = True  # couple the two fingers (q1 = q2) like the Franka hand's mechanism
     finger_coupling_force: float = 100.0  # force limit of the coupling constraint (N)
-    finger_friction: float = 1.0  # lateral (Coulomb) friction coefficient of the finger pads
     finger_spinning_friction: float = 0.1  # torsional friction of the pads (m), resists the object spinning
     grasp_mode: str = "friction"  # "friction" (physical grasp) or "constraint" (fixed joint on close)
 
@@ -66,34 +42,9 @@ class PybulletConfig:
     # --- rendering ----------------------------------------------------------------------
     render_shadow: bool = False  # TinyRenderer shadows (slower, not needed for depth)
     light_direction: Optional[List[float]] = None  # direction towards the light in world; None = PyBullet's
-    # Procedural textures (what a stereo matcher needs: TinyRenderer's flat colours have no texture).
-    # Each body's colour (table, bin, objects; not the arm) is modulated by seeded value noise:
-    # colour * (1 + c n) + 0.25 c n, n in [-1, 1] (noise of wavelengths 1, 2 and 4 x
-    # texture_feature), clipped to [0, 1], so the mean colour stays the body's. The pattern of a
-    # body depends only on texture_seed, its scene name, its colour and its size, never on the
-    # run's seed.
-    textures: bool = True
-    texture_contrast: float = 0.3  # c above; 0 gives flat colours
-    # Shortest noise wavelength (m): 6 mm is about 4 px at 0.8 m for a 571 px focal length, coarse
-    # enough not to alias under TinyRenderer's nearest-texel sampling, fine enough for 5-15 px windows.
-    texture_feature: float = 0.006
-    texture_texel: float = 0.002  # target texel edge on a body's largest face (m); sets the image size
-    texture_max_size: int = 2048  # largest texture image (px per side)
-    texture_seed: int = 0
-    texture_dir: Optional[str] = None  # where the PNGs are cached; None: <tmp>/tcf-textures-<uid>
+    texture_dir: Optional[str] = None  # where the texture PNGs are cached; None: <tmp>/tcf-textures-<uid>
 
     def __post_init__(self) -> None:
         if self.grasp_mode not in ("friction", "constraint"):
             raise ValueError(f"grasp_mode must be 'friction' or 'constraint', got {self.grasp_mode!r}")
-        if len(self.home) != 7 or len(self.joint_forces) != 7:
-            raise ValueError("home and joint_forces need 7 values (panda_joint1..7)")
-        if not 0.0 <= self.closing_width < self.opening_width <= 0.08:
-            raise ValueError(
-                f"need 0 <= closing_width ({self.closing_width}) < opening_width ({self.opening_width}) <= 0.08 m "
-                "(the Panda hand opens 8 cm at most)"
-            )
-        problem = texture_problem(self.texture_contrast, self.texture_texel, self.texture_feature, self.texture_max_size)
-        if problem:
-            raise ValueError(problem)
-        if self.time_step <= 0.0:
-            raise ValueError(f"time_step must be positive, got {self.time_step}")
+        super().__post_init__()

@@ -6,13 +6,12 @@ fixed-step; every ``load_scene`` builds a fresh PhysX scene, so the same scene a
 commands replay bit-identically (enhanced determinism, no worker threads). PhysX has no
 random element: the run's seed (``BuildContext.seed``) changes nothing in the physics.
 
-The arm is the one the PyBullet backend loads, ``franka_panda/panda.urdf`` of
-pybullet_data, so reachability plugins compute the same kinematics. Its :class:`ArmModel`
-is measured the same way, from the collision hulls of the hand and fingers (in
-``panda_hand``): the tool frame has the orientation of ``panda_hand`` (z the approach, y
-the closing direction) and its origin at the closing point, midway between the finger
-pads at mid-pad height (translation (0, 0, 0.1034) m); the gripper's dimensions come
-from the same hulls.
+Everything that is not a SAPIEN call (the order in which the world and the scene are built,
+the scene's checks, the arm's measurement, the gripper's settle loop, trajectories) is
+:class:`tcf.sim.base.SimulatedRobot`'s, and the arm is :mod:`tcf.sim.panda`'s: the one the
+PyBullet backend loads, ``franka_panda/panda.urdf`` of pybullet_data, so reachability plugins
+compute the same kinematics, with its :class:`ArmModel` measured the same way from the
+collision hulls of the hand and fingers (here SAPIEN's PhysX hulls, at the zero configuration).
 
 Control: the arm links are gravity-compensated (as the real Panda's controller does) and
 every joint is a PhysX joint drive (stiffness, damping, ``joint_forces`` torque limits)
@@ -36,32 +35,34 @@ import glob
 import logging
 import math
 import os
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
-import pybullet_data
 import sapien
 
 from tcf.camera import CameraSpec, RenderedFrame
-from tcf.errors import RobotError, SceneError
-from tcf.gripper import GripperParams
-from tcf.interfaces.robot import ArmModel, TrajectoryResult
+from tcf.errors import RobotError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
-from tcf.scenes.spec import ObjectSpec, SceneSpec
+from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
+from tcf.sim.base import (
+    BIN_INDEX,
+    FIRST_OBJECT_INDEX,
+    RESERVED_NAMES,
+    ROBOT_INDEX,
+    TABLE_INDEX,
+    SceneLoadError,
+    SimulatedRobot,
+)
+from tcf.sim.panda import ARM_JOINTS, FINGER_JOINTS, FINGER_LINKS, HAND_LINK, PAD_TOLERANCE  # noqa: F401
 from tcf.textures import TEXTURE_SPAN, BodyTexture, body_texture
-from tcf.trajectory import checked_waypoints, follow_joint_path
 from tcf_sapien.config import SapienConfig
 
 log = logging.getLogger(__name__)
 
-ARM_JOINTS = [f"panda_joint{i}" for i in range(1, 8)]
-FINGER_JOINTS = ["panda_finger_joint1", "panda_finger_joint2"]  # +y (left) and -y (right) in panda_hand
-FINGER_LINKS = ["panda_leftfinger", "panda_rightfinger"]
-HAND_LINK = "panda_hand"
-PAD_TOLERANCE = 1e-3  # hull vertices this close to a finger's inner face belong to its pad (m)
-ROBOT_ID, TABLE_ID, BIN_ID, FIRST_OBJECT_ID = 0, 1, 2, 3  # body ids of RenderedFrame.segmentation
-RESERVED = ("table", "bin", "robot")
+# body ids of RenderedFrame.segmentation: a body's place in the world (tcf.sim.base)
+ROBOT_ID, TABLE_ID, BIN_ID, FIRST_OBJECT_ID = ROBOT_INDEX, TABLE_INDEX, BIN_INDEX, FIRST_OBJECT_INDEX
+RESERVED = RESERVED_NAMES
 SELF_COLLISION_BIT = 1 << 29  # collision-group word 2 bit shared by all arm shapes (no self-collision)
 
 # Rotation (OpenCV camera <- SAPIEN camera): SAPIEN's camera entity looks along its x axis,
@@ -75,27 +76,9 @@ _VULKAN_FIX = (
 )
 
 
-class SceneLoadError(RobotError, SceneError):
-    """A scene object cannot be built (bad shape, missing mesh): both a robot and a scene error."""
-
-
 def create(cfg: SapienConfig, ctx: BuildContext | None = None) -> SapienRobot:
     """Registry factory: a SAPIEN world with the Panda at home and no scene yet."""
     return SapienRobot(cfg, ctx)
-
-
-def _resolve_urdf(urdf: str) -> str:
-    """Absolute path of the arm's URDF: absolute as given, else inside pybullet_data."""
-    path = urdf if os.path.isabs(urdf) else os.path.join(pybullet_data.getDataPath(), urdf)
-    path = os.path.abspath(path)
-    if not os.path.isfile(path):
-        raise RobotError(
-            f"sapien robot: URDF {path!r} does not exist",
-            "set robot.urdf to a file inside pybullet_data (e.g. franka_panda/panda.urdf) or an absolute path",
-        )
-    return path
-
-
 def vulkan_icd_files() -> list[str]:
     """The Vulkan ICD manifests (driver description files) the Vulkan loader can find here."""
     dirs = ["/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/local/share/vulkan/icd.d"]
@@ -254,37 +237,41 @@ def _texture_rgba(texture: BodyTexture, alpha: float) -> np.ndarray:
     return out
 
 
-class SapienRobot:
+class SapienRobot(SimulatedRobot):
     """A Franka Panda, a table, a bin and the scene's objects in a SAPIEN (PhysX CPU) world.
 
-    Implements :class:`tcf.interfaces.robot.RobotBackend`. Poses are in ``world`` (the robot
-    base frame), joint values in rad, widths in m, times in simulated seconds.
+    A :class:`SimulatedRobot` (the RobotBackend, frames and units are its); this class holds
+    the SAPIEN calls: a fresh PhysX scene per load, joint drives, PhysX materials combined as
+    Bullet's, textured render shapes and the pooled Vulkan renderer.
     """
 
-    arm: ArmModel
+    engine = "sapien"
+    cfg: SapienConfig
 
     def __init__(self, cfg: SapienConfig, ctx: BuildContext | None = None) -> None:
-        self.cfg = cfg
-        self.ctx = ctx or BuildContext()
-        self._urdf = _resolve_urdf(cfg.urdf)
-        self._closed = False
-        self._scene_spec: SceneSpec | None = None
         self._world: Any = None
-        self._objects: dict[str, Any] = {}  # name -> entity
-        self._object_ids: dict[str, int] = {}  # name -> body id
-        self._body_names: dict[int, str] = {}
-        self._body_materials: dict[int, str] = {}
+        self._render: Any = None
         self._cameras: dict[tuple[int, int], Any] = {}
-        self._steps = 0
-        self._arm_model: ArmModel | None = None
-        # One render system for the backend's life: every scene (load_scene) reuses it, so
-        # only the first picture pays the renderer's set-up. Fails now, with the fix.
-        self._render: Any = _render_system() if cfg.render else None
-        self._reset_world()
+        self._entity_body: dict[int, int] = {}  # SAPIEN per-scene entity id -> body id
+        self._robot_entity_ids: list[int] = []
+        super().__init__(cfg, ctx)
 
     # ------------------------------------------------------------------------------------
-    # world construction
+    # engine and world
     # ------------------------------------------------------------------------------------
+    def _open_engine(self) -> None:
+        # One render system for the backend's life: every scene (load_scene) reuses it, so
+        # only the first picture pays the renderer's set-up. Fails now, with the fix.
+        self._render = _render_system() if self.cfg.render else None
+
+    def _close_engine(self) -> None:
+        """Release the SAPIEN scene and give the render system back to the pool."""
+        self._robot = None
+        self._drop_world()
+        render, self._render = self._render, None
+        if render is not None:
+            _RENDER_POOL.append(render)
+
     def _new_scene(self) -> Any:
         """A fresh SAPIEN scene: PhysX CPU physics (+ the renderer when cfg.render)."""
         c = self.cfg
@@ -321,18 +308,14 @@ class SapienRobot:
         if world is not None:
             world.clear()
 
-    def _reset_world(self) -> None:
-        """A new, empty world with the arm at home (gripper open); sim_time restarts at 0."""
+    def _new_world(self) -> None:
+        """A new, empty PhysX scene (the previous one's entities removed)."""
         self._drop_world()
-        self._cameras = {}
-        self._objects, self._object_ids = {}, {}
-        self._body_names, self._body_materials = {}, {}
-        self._entity_body: dict[int, int] = {}  # SAPIEN per-scene entity id -> body id
-        self._steps = 0
-        scene = self._new_scene()
-        self._world = scene
+        self._entity_body = {}
+        self._world = self._new_scene()
 
-        loader = scene.create_urdf_loader()
+    def _load_arm(self) -> tuple[Any, dict[str, Any], dict[str, Any]]:
+        loader = self._world.create_urdf_loader()
         loader.fix_root_link = True
         try:
             builders, actors, _ = loader.parse(self._urdf)
@@ -349,12 +332,10 @@ class SapienRobot:
         self._robot = robot
         joints = {j.name: j for j in robot.get_active_joints()}
         links = {lk.name: lk for lk in robot.get_links()}
-        missing = [n for n in ARM_JOINTS + FINGER_JOINTS if n not in joints] + [
-            n for n in [HAND_LINK, *FINGER_LINKS] if n not in links
-        ]
-        if missing:
-            raise RobotError(f"sapien robot: {self._urdf!r} has no joint/link {', '.join(missing)}",
-                             "use a Franka Panda URDF (pybullet_data franka_panda/panda.urdf)")
+        return robot, joints, links
+
+    def _bind_arm(self, joints: dict[str, Any], links: dict[str, Any]) -> None:
+        robot = self._robot
         active = [j.name for j in robot.get_active_joints()]
         self._arm_q = [active.index(n) for n in ARM_JOINTS]
         self._finger_q_idx = [active.index(n) for n in FINGER_JOINTS]
@@ -371,18 +352,31 @@ class SapienRobot:
                 groups = list(shape.get_collision_groups())
                 groups[2] |= SELF_COLLISION_BIT
                 shape.set_collision_groups(groups)
-        self._body_names[ROBOT_ID] = "robot"
         self._robot_entity_ids = [lk.entity.per_scene_id for lk in robot.get_links()]
-        self._body_materials[ROBOT_ID] = "diffuse"
 
-        if self._arm_model is None:  # geometry is measured once, from the freshly loaded URDF
-            robot.set_qpos(np.zeros(len(active)))
-            self._arm_model = self._measure_arm(joints)
-            self.arm = self._arm_model
+    def _joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Limits as the URDF writes them (float64, as PyBullet and pinocchio read them); PhysX
+        keeps float32 copies (within 1e-7 rad), used only for joints the file gives no limits."""
+        urdf_limits = _urdf_joint_limits(self._urdf)
+        limits = np.array([urdf_limits.get(n, j.get_limits()[0]) for n, j in zip(ARM_JOINTS, self._arm_joints)], float)
+        return limits[:, 0].copy(), limits[:, 1].copy()
 
+    def _gripper_hulls(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
+        """SAPIEN's (PhysX) convex hulls of the finger and hand meshes in ``panda_hand``, at the zero configuration."""
+        self._robot.set_qpos(np.zeros(len(self._robot.get_active_joints())))
+        hand_T_world = _to_pose(self._hand.entity_pose).inverse()
+
+        def hull(link: Any) -> np.ndarray:
+            world = _to_pose(link.entity_pose)
+            pts = [world.apply(_shape_vertices(s)) for s in link.collision_shapes]
+            return hand_T_world.apply(np.vstack(pts))
+
+        left, right = (hull(lk) for lk in self._finger_links)
+        return left, right, hull(self._hand), 0.0, 0.0
+
+    def _configure_arm(self, finger_upper: float) -> None:
         self._friction_ref = ObjectSpec.friction  # no scene yet: the spec's default object friction
         self._set_robot_materials()
-        finger_upper = self._finger_q(self.cfg.opening_width)
         for j in self._finger_joints:
             j.set_limits([[0.0, finger_upper]])
             j.set_drive_properties(self.cfg.gripper_stiffness, self.cfg.gripper_damping,
@@ -390,14 +384,14 @@ class SapienRobot:
         for j, effort in zip(self._arm_joints, self.cfg.joint_forces):
             j.set_drive_properties(self.cfg.joint_stiffness, self.cfg.joint_damping, float(effort), "force")
             j.set_friction(0.0)
-        home = np.asarray(self.cfg.home, float)
-        qpos = np.zeros(len(active))
+
+    def _reset_arm(self, home: np.ndarray, finger_q: float) -> None:
+        n = len(self._robot.get_active_joints())
+        qpos = np.zeros(n)
         qpos[self._arm_q] = home
-        qpos[self._finger_q_idx] = finger_upper
-        robot.set_qpos(qpos)
-        robot.set_qvel(np.zeros(len(active)))
-        self._command_arm(home, np.zeros(7))
-        self._command_fingers(finger_upper)
+        qpos[self._finger_q_idx] = finger_q
+        self._robot.set_qpos(qpos)
+        self._robot.set_qvel(np.zeros(n))
 
     def _set_robot_materials(self) -> None:
         """Finger pads ``finger_friction``, the other arm links ``robot_friction`` (PyBullet's
@@ -407,96 +401,6 @@ class SapienRobot:
         for lk in self._robot.get_links():
             for shape in lk.collision_shapes:
                 shape.set_physical_material(pad if lk.name in fingers else link)
-
-    def _measure_arm(self, joints: dict[str, Any]) -> ArmModel:
-        """Build the ArmModel: limits from the URDF, tool frame and gripper from the finger/hand hulls.
-
-        The same measurement as the PyBullet backend's, on SAPIEN's (PhysX) convex hulls of
-        the same collision meshes, at the zero configuration.
-        """
-        # Limits as the URDF writes them (float64, as PyBullet and pinocchio read them);
-        # PhysX keeps float32 copies (within 1e-7 rad).
-        urdf_limits = _urdf_joint_limits(self._urdf)
-        limits = np.array([urdf_limits.get(n, joints[n].get_limits()[0]) for n in ARM_JOINTS], float)
-        lower, upper = limits[:, 0].copy(), limits[:, 1].copy()
-        home = np.asarray(self.cfg.home, float)
-        if np.any(home < lower) or np.any(home > upper):
-            raise RobotError(
-                f"sapien robot: home {home.tolist()} is outside the joint limits "
-                f"[{lower.round(4).tolist()}, {upper.round(4).tolist()}]",
-                "fix robot.home",
-            )
-        hand_T_world = _to_pose(self._hand.entity_pose).inverse()
-
-        def hull(link: Any) -> np.ndarray:
-            world = _to_pose(link.entity_pose)
-            pts = [world.apply(_shape_vertices(s)) for s in link.collision_shapes]
-            return hand_T_world.apply(np.vstack(pts))
-
-        left, right = (hull(lk) for lk in self._finger_links)
-        palm = hull(self._hand)
-        q_left = q_right = 0.0  # measured at the zero configuration
-
-        # The inner faces: the left finger (+y) faces -y, the right finger faces +y.
-        y_in_left, y_in_right = left[:, 1].min(), right[:, 1].max()
-        pad_l = left[left[:, 1] < y_in_left + PAD_TOLERANCE]
-        pad_r = right[right[:, 1] > y_in_right - PAD_TOLERANCE]
-        z_lo = max(pad_l[:, 2].min(), pad_r[:, 2].min())
-        z_hi = min(pad_l[:, 2].max(), pad_r[:, 2].max())
-        closing_point = np.array(
-            [
-                0.5 * (0.5 * (pad_l[:, 0].min() + pad_l[:, 0].max()) + 0.5 * (pad_r[:, 0].min() + pad_r[:, 0].max())),
-                0.5 * (y_in_left + y_in_right),
-                0.5 * (z_lo + z_hi),
-            ]
-        )
-        # Width between the pads = q_left + q_right + this (-0.27 mm for the stock Panda).
-        self._width_offset = float((y_in_left - y_in_right) - (q_left + q_right))
-        self._tool_offset = Pose(np.eye(3), closing_point, HAND_LINK, "tool")
-        tip = np.vstack([left, right])[:, 2].max()
-        self._pad_span = (float(z_lo), float(z_hi))
-        gripper = GripperParams(
-            opening_width=self.cfg.opening_width,
-            closing_width=self.cfg.closing_width,
-            finger_width=float(np.ptp(left[:, 0])),
-            finger_thickness=float(np.ptp(left[:, 1])),
-            finger_height=float(tip - palm[:, 2].max()),
-            closing_point_to_tip=float(tip - closing_point[2]),
-            palm_width=float(np.ptp(palm[:, 1])),
-            palm_height=float(np.ptp(palm[:, 2])),
-            palm_depth=float(np.ptp(palm[:, 0])),
-        )
-        return ArmModel(
-            urdf_path=self._urdf,
-            joint_names=list(ARM_JOINTS),
-            lower=lower,
-            upper=upper,
-            home=home.copy(),
-            ee_link=HAND_LINK,
-            tool_offset=self._tool_offset,
-            gripper=gripper,
-        )
-
-    def load_scene(self, scene: SceneSpec) -> None:
-        """Build the table, the bin and the objects of ``scene`` (world frame) in a fresh
-        PhysX scene, with the arm at home and the gripper open; the objects then settle for
-        ``load_settle_time`` s of simulated time and ``sim_time`` restarts at 0.
-
-        On an error (:class:`RobotError`, naming the object and the fix) the world is left
-        empty (arm at home, no scene), never half built.
-        """
-        self._check_open()
-        self._scene_spec = None
-        try:
-            self._reset_world()
-            self._build_scene(scene)
-        except BaseException:
-            self._scene_spec = None
-            self._reset_world()
-            raise
-        self._scene_spec = scene
-        self._step_n(int(round(self.cfg.load_settle_time / self.cfg.time_step)))
-        self._steps = 0
 
     def _material(self, friction: float) -> Any:
         """The PhysX material of a surface of ``friction`` (static = dynamic, Bullet's sense:
@@ -575,90 +479,44 @@ class SapienRobot:
         self._world.add_entity(entity)
         return entity
 
-    def _build_scene(self, scene: SceneSpec) -> None:
-        """Create the table, bin and object bodies of ``scene`` in the (empty) world."""
-        t = scene.table
-        if len(t.size) != 2 or len(t.center) != 2 or min(t.size) <= 0 or t.thickness <= 0:
-            raise SceneLoadError(f"scene {scene.name!r}: table size {t.size}, center {t.center}, "
-                                 f"thickness {t.thickness} are not a valid block", "use positive sizes in m")
+    # ------------------------------------------------------------------------------------
+    # scene bodies
+    # ------------------------------------------------------------------------------------
+    def _prepare_scene(self, scene: SceneSpec) -> None:
         # The reference of the friction combination (physx_friction): the objects' mean friction,
         # exact when they share one (every generated and thesis scene); the table's without objects.
         frictions = [float(o.friction) for o in scene.objects]
-        self._friction_ref = float(np.mean(frictions)) if frictions else float(t.friction)
+        self._friction_ref = float(np.mean(frictions)) if frictions else float(scene.table.friction)
         self._set_robot_materials()
-        half = [t.size[0] / 2, t.size[1] / 2, t.thickness / 2]
+
+    def _make_table(self, table: TableSpec, half: list[float], centre: list[float]) -> Any:
         b = self._world.create_actor_builder()
-        b.add_box_collision(half_size=half, material=self._material(t.friction))
+        b.add_box_collision(half_size=half, material=self._material(table.friction))
         shapes = []
         if self.cfg.render:
-            tex = self._texture("table", list(t.color), max(t.size))
-            shapes.append(self._box_shape(half, self._render_material(list(t.color), tex), tex, max(t.size)))
+            tex = self._texture("table", list(table.color), max(table.size))
+            shapes.append(self._box_shape(half, self._render_material(list(table.color), tex), tex, max(table.size)))
         b.set_physx_body_type("static")
-        b.set_initial_pose(sapien.Pose([t.center[0], t.center[1], t.height - t.thickness / 2]))
-        table = self._build(b, "table", shapes)
-        self._register(table, TABLE_ID, "table", t.material)
-        self._register(self._make_bin(scene), BIN_ID, "bin", "diffuse")
+        b.set_initial_pose(sapien.Pose(centre))
+        return self._build(b, "table", shapes)
 
-        for k, obj in enumerate(scene.objects):
-            if obj.name in self._objects or obj.name in RESERVED:
-                raise SceneLoadError(f"scene {scene.name!r}: object name {obj.name!r} is used twice or reserved",
-                                     "give every object a unique name")
-            entity = self._make_object(obj)
-            self._objects[obj.name] = entity
-            self._object_ids[obj.name] = FIRST_OBJECT_ID + k
-            self._register(entity, FIRST_OBJECT_ID + k, obj.name, obj.material)
-
-    def _register(self, entity: Any, body_id: int, name: str, material: str) -> None:
-        """Record a body's id, scene name and material tag (for segmentation and materials)."""
-        self._body_names[body_id] = name
-        self._body_materials[body_id] = material
-        entity.name = name
-        self._entity_body[entity.per_scene_id] = body_id
-
-    def _make_bin(self, scene: SceneSpec) -> Any:
-        """A static open box: a floor and four walls, rim at ``rim_height`` (one body)."""
-        bs = scene.bin
-        sx, sy, depth = bs.size
-        w = bs.wall
-        if w <= 0 or sx <= 2 * w or sy <= 2 * w or depth <= w:
-            raise SceneLoadError(f"scene {scene.name!r}: bin size {bs.size} with wall {w} m is not an open box")
-        h = depth - w  # wall height above the floor
-        zc = bs.rim_height - h / 2
-        halves = [
-            [sx / 2, sy / 2, w / 2],  # floor
-            [w / 2, sy / 2, h / 2],  # -x / +x walls
-            [w / 2, sy / 2, h / 2],
-            [sx / 2 - w, w / 2, h / 2],  # -y / +y walls (between the x walls)
-            [sx / 2 - w, w / 2, h / 2],
-        ]
-        centres = [
-            [0, 0, bs.rim_height - depth + w / 2],
-            [-(sx - w) / 2, 0, zc],
-            [(sx - w) / 2, 0, zc],
-            [0, -(sy - w) / 2, zc],
-            [0, (sy - w) / 2, zc],
-        ]
+    def _make_bin(self, spec: BinSpec, halves: list[list[float]], centres: list[list[float]]) -> Any:
+        """A static open box: a floor and four walls (one body of five boxes)."""
         b = self._world.create_actor_builder()
         mat = self._material(self.cfg.bin_friction)  # BinSpec has no friction: PyBullet's (Bullet's default)
-        tex = self._texture("bin", list(bs.color), max(bs.size))
-        vis = self._render_material(list(bs.color), tex) if self.cfg.render else None
+        tex = self._texture("bin", list(spec.color), max(spec.size))
+        vis = self._render_material(list(spec.color), tex) if self.cfg.render else None
         shapes = []
         for k, (half, centre) in enumerate(zip(halves, centres)):
             pose = sapien.Pose([float(v) for v in centre])
             b.add_box_collision(pose=pose, half_size=half, material=mat)
             if vis is not None:  # each part its own place in the image (shift), so the walls differ
-                shapes.append(self._box_shape(half, vis, tex, max(bs.size), pose, shift=0.37 * k))
+                shapes.append(self._box_shape(half, vis, tex, max(spec.size), pose, shift=0.37 * k))
         b.set_physx_body_type("static")
-        b.set_initial_pose(sapien.Pose([bs.center[0], bs.center[1], 0.0]))
+        b.set_initial_pose(sapien.Pose([spec.center[0], spec.center[1], 0.0]))
         return self._build(b, "bin", shapes)
 
-    def _make_object(self, obj: ObjectSpec) -> Any:
-        """One dynamic body from an ObjectSpec; its frame is the centre of its bounding box."""
-        size = [float(s) for s in obj.size]
-        if len(size) != 3 or min(size) <= 0:
-            raise SceneLoadError(f"object {obj.name!r}: size {obj.size} must be 3 positive lengths (m)")
-        if obj.mass <= 0:
-            raise SceneLoadError(f"object {obj.name!r}: mass {obj.mass} kg must be positive")
+    def _make_object(self, obj: ObjectSpec, size: list[float], mesh: str) -> Any:
         b = self._world.create_actor_builder()
         mat = self._material(obj.friction)
         # Meshes keep their flat colour: their files' texture coordinates (if any) are not ours.
@@ -672,38 +530,22 @@ class SapienRobot:
                 if vis is not None:
                     shapes.append(self._box_shape(half, vis, tex, max(size)))
             elif obj.shape == "cylinder":
-                if abs(size[0] - size[1]) > 1e-9:
-                    raise SceneLoadError(
-                        f"object {obj.name!r}: a cylinder's size is (diameter, diameter, height), got {obj.size}",
-                        "give the same diameter twice",
-                    )
                 # SAPIEN's cylinders lie along their x axis: turn x onto z.
                 axis = sapien.Pose(q=[math.sqrt(0.5), 0.0, -math.sqrt(0.5), 0.0])
                 b.add_cylinder_collision(pose=axis, radius=size[0] / 2, half_length=size[2] / 2, material=mat)
                 if vis is not None:
                     shapes.append(self._cylinder_shape(size[0] / 2, size[2] / 2, vis, tex, max(size), axis))
-            elif obj.shape == "mesh":
-                path = os.path.abspath(obj.mesh) if obj.mesh else ""
-                if not obj.mesh or not os.path.isfile(path):
-                    raise SceneLoadError(
-                        f"object {obj.name!r}: mesh file {obj.mesh!r} does not exist"
-                        + (f" (resolved to {path})" if obj.mesh else ""),
-                        "set the object's `mesh` to an existing .obj/.stl file",
-                    )
+            else:  # mesh
                 # Centre the body frame on the scaled hull's bounding box (the spec's `position`).
-                probe = sapien.physx.PhysxCollisionShapeConvexMesh(path, size, mat)
+                probe = sapien.physx.PhysxCollisionShapeConvexMesh(mesh, size, mat)
                 verts = np.asarray(probe.get_vertices(), float) * np.asarray(size)
                 offset = sapien.Pose([float(-(a + c) / 2) for a, c in zip(verts.min(0), verts.max(0))])
-                b.add_convex_collision_from_file(path, pose=offset, scale=size, material=mat)
+                b.add_convex_collision_from_file(mesh, pose=offset, scale=size, material=mat)
                 if vis is not None:
-                    b.add_visual_from_file(path, pose=offset, scale=size, material=vis)
-            else:
-                raise SceneLoadError(f"object {obj.name!r}: unknown shape {obj.shape!r}", "use box, cylinder or mesh")
+                    b.add_visual_from_file(mesh, pose=offset, scale=size, material=vis)
             b.set_physx_body_type("dynamic")
             b.set_initial_pose(_to_sapien(Pose.from_rpy(obj.position, obj.rpy)))
             entity = self._build(b, obj.name, shapes)
-        except SceneLoadError:
-            raise
         except Exception as exc:  # SAPIEN raises RuntimeError for unreadable meshes
             raise SceneLoadError(f"object {obj.name!r}: SAPIEN could not build its {obj.shape} shape: {exc}",
                                  "check the object's shape, size and mesh file") from exc
@@ -713,6 +555,13 @@ class SapienRobot:
         body.set_mass(float(obj.mass))
         body.set_inertia(np.asarray(body.inertia, float) * ratio)
         return entity
+
+    def _body_id(self, handle: Any, index: int, name: str) -> int:
+        """The body's place (robot 0, table 1, bin 2, objects 3..); the entity is named and mapped to it."""
+        if index != ROBOT_ID:  # the arm's links are mapped by render (_robot_entity_ids)
+            handle.name = name
+            self._entity_body[handle.per_scene_id] = index
+        return index
 
     @staticmethod
     def _rigid(entity: Any) -> Any:
@@ -732,119 +581,58 @@ class SapienRobot:
         for j in self._finger_joints:
             j.set_drive_target(float(q_finger))
 
-    def _step_n(self, n: int) -> None:
-        """``n`` physics steps with the current drive targets, then drop the objects that fell off."""
-        for _ in range(max(int(n), 0)):
+    def _simulate(self, n: int) -> None:
+        for _ in range(n):
             self._world.step()
-        self._steps += max(int(n), 0)
-        self._drop_fallen()
-
-    def _drop_fallen(self) -> None:
-        """Remove objects that fell off the table (they are no longer in the scene)."""
-        if self._scene_spec is None:
-            return
-        floor = self._scene_spec.table.height - self.cfg.remove_below
-        for name, entity in list(self._objects.items()):
-            if float(entity.pose.p[2]) < floor:
-                log.info("object %s fell below z=%.3f m and leaves the scene", name, floor)
-                self._world.remove_entity(entity)
-                del self._objects[name]
-                body_id = self._object_ids.pop(name)
-                self._body_names.pop(body_id, None)
-                self._body_materials.pop(body_id, None)
-
-    def step(self, duration: float) -> None:
-        """Advance the simulation by ``duration`` s (rounded to whole steps) with the current commands."""
-        self._check_open()
-        self._step_n(int(round(max(duration, 0.0) / self.cfg.time_step)))
-
-    @property
-    def sim_time(self) -> float:
-        """Simulated seconds since the last ``load_scene`` (or since start-up)."""
-        return self._steps * self.cfg.time_step
 
     def _qpos(self) -> np.ndarray:
         return np.asarray(self._robot.get_qpos(), float)
 
-    def joint_positions(self) -> np.ndarray:
-        """Current arm joint values (rad), in ``arm.joint_names`` order, shape (7,)."""
-        self._check_open()
+    def _arm_positions(self) -> np.ndarray:
         return self._qpos()[self._arm_q]
 
-    def tool_pose(self) -> Pose:
-        """Current tool-frame pose (``world`` <- ``tool``): hand link frame composed with ``arm.tool_offset``."""
-        self._check_open()
-        return _to_pose(self._hand.entity_pose, "world", HAND_LINK) @ self._tool_offset
+    def _finger_positions(self) -> np.ndarray:
+        return self._qpos()[self._finger_q_idx]
 
-    def execute_trajectory(self, waypoints: np.ndarray, duration: float) -> TrajectoryResult:
-        """Follow (K, 7) joint waypoints (rad) from the current configuration over ``duration`` s.
+    def _hand_pose(self) -> Pose:
+        return _to_pose(self._hand.entity_pose, "world", HAND_LINK)
 
-        The path is piecewise linear in joint space through the waypoints, timed by one
-        minimum-jerk profile over its whole length (smooth start and stop, no stop at the
-        waypoints); the joint drives track it with velocity feed-forward. When ``duration``
-        would exceed ``max_joint_velocity`` it is lengthened (said in ``message``). After the
-        nominal time the last waypoint is held for at most ``settle_timeout`` s until the
-        error is within ``reach_tolerance``. The gripper keeps its command; objects react
-        physically. ``final_error`` is max |q - q_goal| (rad) and ``duration`` the simulated
-        time used (s).
-        """
-        self._check_open()
-        wp = checked_waypoints(waypoints, self.arm, "sapien")
-        return follow_joint_path(
-            self.joint_positions(), wp, duration, self.cfg.time_step, self.cfg.max_joint_velocity,
-            self.cfg.reach_tolerance, self.cfg.settle_timeout, self._command_arm, lambda: self._step_n(1),
-            self.joint_positions,
-        )
-
-    # ------------------------------------------------------------------------------------
-    # gripper
-    # ------------------------------------------------------------------------------------
-    def _finger_q(self, width: float) -> float:
-        """Finger joint value (m, each finger) that puts the pads ``width`` (m) apart."""
-        return float(max((width - self._width_offset) / 2.0, 0.0))
-
-    def gripper_width(self) -> float:
-        """Current distance between the finger pads (m)."""
-        self._check_open()
-        q = self._qpos()[self._finger_q_idx]
-        return float(q[0] + q[1] + self._width_offset)
-
-    def set_gripper(self, width: float) -> float:
-        """Move the fingers towards ``width`` (m, clipped to [0, opening_width]); return the width reached.
-
-        Each finger's drive target ramps towards the goal at ``gripper_velocity`` and the
-        drive pushes with at most ``gripper_force``; physics steps until the fingers stop or
-        ``gripper_timeout``. Closing on an object stops at the object, so the width returned
-        is then larger than the one asked. The arm holds its last command meanwhile.
-        """
-        self._check_open()
-        target = float(np.clip(width, 0.0, self.cfg.opening_width))
+    def _drive_fingers(self, target: float, opening: bool) -> Callable[[], bool]:
+        """Each finger's drive target ramps towards the goal at ``gripper_velocity`` (one step of the
+        ramp before each physics step); the drive pushes with at most ``gripper_force``."""
         goal_q = self._finger_q(target)
-        dt = self.cfg.time_step
-        max_steps = int(round(self.cfg.gripper_timeout / dt))
-        ramp = self.cfg.gripper_velocity * dt
+        ramp = self.cfg.gripper_velocity * self.cfg.time_step
         q_cmd = float(np.mean(self._qpos()[self._finger_q_idx]))
-        still, prev = 0, self.gripper_width()
-        for k in range(max_steps):
+
+        def advance() -> bool:
+            nonlocal q_cmd
             q_cmd = q_cmd + float(np.clip(goal_q - q_cmd, -ramp, ramp))
             self._command_fingers(q_cmd)
-            self._step_n(1)
-            w = self.gripper_width()
-            # Settled: within 0.1 mm of the target, or not moving (blocked by an object) for 50 ms.
-            still = still + 1 if abs(w - prev) < 2e-5 else 0
-            prev = w
-            if k > 10 and q_cmd == goal_q and (abs(w - target) < 1e-4 or still * dt >= 0.05):
-                break
-        return self.gripper_width()
+            return q_cmd == goal_q
+
+        return advance
 
     # ------------------------------------------------------------------------------------
-    # state and rendering
+    # objects
     # ------------------------------------------------------------------------------------
-    @property
-    def scene(self) -> SceneSpec | None:
-        """The loaded scene spec (materials, sizes, ...), or None before ``load_scene``."""
-        return self._scene_spec
+    def _object_pose(self, handle: Any, name: str) -> Pose:
+        return _to_pose(handle.pose, "world", name)
 
+    def _object_height(self, handle: Any) -> float:
+        return float(handle.pose.p[2])
+
+    def _place_object(self, handle: Any, pose: Pose) -> None:
+        handle.set_pose(_to_sapien(pose))
+        body = self._rigid(handle)
+        body.set_linear_velocity([0.0, 0.0, 0.0])
+        body.set_angular_velocity([0.0, 0.0, 0.0])
+
+    def _remove_object(self, handle: Any) -> None:
+        self._world.remove_entity(handle)
+
+    # ------------------------------------------------------------------------------------
+    # engine-level access and rendering
+    # ------------------------------------------------------------------------------------
     @property
     def sapien_scene(self) -> Any:
         """The current ``sapien.Scene`` (for engine-level tools and tests; replaced by load_scene)."""
@@ -859,32 +647,7 @@ class SapienRobot:
 
     def object_entity(self, name: str) -> Any:
         """The ``sapien.Entity`` of the scene object ``name``."""
-        try:
-            return self._objects[name]
-        except KeyError:
-            raise RobotError(f"sapien robot: no object {name!r} in the scene; objects: {sorted(self._objects)}") from None
-
-    def object_specs(self) -> dict[str, ObjectSpec]:
-        """The specs (shape, size, ``material`` tag, ...) of the objects still in the scene, by name."""
-        if self._scene_spec is None:
-            return {}
-        return {o.name: o for o in self._scene_spec.objects if o.name in self._objects}
-
-    def object_poses(self) -> dict[str, Pose]:
-        """Ground-truth poses (``world`` <- object, child = object name) of the objects still in the scene."""
-        self._check_open()
-        return {name: _to_pose(e.pose, "world", name) for name, e in self._objects.items()}
-
-    def set_object_pose(self, name: str, pose: Pose) -> None:
-        """Place object ``name`` at ``pose`` (``world`` <- object) with zero velocity."""
-        self._check_open()
-        if name not in self._objects:
-            raise RobotError(f"sapien robot: no object {name!r} in the scene; objects: {sorted(self._objects)}")
-        entity = self._objects[name]
-        entity.set_pose(_to_sapien(pose))
-        body = self._rigid(entity)
-        body.set_linear_velocity([0.0, 0.0, 0.0])
-        body.set_angular_velocity([0.0, 0.0, 0.0])
+        return self.object_handle(name)
 
     def _camera(self, width: int, height: int) -> Any:
         """The scene's camera component of that image size (created once per scene and size)."""
@@ -929,8 +692,7 @@ class SapienRobot:
         miss = (labels < 0) | (np.asarray(position[..., 3]) >= 1.0) | (depth < near) | (depth > far)
         depth[miss] = np.nan
         labels[miss] = -1
-        names = {int(b): self._body_names[int(b)] for b in np.unique(labels) if int(b) in self._body_names}
-        materials = {b: self._body_materials.get(b, "diffuse") for b in names}
+        names, materials = self._labels(labels)
         return RenderedFrame(rgb, depth, labels, names, camera, materials)
 
     def _segmentation_lut(self) -> np.ndarray:
@@ -946,34 +708,3 @@ class SapienRobot:
         for eid, b in ids.items():
             lut[eid] = b
         return lut
-
-    # ------------------------------------------------------------------------------------
-    # life cycle
-    # ------------------------------------------------------------------------------------
-    def _check_open(self) -> None:
-        if self._closed:
-            raise RobotError("sapien robot: the backend is closed", "create a new one")
-
-    def close(self) -> None:
-        """Release the SAPIEN scene and give the render system back to the pool (idempotent)."""
-        if self._closed:
-            return
-        self._closed = True
-        self._objects = {}
-        self._robot = None
-        self._drop_world()
-        render, self._render = self._render, None
-        if render is not None:
-            _RENDER_POOL.append(render)
-
-    def __del__(self) -> None:
-        try:
-            self.close()
-        except Exception:  # interpreter shutdown: the engine may be gone already
-            pass
-
-    def __enter__(self) -> SapienRobot:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()

@@ -9,7 +9,7 @@ adds ``(ik_unfeasible_grasp o)`` / ``(ik_unfeasible_dir o d)`` (Sec. 3.5) and re
   between the fingers and stays in the hand when they open (it then spoils every later
   grasp). The object's extent along the grasp's closing direction (tool y) is the 2nd-98th
   percentile span of its segment points (a hull grows with every flying pixel); grasps wider
-  than the opening minus ``loop.grasp_width_margin`` are rejected.
+  than the opening minus ``loop.grasp_width_margin`` are rejected (0 turns the check off).
 * Grip depth: the grasp's fingertips are kept above the top of the object's supports (Sec.
   5.2); when a wrong ``on`` (an over-segmented object's pieces overlap) raises them to the
   object's own top, the gripper closes on air, again and again. Grasps whose fingers would
@@ -56,11 +56,11 @@ class PhysicalChecks:
     def __init__(self, inner: Any, gripper: GripperParams, grasp_width_margin: float,
                  push_tipping_friction: float, min_grip_depth: float = 0.01) -> None:
         """``inner``: the reachability plugin; ``gripper``: the arm's gripper (m);
-        ``grasp_width_margin`` (m), ``push_tipping_friction`` (-, 0: off) and ``min_grip_depth``
+        ``grasp_width_margin`` (m, 0: off), ``push_tipping_friction`` (-, 0: off) and ``min_grip_depth``
         (m, 0: off): see the module."""
         self.inner = inner
         self.gripper = gripper
-        self.max_width = float(gripper.opening_width - grasp_width_margin)
+        self.max_width = float(gripper.opening_width - grasp_width_margin) if grasp_width_margin > 0 else 0.0  # 0: off
         self.friction = float(push_tipping_friction)
         self.min_grip_depth = float(min_grip_depth)
         self.allow_tipping = False

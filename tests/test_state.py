@@ -344,7 +344,7 @@ def test_a_stacked_box_beside_a_box_as_tall_as_its_support_is_grasped_from_highe
         tip_z = (tip.translation + cfg.gripper.closing_point_to_tip * tip.rotation[:, 2])[2]
         return {f[1] for f in facts_of(res, "block_grasp") if f[2] == "o2"}, tip_z
 
-    blockers, tip_z = top_grasp(StateConfig(raised_grasp_min_hold=None))
+    blockers, tip_z = top_grasp(StateConfig(raised_grasp_min_hold=0.0))
     assert blockers == {"o0"} and tip_z == pytest.approx(0.065, abs=1e-6)
     blockers, tip_z = top_grasp(StateConfig())
     assert not blockers and tip_z == pytest.approx(0.06 + 0.02, abs=1e-6)

@@ -127,7 +127,7 @@ def test_grasp_depth_keeps_the_fingertips_above_the_table():
     g = GripperParams()
     tip = grasp_pose(o, TABLE, StateConfig()).translation[2] - g.closing_point_to_tip  # tool z points down
     assert tip == pytest.approx(0.005)  # tip_clearance above the table
-    thesis = grasp_pose(o, TABLE, StateConfig(tip_clearance=None))
+    thesis = grasp_pose(o, TABLE, StateConfig(tip_clearance=0.0))
     assert thesis.translation[2] == pytest.approx(0.03 - 0.0225)
     # a stacked object: the tips stay above the top of its support
     support = grasp_pose(o, TABLE, StateConfig(), support=0.02)

@@ -65,7 +65,7 @@ def reference_state(objs, table, checker, cfg: StateConfig):
 
     for a in range(len(objs)):  # the documented raise: over lower blockers, if enough is left to hold
         low = blockers(a, grasps[a], set(sup[a]))
-        if low and cfg.raised_grasp_min_hold is not None:
+        if low and cfg.raised_grasp_min_hold > 0 and cfg.tip_clearance > 0:
             floor = max(objs[b].top_height for b in low) + cfg.grasp_clearance
             raised = grasp_pose(objs[a], table, cfg, max(height[a], floor - cfg.tip_clearance))
             tip_h = (raised.translation + cfg.gripper.closing_point_to_tip * raised.rotation[:, 2])[2] - TABLE_Z

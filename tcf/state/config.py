@@ -22,28 +22,22 @@ class StateConfig:
 
     # --- block_grasp (Sec. 4.4.2, Alg. 3) ---------------------------------------------------
     grasp_clearance: float = 0.02  # a grasp is blocked when the open gripper is closer than this to an object (m)
-    # Beyond Alg. 3: a grasp blocked only by neighbours lower than the object is raised so the
-    # fingertips clear their tops by grasp_clearance, if the fingers then still hold this much of
-    # the object (m). A stacked box beside a box as tall as its support was never graspable: on
-    # SAPIEN's default scene (seed 0) that left the stack deadlocked. None: the thesis rule.
-    raised_grasp_min_hold: float | None = 0.015
+    # Rule (docs/rules.md): a grasp blocked only by lower neighbours is raised over them if the fingers still
+    # hold this much (m); a stack beside a box as tall as its support deadlocked SAPIEN's default scene. 0: Alg. 3.
+    raised_grasp_min_hold: float = 0.015
 
     # --- block_push and push lengths (Sec. 4.4.4, Alg. 4) -----------------------------------
     push_step: float = 0.03  # rho: the object is translated by this much per test (m)
-    max_push_length: float = 0.45  # give up after this far (m); the thesis gives no bound
-    # Pushes are at least one step long: a 0 m push (object already graspable) would let the
-    # planner "unblock" others without moving anything (the push effects of Sec. 3.4.3).
+    max_push_length: float = 0.45  # give up after this far (m); the thesis gives no bound (Alg. 4's loop would not end)
+    # Rule: pushes are at least this many steps long; a 0 m push of a graspable object would "unblock"
+    # others without moving anything (Sec. 3.4.3's push effects). 0: Alg. 4 (push until graspable, maybe 0 steps).
     min_push_steps: int = 1
-    # Beyond Alg. 4: the moved object is tested with its hull eroded by this much (m) on its sides,
-    # so a neighbour it only brushes does not block it. Perceived hulls of touching objects overlap
-    # by a few mm (edge noise): tested as perceived, every push of either, even sliding along the
-    # shared face, collides at once and two touching objects deadlock each other. 0: the thesis rule.
+    # Rule: the pushed object's sides are eroded by this (m), so a neighbour it only touches does not
+    # block it; Alg. 4 as written deadlocked every touching pair (their perceived hulls overlap). 0: Alg. 4.
     push_contact_tolerance: float = 0.005
-    # Beyond Alg. 4: the closed gripper is also tested along its approach, from the pushing pose to
-    # the object (pushing_distance - the fingers' front extent), every this many metres. Alg. 4 tests
-    # the pushing pose only, so an object standing in that gap, e.g. touching the pushed one's rear,
-    # did not block the push, and the gripper shoved both (Fig. 7.2): on the default scene a box
-    # with a stack behind it was pushed, stack and all, five times. 0: the thesis rule.
+    # Rule: the closed gripper is also tested every this many m on its approach to the object; on the
+    # default scene a box with a stack behind it was pushed, stack and all, five times. 0: Alg. 4 (pushing
+    # pose only; also no shove fallback, tcf/loop.py decide_with_last_resorts).
     push_approach_step: float = 0.01
 
     # --- push cost (Sec. 3.4.3) -------------------------------------------------------------
@@ -60,25 +54,20 @@ class StateConfig:
     on_threshold: float = 100.0  # points at on_reference_density (thesis value)
     on_reference_density: float = 250_000.0  # points/m^2: Kinect v1 at ~1.1 m, one point per ~2 x 2 mm
     cloud_density: float | None = None  # points/m^2 of the projected clouds; None: estimate per object
-    on_margin: float = 0.003  # a point counts as inside a hull only this deep inside it (m): edge noise
-    # Besides the thesis's area test, (on i j) needs at least this share of P_i inside C_Pj. On
-    # simulated Kinect frames (16 clutter scenes, true segmentation) a few flying pixels stretch
-    # a hull over a neighbour: 4 false (on ..) with 11-32 % of the neighbour's points inside,
-    # true stacks 22-100 %. 0.15 drops half the false ones and no true one; 0 is the thesis rule.
+    # Rule: a point counts as inside a hull only this deep inside it (m), against edge noise. 0: Eq. 4.4.1.
+    on_margin: float = 0.003
+    # Rule: (on i j) also needs this share of P_i inside C_Pj; on 16 Kinect clutter scenes it dropped 2 of
+    # 4 false `on` (11-32 % inside) and no true one (22-100 %). 0: Eq. 4.4.1.
     on_min_fraction: float = 0.15
-    # (on i j) also needs i's points to stay above j's top: their 2nd-percentile height at least j's
-    # top (median top-point height) minus this (m). A touching taller neighbour's hull bleeds over i
-    # and gave (on i j), which raised i's grasp over its own top. On 16 Kinect + LCCP clutter scenes
-    # with a stack each, 0.003-0.01 drop one false `on` of 4 and no true one; 0 drops 2 true ones.
-    # None: the thesis rule only.
-    on_height_margin: float | None = 0.003
+    # Rule: (on i j) also needs i's low points no lower than j's top minus this (m); on 16 Kinect + LCCP
+    # stack scenes 3-10 mm dropped 1 false `on` of 4 and no true one. 0: Eq. 4.4.1.
+    on_height_margin: float = 0.003
 
     # --- grasp poses (Sec. 5.2) --------------------------------------------------------------
     closing_depth: float = 0.0225  # closing point below the top-surface centroid, along the approach (m)
     approach_distance: float = 0.10  # approach pose: the grasp pose this far back along the approach (m)
-    # A push's predicted grasp (checked for reach, Sec. 3.5) is placed this much further along the
-    # push than its length: pushed objects slide on (PyBullet clutter: 6 cm pushes moved objects
-    # 7.3-8.3 cm), and an object left just past the edge of the reach cannot be grasped or pulled back.
+    # Rule: a push's predicted grasp (checked for reach, Sec. 3.5) lies this much (m) past its length:
+    # on PyBullet clutter 6 cm pushes moved objects 7.3-8.3 cm. 0: the grasp at the push length.
     predicted_overshoot: float = 0.02
     lift_height: float = 0.30  # post-grasp / pre-push / post-push: this far up along the table normal (m)
     # Approach along the third principal direction of the top surface (thesis), unless it is
@@ -94,25 +83,20 @@ class StateConfig:
     # object narrower than the fingers' span would let them stick out on both sides (Fig. 5.4a).
     thin_object_width: float = 0.05
     push_palm_clearance: float = 0.005  # finger base (palm) this far above the pushed object's top (m)
-    # End of the push path. False: the closing point stops where the object has travelled
-    # ``length`` (its centroid at centroid + length * dir, where graspability was checked).
-    # True: the thesis's literal end point, the closing point at centroid + length * dir,
-    # which pushes the object further by its rear extent plus the fingers' front extent.
+    # Rule: false: the pushed object travels exactly the length Alg. 4 checked. true, the thesis's (the one
+    # switch whose thesis value is true): the closing point ends at centroid + length * dir (Sec. 5.1),
+    # which moves the object its rear extent + the fingers' front extent further.
     end_at_centroid: bool = False
 
     # --- both ---------------------------------------------------------------------------------
-    # Fingertips stay this far above the surface the object stands on (the table, or the top of
-    # the object it is on): a 2.25 cm closing depth with 4.5 cm fingers would put the tips below
-    # the table for objects lower than 4.5 cm. None: the thesis's fixed depths, unclamped.
-    tip_clearance: float | None = 0.005
+    # Rule: fingertips stay this far (m) above the surface the object stands on; the thesis's fixed 2.25 cm
+    # depth puts them under the table for objects lower than the fingers. 0: Sec. 5.1/5.2's fixed depths.
+    tip_clearance: float = 0.005
 
     gripper: GripperParams = field(default_factory=GripperParams)
-    # Where the tool frame sits on the fingers is the robot's, not a model choice: the robot moves
-    # its tool frame (the pads' closing point) to the poses planned here. True: with a robot at
-    # hand (tcf, tcf-bench, tcf-perceive on a capture) gripper.closing_point_to_tip is the robot's
-    # measured one (the Panda: 0.89 cm; the thesis's mid-finger 2.25 cm put every fingertip 1.4 cm
-    # lower than the robot did). The other gripper.* values stay the thesis's collision model.
-    # False: gripper.* as configured.
+    # Not a rule, the robot's fact (docs/rules.md): with a robot at hand, gripper.closing_point_to_tip is the
+    # robot's tool frame (the Panda's pads: 0.89 cm; the thesis's 2.25 cm put every fingertip 1.4 cm off).
+    # false: gripper.* as configured.
     tool_from_robot: bool = True
 
     def __post_init__(self) -> None:
@@ -132,8 +116,11 @@ class StateConfig:
                     "push_contact_tolerance", "predicted_overshoot", "push_approach_step"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")
-        if self.raised_grasp_min_hold is not None and not self.raised_grasp_min_hold > 0.0:
-            problems.append(f"state.raised_grasp_min_hold must be positive (m) or null (off), got {self.raised_grasp_min_hold}")
+        for key in ("raised_grasp_min_hold", "on_height_margin", "tip_clearance"):  # 0 is off, null is not
+            if getattr(self, key) is None:
+                problems.append(f"state.{key} is null; give 0 to turn it off (m)")
+            elif getattr(self, key) < 0.0:
+                problems.append(f"state.{key} must not be negative (m, 0: off), got {getattr(self, key)}")
         if not self.on_reference_density > 0.0 or (self.cloud_density is not None and not self.cloud_density > 0.0):
             problems.append("state.on_reference_density and state.cloud_density must be positive (points/m^2)")
         if problems:

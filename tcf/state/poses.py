@@ -95,7 +95,7 @@ def grasp_pose(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float 
     """The grasp pose (tool in ``world``) of ``obj`` where it is.
 
     ``support`` is the height (m, above the table) of the surface ``obj`` stands on: the
-    table (0) or the top of the object it is on. With ``cfg.tip_clearance`` set, the closing
+    table (0) or the top of the object it is on. With ``cfg.tip_clearance`` > 0, the closing
     depth shrinks so the fingertips stay that far above it.
     """
     g = cfg.gripper
@@ -108,7 +108,7 @@ def grasp_pose(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float 
     y = _cross(z, x)  # closing direction: orthogonal to the principal axis
     top = np.asarray(obj.top_centroid, float)
     depth = cfg.closing_depth
-    if cfg.tip_clearance is not None:
+    if cfg.tip_clearance > 0:
         cos_tilt = float(-(z @ table.normal))
         top_h = float(table.signed_distance(top[None])[0]) - support
         depth = min(depth, (top_h - cfg.tip_clearance) / cos_tilt - g.closing_point_to_tip)
@@ -187,7 +187,7 @@ def all_push_geometries(
     rears = -along.min(axis=0)
     g = cfg.gripper
     base_h = float(obj.top_height) + cfg.push_palm_clearance  # finger bases (palm bottom) above the top
-    if cfg.tip_clearance is not None:
+    if cfg.tip_clearance > 0:
         base_h = max(base_h, support + cfg.tip_clearance + g.finger_height)
     closing_h = base_h - g.finger_height + g.closing_point_to_tip
     ground = centroid - (centroid @ n + table.offset) * n

@@ -156,7 +156,7 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     # on[i, j]: P_j barely in C_Pi, P_i well inside C_Pj (and a fair share of it)
     on = (areas.T < th) & (areas > th) & (share >= cfg.on_min_fraction)
     np.fill_diagonal(on, False)
-    if cfg.on_height_margin is not None and np.any(on):
+    if cfg.on_height_margin > 0 and np.any(on):
         heights = [table.signed_distance(np.asarray(o.points, float).reshape(-1, 3)) for o in objects]
         low = np.array([np.percentile(h, 2.0) if len(h) else np.inf for h in heights])
         tops = np.array([np.median(table.signed_distance(np.asarray(o.top_points, float).reshape(-1, 3)))
@@ -298,7 +298,7 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
     object's grasp is the raised one (for Alg. 3, Alg. 4's graspability and the grasp action).
     """
     cfg = ws.cfg
-    if cfg.raised_grasp_min_hold is None or cfg.tip_clearance is None:
+    if not cfg.raised_grasp_min_hold > 0 or not cfg.tip_clearance > 0:
         return []
     raised = []
     for a, obj in enumerate(ws.objects):

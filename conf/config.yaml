@@ -1,5 +1,6 @@
 # tcf's primary config. Each group selects a registered plugin by name (see `tcf-plugins`);
 # `tcf --cfg job` prints the composed config, `tcf GROUP=NAME GROUP.KEY=VALUE` overrides it.
+# `rules=thesis` sets the thesis's literal rules, `rules=tcf` (the default) tcf's (docs/rules.md).
 defaults:
   - schema: tcf
   - sensor: kinect
@@ -11,6 +12,8 @@ defaults:
   - strategy: symbolic
   - scene: default
   - faults: none
+  # after the schema: the rules preset sets loop.*, state.* and perception.* keys (conf/rules/)
+  - rules: tcf
   - override hydra/job_logging: tcf
   - override hydra/hydra_logging: tcf
   - _self_

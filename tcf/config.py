@@ -45,9 +45,8 @@ class LoopConfig:
     max_steps_factor: int = 3  # iteration limit = this x the scene's initial object count
     max_iterations: Optional[int] = None  # hard cap on iterations (e.g. 1: capture, decide, act once)
     max_backtracks: int = 20  # infeasible first actions per iteration before giving up on it
-    # No plan and nobody out of reach: keep in the goal only the objects a plan can remove on their
-    # own, so a deadlocked cluster does not stop the rest (the thesis's sub-goals, Sec. 1.3). False:
-    # the thesis's rule only (drop objects whose five actions are unreachable, Sec. 3.5).
+    # Rule (docs/rules.md): with no plan and nobody out of reach, keep in the goal only the objects a plan
+    # removes on their own, so a deadlocked cluster does not stop the rest. false: Sec. 3.5's sub-goals only.
     relational_subgoals: bool = True
     max_failed_iterations: int = 2  # consecutive iterations without a feasible action end the episode
     capture_retries: int = 2  # a capture that fails (SensorError) is tried again this often before the episode stops
@@ -60,19 +59,18 @@ class LoopConfig:
     release_time: float = 0.7  # simulated time for a released object to fall into the bin (s)
     shake: float = 0.6  # wrist tilt (rad) to free an object that stays wedged between the open fingers; 0: off
     release_retries: int = 1  # after releasing, close to check the hand is empty; re-squeeze/open/tilt this often
-    # A grasp is rejected (like an unreachable one, so the planner pushes instead) when the object is
-    # wider across the closing direction than the gripper's opening minus this (m): such a box jams
-    # between the fingers and stays in the hand (tcf.action_checks).
+    # The physical pre-checks (tcf.action_checks) reject an action like an unreachable one (Sec. 3.5).
+    # Rule: grasps of objects wider than the open gripper minus this (m) are rejected; boxes of 6.6-7 cm
+    # jammed in the 7 cm gripper and stayed in the hand. 0: off (the thesis tries every grasp).
     grasp_width_margin: float = 0.004
-    # A push is rejected (like an unreachable one) when it would tip its object over: mu h >= e / 2,
-    # h the push's height above the object's support, e its base depth along the push, mu this
-    # object-table friction (PyBullet's default scenes: 0.8 x 0.6 = 0.48). 0: off (tcf.action_checks).
+    # Rule: pushes that would tip their object (mu h >= e / 2, mu this object-table friction; PyBullet's
+    # scenes: 0.48) are rejected; tall thin boxes pushed high toppled. 0: off (also no tipping fallback).
     push_tipping_friction: float = 0.5
-    # A grasp is rejected when its fingers would hold less than this of the object (m): the
-    # fingertips are kept above the object's supports, and a wrong `on` raises them over its top.
+    # Rule: grasps whose fingers would hold under this (m) of the object are rejected; grasps raised
+    # over a wrong `on` support closed on air, again and again. 0: off.
     min_grip_depth: float = 0.01
-    # A push is rejected when its object's predicted place is less than this inside the perceived
-    # table outline (m): objects pushed to the near edge fell off. 0: off (tcf.action_checks).
+    # Rule: pushes leaving their object under this (m) inside the seen table outline are rejected;
+    # objects pushed to the near edge fell off. 0: off.
     table_edge_margin: float = 0.04
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
@@ -94,7 +92,7 @@ class LoopConfig:
             raise ConfigError(f"loop.push_tipping_friction ({self.push_tipping_friction}), loop.grasp_width_margin "
                               f"({self.grasp_width_margin} m), loop.min_grip_depth ({self.min_grip_depth} m) and "
                               f"loop.table_edge_margin ({self.table_edge_margin} m) must not be negative",
-                              "give e.g. loop.push_tipping_friction=0.5 (0: off), loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01")
+                              "give e.g. loop.push_tipping_friction=0.5, loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01 (0: off)")
         if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
             raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",
                               "give positive values (rad/s, s)")
@@ -112,6 +110,7 @@ class TcfConfig:
     reachability: Any = None
     robot: Any = None
     strategy: Any = None  # the decision strategy (symbolic, grasp_only, reactive, or a plugin's)
+    actions: list[str] = field(default_factory=lambda: ["grasp", "push"])  # the action kinds planned (tcf.actions)
     scene: SceneConfig = field(default_factory=SceneConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     state: StateConfig = field(default_factory=StateConfig)

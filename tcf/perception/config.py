@@ -64,17 +64,15 @@ class PerceptionConfig:
     top_min_points: int = 10  # a top surface needs at least this many points ...
     top_min_fraction: float = 0.05  # ... and this share of the segment (a tall box seen from above: ~9 %)
     min_object_points: int = 100  # smaller segments are dropped (the author's ROS node: th_points = 100)
-    # Beyond the thesis: a segment whose footprint is thinner than this (m) is merged into the segment
-    # with the most points within merge_sliver_gap (m) of it (tcf.perception.slivers): the side faces of
-    # tall boxes that LCCP cuts off their tops. 0: off.
+    # Rule (docs/rules.md): segments thinner than this (m) merge into the neighbour with the most points
+    # within merge_sliver_gap (tcf.perception.slivers): each side face LCCP cut off a tall box was an extra
+    # object blocking its neighbours. 0: off (the thesis's segments).
     merge_sliver_thickness: float = 0.02
     merge_sliver_gap: float = 0.01
-    # Beyond the thesis: a segment whose points form two colour groups at least this far apart in
-    # CIE a*b* (chroma; shading and the scenes' textures move the lightness) is cut in two when each
-    # group has a connected part of min_object_points points at least merge_sliver_thickness thick
-    # (tcf.perception.color_split): touching objects LCCP merges. 0: off (geometry only, as the thesis;
-    # use it for multi-coloured objects). Points closer than split_color_gap (m) are connected; at
-    # most split_color_max_parts parts per segment. Clouds without colour are left as segmented.
+    # Rule: a segment of two colour groups this far apart in CIE a*b* chroma is cut in two
+    # (tcf.perception.color_split); the default scene went from 23/30 to 30/30 cleared. 0: off (geometry
+    # only, as the thesis; for multi-coloured objects). Parts: connected within split_color_gap (m),
+    # min_object_points points and merge_sliver_thickness thick, at most split_color_max_parts.
     split_color_delta: float = 30.0
     split_color_gap: float = 0.01
     split_color_max_parts: int = 4

@@ -3,7 +3,7 @@
 Tiny 2-job sweeps (a 2-object scene, one iteration) in which one job is made to fail by its
 config: a robot model that does not exist (``robot.urdf=/nonexistent/panda.urdf``: the job
 raises) or an impossible episode limit (``loop.episode_time_limit=0.001``: the episode stops by its rule).
-What is documented (README "Time limits", ``tcf.cli.app``, ``tcf.bench.clearing``):
+What is documented (README "Time limits", ``tcf.app``, ``tcf.bench.clearing``):
 
 - every job runs; a job that raises is reported as one stderr line naming its overrides, its
   folder gets ``summary.json`` (``stop_reason`` ``error: ...``) and ``error.txt``;

@@ -108,7 +108,7 @@ def run(cfg: DictConfig, bcfg: SoakBenchConfig) -> dict[str, Any]:
     """Run the soak (see the module docstring); the table and the figures for ``tcf-bench``."""
     from joblib import Parallel, delayed
 
-    from tcf.cli.run import run_dir_of_job
+    from tcf.app import run_dir_of_job
 
     run_dir = run_dir_of_job()
     plan = episode_plan(int(cfg.seed), bcfg)

@@ -15,8 +15,7 @@ import time
 
 from omegaconf import DictConfig
 
-from tcf.cli.app import emit_result, hydra_app
-from tcf.cli.run import run_dir_of_job
+from tcf.app import emit_result, hydra_app, run_dir_of_job
 from tcf.errors import ConfigError
 from tcf.registry import to_dataclass
 

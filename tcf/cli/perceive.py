@@ -26,8 +26,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from tcf.cli.app import emit_result, hydra_app
-from tcf.cli.run import run_dir_of_job
+from tcf.app import emit_result, hydra_app, run_dir_of_job
 from tcf.cloud import PointCloud
 from tcf.cloud_io import load_cloud
 from tcf.errors import ConfigError, InputFileError

@@ -23,7 +23,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
-from tcf.cli.app import emit_result, hydra_app
+from tcf.app import emit_result, hydra_app
 from tcf.errors import ConfigError
 from tcf.planning.errors import InvalidPlanError, PlannerFailedError
 from tcf.planning.semantics import validate_plan

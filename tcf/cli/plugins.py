@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from tcf.cli.app import emit_result
+from tcf.app import emit_result
 from tcf.registry import KIND_NAMES, get_registry
 
 

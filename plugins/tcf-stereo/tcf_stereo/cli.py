@@ -26,7 +26,7 @@ from typing import Any, List, Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig
 
-from tcf.cli.app import emit_result, hydra_app
+from tcf.app import emit_result, hydra_app, run_dir_of_job
 
 log = logging.getLogger("tcf")
 CONFIG_NAME = "tcf_calibrate"
@@ -55,7 +55,6 @@ ConfigStore.instance().store(name=CONFIG_NAME, node=CalibrateAppConfig)
 
 def calibrate_task(cfg: DictConfig) -> dict:
     """Calibrate the configured rig, write and re-read its files, print the summary."""
-    from tcf.cli.run import run_dir_of_job
     from tcf.errors import ConfigError
     from tcf.registry import to_dataclass
     from tcf_stereo.calibration import calibrate, load, save

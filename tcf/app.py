@@ -1,4 +1,25 @@
-"""Running a tcf Hydra app with one-line errors and a JSON result line.
+"""Writing a Hydra app the tcf way: the public helpers every tcf command and plugin command uses.
+
+The public API (stable; plugins import it from here, never from ``tcf.cli``):
+
+:func:`hydra_app`       ``main = hydra_app(task, config_name, prog)``: a console-script entry
+                        point running ``task(cfg)`` as a Hydra app on tcf's ``conf/`` (plus the
+                        registered backends' schemas and whatever the app stored in Hydra's
+                        ConfigStore under ``config_name``), with tcf's error handling below;
+:func:`emit_result`     print the command's results as one JSON object, the last line of stdout;
+:func:`run_dir_of_job`  the Hydra run (or sweep job) directory of the running job, for outputs;
+:func:`describe_error`  the one-line ``problem (fix: ...)`` text of any exception a command raises.
+
+A plugin's command, e.g. ``tcf-calibrate`` of tcf-stereo::
+
+    from tcf.app import emit_result, hydra_app, run_dir_of_job
+
+    def calibrate_task(cfg):
+        run_dir = run_dir_of_job()
+        ...  # write into run_dir
+        emit_result({"command": "tcf-calibrate", ..., "run_dir": str(run_dir)})
+
+    main = hydra_app(calibrate_task, config_name="tcf_calibrate", prog="tcf-calibrate")
 
 Every tcf command is a Hydra app built with :func:`hydra_app`. Errors a user can cause
 (unknown plugin, bad override, missing file, typed :class:`tcf.errors.TcfError`) are
@@ -22,6 +43,7 @@ import logging
 import os
 import re
 import sys
+from pathlib import Path
 from typing import Any, Callable
 
 from omegaconf import DictConfig
@@ -31,6 +53,19 @@ from tcf.errors import TcfError
 from tcf.registry import KIND_NAMES, Registry, get_registry
 
 log = logging.getLogger("tcf")
+
+__all__ = ["describe_error", "emit_result", "hydra_app", "run_dir_of_job"]
+
+
+def run_dir_of_job() -> Path:
+    """The Hydra run (or sweep job) directory of the running job.
+
+    Raises:
+        ValueError: not inside a Hydra job (Hydra's own error: ``HydraConfig was not set``).
+    """
+    from hydra.core.hydra_config import HydraConfig
+
+    return Path(HydraConfig.get().runtime.output_dir)
 
 
 def emit_result(result: dict[str, Any]) -> None:

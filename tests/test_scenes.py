@@ -12,6 +12,7 @@ import yaml
 from omegaconf import OmegaConf
 
 from tcf.errors import SceneError
+from tcf.evaluation.resting import resting_on
 from tcf.scenes import (
     BinSpec,
     ClutterSpec,
@@ -27,7 +28,7 @@ from tcf.scenes import (
     write_scene,
 )
 from tcf.scenes.clutter import PALETTE, plan_counts
-from tcf.scenes.resolve import object_gaps, object_prism, resting_on
+from tcf.scenes.resolve import object_gaps, object_prism
 
 CONF_SCENE = Path(__file__).resolve().parents[1] / "conf" / "scene"
 THESIS_SCENES = ("thesis_fig_4_31", "thesis_fig_4_32", "thesis_fig_3_3")

@@ -25,7 +25,7 @@ unfinished and the failed jobs.
 
 Failed episodes: a job that raises (a time limit such as ``sensor.render_timeout``, a backend
 error, a bad scene) still writes ``summary.json`` (``stop_reason`` ``error: ...``) and a
-``clearing_job.json`` with its ``error``, then fails (the sweep goes on; ``tcf.cli.app``). An
+``clearing_job.json`` with its ``error``, then fails (the sweep goes on; ``tcf.app``). An
 episode stopped by ``loop.episode_time_limit`` (``stop_reason`` ``time_limit``) is failed too.
 ``results.csv`` gives every row a ``status`` (``ok`` / ``failed``) and its ``failure``;
 ``results.md`` counts the failed episodes per row, lists them with their reasons, and takes the
@@ -52,12 +52,12 @@ from omegaconf import DictConfig, OmegaConf
 
 from tcf.bench.common import clutter_config, format_table
 from tcf.errors import ConfigError
+from tcf.evaluation.episode import METRICS, SUBSYSTEMS
 from tcf.trace import write_json_atomic
 
 log = logging.getLogger("tcf.bench")
 
 JOB_FILE = "clearing_job.json"
-SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "execution")
 
 #: Thesis Table 7.1 (mean +- sample std over the trials of Fig. 7.1 that finished correctly).
 THESIS_TABLE_7_1: dict[int, dict[str, tuple[float, float] | float]] = {
@@ -191,7 +191,8 @@ def actions_to_target(trace_path: Path, target: str | None) -> int | None:
 
 def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     """One episode (or, with ``bench.aggregate``, the aggregation of a sweep folder)."""
-    from tcf.cli.run import failed_summary, run_dir_of_job, run_episode_recorded
+    from tcf.app import run_dir_of_job
+    from tcf.cli.run import failed_summary, run_episode_recorded
 
     if bcfg.reference is not None and bcfg.reference not in REFERENCES:
         raise ConfigError(f"unknown bench.reference {bcfg.reference!r}", f"use one of {', '.join(REFERENCES)} or null")
@@ -214,7 +215,7 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
         summary = run_episode_recorded(episode_cfg, run_dir).to_dict()
     except Exception as exc:
         # Recorded as a failed episode (results.csv / results.md), then raised: the sweep reports
-        # the job as failed and goes on (tcf.cli.app), a single run exits non-zero.
+        # the job as failed and goes on (tcf.app), a single run exits non-zero.
         record = {"params": params, "scene": _scene_name(run_dir), "summary": failed_summary(run_dir, exc),
                   "iterations": _iteration_times(run_dir / "trace.json"), "target_object": bcfg.target_object,
                   "actions_to_target": None, "error": f"{type(exc).__name__}: {exc}"}
@@ -275,8 +276,7 @@ def row_of(record: dict[str, Any], job_dir: Path) -> dict[str, Any]:
     failure = failure_of(record)
     row: dict[str, Any] = {**p, "scene": record.get("scene", ""), "objects": s["objects_initial"],
                            "status": "failed" if failure else "ok", "failure": failure}
-    row.update({k: m[k] for k in ("completion", "objects_removed", "actions", "grasps", "pushes", "grasp_success_rate",
-                                   "action_efficiency", "backtracks", "replans", "objects_lost")})
+    row.update({k: m.get(k) for k in METRICS})  # .get: a record written before a metric was added
     row.update(stop_reason=s["stop_reason"], iterations=s["iterations"],
                actions_to_target=record.get("actions_to_target"))
     for k in SUBSYSTEMS:
@@ -336,8 +336,7 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         entry: dict[str, Any] = {"strategy": key[0], "planner": key[1], "robot": key[2], "objects": key[3],
                                  "episodes": len(g), "failed": len(g) - len(measured),
                                  "completion_rate": sum(bool(r["completion"]) for r in g) / len(g)}
-        for k in ("objects_removed", "actions", "grasps", "pushes", "grasp_success_rate", "action_efficiency",
-                  "backtracks", "replans", "objects_lost", "iterations", "time_total", "sim_execution",
+        for k in (*(k for k in METRICS if k != "completion"), "iterations", "time_total", "sim_execution",
                   "actions_to_target"):
             entry[k] = mean_std([r[k] for r in measured])
         for k in SUBSYSTEMS:
@@ -547,7 +546,7 @@ class AggregateCallback(_Callback):  # type: ignore[misc,valid-type]
     """
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        from tcf.cli.app import emit_result
+        from tcf.app import emit_result
 
         sweep_dir = Path(str(config.hydra.sweep.dir))
         if not sweep_dir.is_dir() or not any(sweep_dir.rglob(JOB_FILE)):

@@ -17,10 +17,10 @@ Reported per sensor and scene, against the renderer's ground truth of the same c
                   outline in the ground truth (``interior_rmse_mm``: the other object pixels);
 ``iou``           per object, the IoU of its best perceived object with its ground-truth pixels
                   (the perception pipeline with ``bench.segmenter``, :func:`tcf.pipeline.perceive_state`;
-                  matching by :func:`tcf_segmenters.evaluation.object_ious`, over all image
+                  matching by :func:`tcf.evaluation.segmentation.object_ious`, over all image
                   pixels, so a pixel without depth counts as missed); the table shows the mean and
                   the worst object;
-``on``            for scenes with stacked objects (ground truth :func:`tcf.scenes.resolve.resting_on`):
+``on``            for scenes with stacked objects (ground truth :func:`tcf.evaluation.resting.resting_on`):
                   whether state generation gives ``(on top bottom)`` for every stacked pair, the
                   perceived objects matched to the scene's by IoU >= ``bench.match_iou``;
 ``capture_ms``    wall-clock time of ``sensor.capture`` (render included), and ``matching_ms`` the
@@ -45,11 +45,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from tcf.bench.common import format_table
 from tcf.config import CONF_DIR
-from tcf.errors import ConfigError, PluginError, PluginUnavailableError, TcfError
+from tcf.errors import ConfigError, PluginError, TcfError
+from tcf.evaluation.resting import resting_on
+from tcf.evaluation.segmentation import object_ious
 from tcf.interfaces.sensor import Capture
 from tcf.pipeline import build, make_world, perceive_state
 from tcf.registry import BuildContext
-from tcf.scenes.resolve import load_scene_file, resting_on
+from tcf.scenes.resolve import load_scene_file
 from tcf.scenes.spec import SceneSpec
 
 log = logging.getLogger("tcf.bench")
@@ -237,14 +239,6 @@ def score(capture: Capture, scene: SceneSpec, cfg: DictConfig, bench: SensorsBen
           segmenter: Any, checker: Any, m: Measurement) -> Any:
     """Fill ``m`` with the depth, segmentation and ``on`` figures of ``capture``; returns the
     :class:`tcf.pipeline.SceneState` (None when perception failed, with ``m.reason``)."""
-    try:  # the segmenters' own scoring (bench=perception's IoU), not a copy of it
-        from tcf_segmenters.evaluation import object_ious
-    except ImportError as exc:
-        raise PluginUnavailableError(
-            f"bench=sensors scores segmentation with tcf_segmenters.evaluation, which failed to import: {exc}",
-            "install the tcf-segmenters plugin (`make setup`)",
-        ) from exc
-
     gt, names = object_pixels(capture, scene)
     if gt.shape != np.shape(capture.depth):
         raise TcfError(f"the ground truth {gt.shape} and the measured depth {np.shape(capture.depth)} differ in shape",
@@ -445,7 +439,7 @@ def _run_dir(run_dir: Path | None) -> Path:
     if run_dir is not None:
         return run_dir
     try:
-        from tcf.cli.run import run_dir_of_job
+        from tcf.app import run_dir_of_job
 
         return run_dir_of_job()
     except ValueError:  # not inside a Hydra job

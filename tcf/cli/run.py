@@ -18,17 +18,11 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from tcf.cli.app import emit_result, hydra_app
+from tcf.app import emit_result, hydra_app, run_dir_of_job
 
 log = logging.getLogger("tcf")
-
-
-def run_dir_of_job() -> Path:
-    """The Hydra run (or sweep job) directory of the current job."""
-    return Path(HydraConfig.get().runtime.output_dir)
 
 
 def failed_summary(run_dir: Path, exc: BaseException) -> dict:
@@ -38,7 +32,7 @@ def failed_summary(run_dir: Path, exc: BaseException) -> dict:
     before that (the scene, the robot, the config) leaves none, so one is written here: every
     episode of a sweep has a summary saying how it ended.
     """
-    from tcf.loop import EpisodeSummary
+    from tcf.evaluation.episode import EpisodeSummary
     from tcf.trace import write_json_atomic
 
     path = Path(run_dir) / "summary.json"

@@ -572,19 +572,6 @@ def _polygon(fp: Footprint, segments: int = 32) -> np.ndarray:
     return fp.center + fp.radius * np.stack([np.cos(t), np.sin(t)], axis=1)
 
 
-def resting_on(spec: SceneSpec, base_dir: str | Path | None = None, tol: float = SUPPORT_TOL) -> dict[str, list[str]]:
-    """For each object, the names of the objects it rests on (empty: on the table). Ground truth of ``on``."""
-    prisms = [object_prism(o, Path(base_dir) if base_dir else None) for o in spec.objects]
-    result: dict[str, list[str]] = {}
-    for k, (obj, fp) in enumerate(zip(spec.objects, prisms)):
-        result[obj.name] = [
-            spec.objects[j].name
-            for j, other in enumerate(prisms)
-            if j != k and abs(other.z_max - fp.z_min) <= tol and signed_distance_2d(fp, other) < -OVERLAP_TOL
-        ]
-    return result
-
-
 def object_gaps(spec: SceneSpec, base_dir: str | Path | None = None) -> dict[tuple[str, str], float]:
     """Horizontal gap (m, negative: footprints overlap) of every pair whose z intervals overlap."""
     prisms = [object_prism(o, Path(base_dir) if base_dir else None) for o in spec.objects]

@@ -1,6 +1,6 @@
 """Segmentation quality and speed of the ``euclidean`` and ``lccp`` segmenters on simulated clutter.
 
-For each seed, the clutter scene :func:`tcf_segmenters.evaluation.quality_scene` (6-10
+For each seed, the clutter scene :func:`tcf_segmenters.quality.quality_scene` (6-10
 objects, touching pairs and stacks) is loaded into the PyBullet backend and captured by the
 simulated Kinect (noise seed = scene seed). The tabletop points are the finite points the
 renderer labels as objects (what the perception pipeline's prism would give, without the
@@ -27,10 +27,11 @@ import time
 
 import numpy as np
 
+from tcf.evaluation.segmentation import object_ious, tabletop_from_capture
 from tcf.plane import Plane
 from tcf.registry import BuildContext, discover
 from tcf_segmenters.config import EuclideanConfig, LccpConfig
-from tcf_segmenters.evaluation import object_ious, quality_scene, tabletop_from_capture
+from tcf_segmenters.quality import quality_scene
 
 CRITERION_IOU = 0.5
 CRITERION_FRACTION = 0.9

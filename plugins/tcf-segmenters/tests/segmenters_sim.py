@@ -11,10 +11,10 @@ import math
 
 import numpy as np
 
+from tcf.evaluation.segmentation import Tabletop, object_ious, tabletop_from_capture
 from tcf.plane import Plane
 from tcf.registry import BuildContext, discover
 from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
-from tcf_segmenters.evaluation import Tabletop, tabletop_from_capture
 
 #: The table plane of the default scene (z = 0 in world, normal up).
 TABLE = Plane([0.0, 0.0, 1.0, 0.0], "world")
@@ -58,6 +58,4 @@ def leaning_box(name: str, size: list[float], against_x: float, y: float, tilt: 
 
 def best_segments(labels: np.ndarray, truth: np.ndarray) -> dict[int, tuple[int, float]]:
     """Ground-truth object -> (its best segment, IoU), over the given points."""
-    from tcf_segmenters.evaluation import object_ious
-
     return {s.object_id: (s.segment, s.iou) for s in object_ious(labels, truth, min_points=30)}

@@ -12,10 +12,11 @@ import pytest
 pytest.importorskip("tcf_pybullet", exc_type=ModuleNotFoundError)
 pytest.importorskip("tcf_kinect", exc_type=ModuleNotFoundError)
 
+from tcf.evaluation.segmentation import object_ious, tabletop_from_capture  # noqa: E402
 from tcf.registry import BuildContext, discover  # noqa: E402
 from tcf_kinect.config import KinectConfig  # noqa: E402
 from tcf_segmenters.config import EuclideanConfig, LccpConfig  # noqa: E402
-from tcf_segmenters.evaluation import object_ious, quality_scene, tabletop_from_capture  # noqa: E402
+from tcf_segmenters.quality import quality_scene  # noqa: E402
 
 from segmenters_sim import TABLE, make_robot  # noqa: E402
 

@@ -1,9 +1,10 @@
-"""Segmentation quality against ground truth: per-object best-match IoU, and the test data.
+"""Segmentation quality against ground truth: per-object best-match IoU, and a capture's object points.
 
-Used by the tests and ``benchmarks/segmentation_quality.py``. :func:`object_ious` only
-compares labels; :func:`tabletop_from_capture` takes the object points of a simulated capture
-(``world``, m) by the renderer's ground truth, and :func:`quality_scene` is the benchmark's
-seeded clutter scene. numpy and the tcf core only (no engine import).
+:func:`object_ious` only compares labels (any segmenter, any points: a cloud's or an image's
+pixels); :func:`tabletop_from_capture` takes the object points of a simulated capture
+(``world``, m) by the renderer's ground truth, a stand-in for perception's prism extraction
+when scoring segmenters alone. Used by ``tcf-bench bench=sensors`` and the tcf-segmenters
+plugin's tests and benchmark. numpy only (no engine import).
 """
 
 from __future__ import annotations
@@ -13,10 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tcf.cloud import PointCloud
-from tcf.scenes.clutter import generate_clutter
-from tcf.scenes.spec import THESIS_WIDTH_RANGE, BinSpec, ClutterSpec, SceneSpec, TableSpec
 
-#: Objects with fewer visible points are not scored (the issue's acceptance criterion).
+#: Objects with fewer visible points are not scored.
 MIN_VISIBLE_POINTS = 30
 
 
@@ -42,7 +41,7 @@ def object_ious(labels: np.ndarray, truth: np.ndarray, min_points: int = MIN_VIS
 
     ``labels`` and ``truth`` are (N,) over the same points; ``labels`` -1 (unassigned) never
     matches; a segment may be the best match of several objects (an under-segmentation then
-    costs each of them).
+    costs each of them). The scores come in increasing ``object_id``.
     """
     labels = np.asarray(labels, dtype=np.int64)
     truth = np.asarray(truth, dtype=np.int64)
@@ -101,11 +100,3 @@ def tabletop_from_capture(capture: object, exclude: tuple[str, ...] = ("table", 
     obj[known] = np.array([lut[b] for b in body_ids])[np.searchsorted(body_ids, seg[known])]
     keep = np.nonzero(cloud.finite_mask() & (obj >= 0))[0]
     return Tabletop(cloud.select(keep), obj[keep], names, keep)
-
-
-def quality_scene(seed: int) -> SceneSpec:
-    """Benchmark scene ``seed``: ``6 + seed % 5`` clutter objects (touching pairs, stacks) on the default table."""
-    table = TableSpec()
-    # The thesis's 3-7 cm widths (not the graspable default): the scenes the quality figures were measured on.
-    objects = generate_clutter(6 + seed % 5, seed, ClutterSpec(width_range=list(THESIS_WIDTH_RANGE)), table)
-    return SceneSpec(f"clutter{seed}", table, BinSpec(), objects)

@@ -1,0 +1,98 @@
+"""An episode's result and its metrics (``summary.json``; the metrics are defined in the README).
+
+The loop (:func:`tcf.loop.run_episode`) fills an :class:`EpisodeSummary` as it goes; its
+:meth:`EpisodeSummary.metrics` derives the per-episode metrics, and ``tcf-bench
+bench=clearing`` tabulates the keys of :data:`METRICS` over a sweep. A new episode metric is
+one entry in :meth:`EpisodeSummary.metrics` and one in :data:`METRICS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+#: The timed subsystems of an iteration, in the order of Alg. 1 (wall-clock and simulated seconds).
+SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "execution")
+
+#: The keys of :meth:`EpisodeSummary.metrics`, in its order.
+METRICS = ("completion", "objects_removed", "actions", "grasps", "pushes", "grasp_success_rate", "action_efficiency",
+           "backtracks", "replans", "objects_lost")
+
+
+@dataclass
+class EpisodeSummary:
+    """The result of one episode (``summary.json``; the metrics are defined in the README).
+
+    Attributes:
+        strategy: the decision strategy (``strategy=...``).
+        cleared: no object is left on the table (ground truth) at the end.
+        stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
+            ``iteration_cap``, ``capture_failed``, ``physics_error`` or ``error: ...``.
+        stop_detail: the message behind ``capture_failed`` / ``physics_error`` / ``time_limit`` (else empty).
+        objects_initial: objects of the scene.
+        objects_removed: objects in the bin at the end (ground truth).
+        objects_lost: objects that left the table without reaching the bin.
+        objects_left: objects still on the table.
+        out_of_reach: how many objects the last decision dropped from its goal because their
+            grasp and pushes are unreachable (they are among ``objects_left``).
+        iterations: iterations run; actions: executed actions by type; grasps_in_bin: grasps
+            that put their object in the bin.
+        backtracks: infeasible first actions over the episode; replans: planner calls beyond
+            the first of each iteration; dropped: objects dropped from a goal (sub-goals).
+        times: wall-clock seconds per subsystem (``capture``, ``perception``, ``state``,
+            ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s;
+            ``sim_times``: simulated seconds per subsystem (only ``execution`` advances the
+            simulation; perception, state generation, planning and reachability take none).
+        faults: how often each injected fault fired (``faults.*``; empty without).
+        run_dir: the output folder.
+
+    ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
+    stop rules), ``objects_removed``, ``actions`` (total), ``grasps``, ``pushes``,
+    ``grasp_success_rate`` (grasps that put their object in the bin / grasp attempts; None
+    without grasps), ``action_efficiency`` (objects removed / actions; None without actions),
+    ``backtracks``, ``replans``, ``objects_lost`` (fell off the table + out of reach).
+    """
+
+    strategy: str = "symbolic"
+    cleared: bool = False
+    stop_reason: str = ""
+    stop_detail: str = ""
+    objects_initial: int = 0
+    objects_removed: int = 0
+    objects_lost: list[str] = field(default_factory=list)
+    objects_left: list[str] = field(default_factory=list)
+    out_of_reach: int = 0
+    iterations: int = 0
+    actions: dict[str, int] = field(default_factory=lambda: {"grasp": 0, "push": 0})
+    grasps_in_bin: int = 0
+    backtracks: int = 0
+    replans: int = 0
+    dropped: int = 0
+    times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
+    sim_time: float = 0.0
+    sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
+    faults: dict[str, int] = field(default_factory=dict)
+    run_dir: str = ""
+
+    def metrics(self) -> dict[str, Any]:
+        """The per-episode metrics of the README (see the class docstring), keyed as :data:`METRICS`."""
+        grasps, pushes = self.actions.get("grasp", 0), self.actions.get("push", 0)
+        total = grasps + pushes
+        return {
+            "completion": bool(self.objects_initial > 0 and self.objects_removed == self.objects_initial),
+            "objects_removed": self.objects_removed,
+            "actions": total, "grasps": grasps, "pushes": pushes,
+            "grasp_success_rate": round(self.grasps_in_bin / grasps, 4) if grasps else None,
+            "action_efficiency": round(self.objects_removed / total, 4) if total else None,
+            "backtracks": self.backtracks, "replans": self.replans,
+            "objects_lost": len(self.objects_lost) + self.out_of_reach,
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly form, with ``metrics``."""
+        out = dict(self.__dict__)
+        out["times"] = {k: round(v, 4) for k, v in self.times.items()}
+        out["sim_time"] = round(self.sim_time, 3)
+        out["sim_times"] = {k: round(v, 4) for k, v in self.sim_times.items()}
+        out["metrics"] = self.metrics()
+        return out

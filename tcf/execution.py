@@ -10,9 +10,9 @@ Grasp (Sec. 5.2): home -> post_grasp -> approach, open, -> grasp, close, -> post
 pushing -> midway -> end -> post_push -> home, open. The arm always ends at ``arm.home``, out
 of the camera's view.
 
-Outcomes use the backend's ground truth (``object_poses``, ``scene.bin``/``scene.table``,
-``world`` frame, m): a grasped object is ``in_bin``, ``slipped`` (still on the table) or
-``lost`` (neither); a pushed object reports how far it moved.
+Outcomes use the backend's ground truth (:mod:`tcf.evaluation`: ``object_poses``,
+``scene.bin``/``scene.table``, ``world`` frame, m): a grasped object is ``in_bin``,
+``slipped`` (still on the table) or ``lost`` (neither); a pushed object reports how far it moved.
 """
 
 from __future__ import annotations
@@ -24,9 +24,12 @@ from typing import Any
 
 import numpy as np
 
-from tcf.actions import Action, GraspAction, PushAction
+from tcf.actions import Action
+from tcf.actions.kinds import ActionKinds, thesis_kinds
 from tcf.errors import RobotError
-from tcf.faults import FaultInjector, after_push, slip_configuration
+from tcf.evaluation.matching import match_object
+from tcf.evaluation.places import classify
+from tcf.faults import FaultInjector
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
 from tcf.interfaces.robot import RobotBackend
 from tcf.pose import Pose
@@ -93,82 +96,25 @@ class Outcome:
         return dict(self.__dict__)
 
 
-def in_bin(robot: RobotBackend, position: np.ndarray) -> bool:
-    """Whether an object centre (m, world) lies over the bin's outline, below its rim + 20 cm.
-
-    Above the rim too: the objects pile up in the bin (a 15 cm deep box), and one resting on
-    the pile is in the bin, not on the table.
-    """
-    b = robot.scene.bin  # type: ignore[union-attr]
-    sx, sy, depth = b.size
-    x, y, z = position
-    return bool(
-        abs(x - b.center[0]) < sx / 2 and abs(y - b.center[1]) < sy / 2 and b.rim_height - depth - 0.02 < z < b.rim_height + 0.20
-    )
-
-
-def on_table(robot: RobotBackend, position: np.ndarray) -> bool:
-    """Whether an object centre (m, world) is above the table top, within its outline."""
-    t = robot.scene.table  # type: ignore[union-attr]
-    x, y, z = position
-    return bool(abs(x - t.center[0]) <= t.size[0] / 2 and abs(y - t.center[1]) <= t.size[1] / 2 and z > t.height)
-
-
-def classify(robot: RobotBackend) -> dict[str, str]:
-    """Every scene object's place by ground truth: ``table``, ``bin`` or ``lost`` (fell, gone)."""
-    poses = robot.object_poses()
-    out: dict[str, str] = {}
-    for spec in robot.scene.objects:  # type: ignore[union-attr]
-        pose = poses.get(spec.name)
-        if pose is None:
-            out[spec.name] = "lost"  # removed by the backend (fell below the table)
-        elif in_bin(robot, pose.translation):
-            out[spec.name] = "bin"
-        elif on_table(robot, pose.translation):
-            out[spec.name] = "table"
-        else:
-            out[spec.name] = "lost"
-    return out
-
-
-def match_object(robot: RobotBackend, point: np.ndarray) -> str | None:
-    """The scene object on the table that contains ``point`` (m, world), else the nearest within 15 cm.
-
-    ``point`` should lie inside the object, e.g. 1 cm below its perceived top-surface
-    centroid: containment (in the object's box of its spec ``size``, at its true pose) tells a
-    stacked object from the one under it, which centre distances cannot.
-    """
-    point = np.asarray(point, float)
-    specs = {o.name: o for o in robot.scene.objects}  # type: ignore[union-attr]
-    best, best_score = None, float("inf")
-    for name, pose in robot.object_poses().items():
-        if not on_table(robot, pose.translation) or name not in specs:
-            continue
-        local = np.abs(pose.inverse().apply(point[None])[0])
-        half = np.asarray(specs[name].size, float) / 2.0
-        # 0 inside the box, else the distance outside it (m).
-        score = float(np.linalg.norm(np.maximum(local - half, 0.0)))
-        if score < best_score:
-            best, best_score = name, score
-    return best if best_score < 0.15 else None
-
-
 class Executor:
     """Runs grasps and pushes on ``robot`` along a reachability result's joint path."""
 
     def __init__(self, robot: RobotBackend, reachability: ReachabilityChecker, params: ExecutionParams | None = None,
-                 faults: FaultInjector | None = None, workspace: Workspace | None = None) -> None:
-        """``faults``: injected execution faults (:mod:`tcf.faults`); ``workspace``: checked after every segment."""
+                 faults: FaultInjector | None = None, workspace: Workspace | None = None,
+                 kinds: ActionKinds | None = None) -> None:
+        """``faults``: injected execution faults (:mod:`tcf.faults`); ``workspace``: checked after every segment;
+        ``kinds``: the action kinds whose execution scripts run (the thesis's grasp and push when None)."""
         self.robot = robot
         self.reachability = reachability
         self.params = params or ExecutionParams()
         self.faults = faults
         self.workspace = workspace
+        self.kinds = kinds or thesis_kinds()
         self._drop_q: np.ndarray | None = None
         self._action = ""
 
     # -- motions --------------------------------------------------------------------------
-    def _move(self, name: str, waypoints: list[np.ndarray], speed: float, log_to: list[dict[str, Any]]) -> None:
+    def move(self, name: str, waypoints: list[np.ndarray], speed: float, log_to: list[dict[str, Any]]) -> None:
         """One joint-space trajectory through ``waypoints`` (rad) at ``speed`` (rad/s)."""
         if not waypoints:
             return
@@ -200,7 +146,7 @@ class Executor:
         for yaw in (0.0, np.pi / 2, -np.pi / 2, np.pi):
             c, s = np.cos(yaw), np.sin(yaw)
             rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ DOWN
-            action = GraspAction("bin", [("drop", Pose(rot, target, "world", "tool"))])
+            action = Action("bin", [("drop", Pose(rot, target, "world", "tool"))], kind="drop")
             res = self.reachability.check(action, self.robot.arm.home)
             if res.feasible:
                 self._drop_q = np.asarray(res.joint_path[-1], float)
@@ -212,7 +158,7 @@ class Executor:
         )
 
     @staticmethod
-    def _by_label(reach: ReachabilityResult) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:
+    def by_label(reach: ReachabilityResult) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:
         """(planned path states before the first waypoint, waypoint name -> joints)."""
         path = [np.asarray(q, float) for q, lab in zip(reach.joint_path, reach.labels) if lab == "path"]
         named = {lab: np.asarray(q, float) for q, lab in zip(reach.joint_path, reach.labels) if lab != "path"}
@@ -233,11 +179,8 @@ class Executor:
         places_before = classify(self.robot)
         target = match_object(self.robot, inside)
         segments: list[dict[str, Any]] = []
-        if isinstance(action, PushAction):
-            width = None
-            self._push(action, reach, segments, target)
-        else:
-            width = self._grasp(action, reach, segments)
+        kind = self.kinds.of(action)
+        extra = kind.execute(self, action, reach, segments, target)
         after = {n: p.translation.copy() for n, p in self.robot.object_poses().items()}
         places = classify(self.robot)
         lost = [n for n, where in places.items() if where == "lost" and places_before.get(n) != "lost"]
@@ -246,49 +189,18 @@ class Executor:
             for n in after
             if n != target and n in before and np.linalg.norm(after[n][:2] - before[n][:2]) > 0.01
         }
-        out = Outcome(action.pddl, action.kind, target, "missed", gripper_width=width, others_moved=others,
-                      lost=lost, trajectories=segments)
+        out = Outcome(action.pddl, action.kind, target, "missed", others_moved=others, lost=lost,
+                      trajectories=segments, **extra)
         if target is not None:
             moved = (after[target] - before[target]) if target in after else np.zeros(3)
             out.displacement = [round(float(v), 4) for v in moved]
             out.distance = round(float(np.linalg.norm(moved[:2])), 4)
-            where = places.get(target, "lost")
-            if isinstance(action, PushAction):
-                out.along = round(float(moved @ action.unit_vector()), 4)
-                out.expected = round(float(action.length), 4)
-                out.result = "lost" if where == "lost" else ("moved" if out.distance > 0.005 else "not_moved")
-            else:
-                out.result = {"bin": "in_bin", "table": "slipped"}.get(where, "lost")
+            kind.judge(action, out, moved, places.get(target, "lost"))
         out.time = time.perf_counter() - t0
         out.sim_time = self.robot.sim_time - sim0
         return out
 
-    def _grasp(self, action: Action, reach: ReachabilityResult, segments: list[dict[str, Any]]) -> float:
-        """Grasp, lift, drop into the bin, go home; returns the closed gripper width (m)."""
-        p, robot = self.params, self.robot
-        path, q = self._by_label(reach)
-        for need in ("post_grasp", "approach", "grasp"):
-            if need not in q:
-                raise RobotError(f"cannot execute {action.pddl}: the reachability result has no {need!r} solution")
-        drop = self.drop_configuration()
-        self._move("to_post_grasp", path + [q["post_grasp"]], p.joint_speed, segments)
-        self._move("to_approach", [q["approach"]], p.joint_speed, segments)
-        robot.set_gripper(robot.arm.gripper.opening_width)
-        self._move("to_grasp", [q["grasp"]], p.contact_joint_speed, segments)
-        width = robot.set_gripper(0.0)
-        slip = slip_configuration(self.faults, q["grasp"], q["post_grasp"])
-        if slip is not None:  # injected fault: the grip fails early in the lift (Fig. 7.3)
-            self._move("lift_until_slip", [slip], p.contact_joint_speed, segments)
-            robot.set_gripper(robot.arm.gripper.opening_width)
-            robot.step(p.release_time)
-        self._move("lift", [q["post_grasp"]], p.contact_joint_speed, segments)
-        # Carried slower: a friction grasp of a wide object slips when the hand swings fast.
-        self._move("to_drop", [drop], p.carry_joint_speed, segments)
-        self._release(drop, segments)
-        self._move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
-        return float(width)
-
-    def _release(self, drop: np.ndarray, segments: list[dict[str, Any]]) -> None:
+    def release(self, drop: np.ndarray, segments: list[dict[str, Any]]) -> None:
         """Open over the bin, and make sure the hand is empty (gripper width feedback only).
 
         A box about as wide as the opening can stay wedged between the open fingers. Closing
@@ -305,7 +217,7 @@ class Executor:
                 for sign in (1.0, -1.0):
                     tilted = drop.copy()
                     tilted[5] = np.clip(tilted[5] + sign * p.shake, robot.arm.lower[5], robot.arm.upper[5])
-                    self._move("shake", [tilted, drop], p.joint_speed, segments)
+                    self.move("shake", [tilted, drop], p.joint_speed, segments)
             if p.release_retries == 0:
                 return
             held = robot.set_gripper(0.0)
@@ -316,27 +228,3 @@ class Executor:
                 return
             log.info("release: something stays between the fingers (%.1f mm), attempt %d", held * 1000, attempt + 1)
         robot.set_gripper(opening)
-
-    def _push(self, action: PushAction, reach: ReachabilityResult, segments: list[dict[str, Any]],
-              target: str | None = None) -> None:
-        """Closed gripper: pre_push, down to the pushing pose, push through midway to end, up, home.
-
-        Injected push faults (``target``'s final pose, a brushed neighbour) act once the
-        gripper is up at ``post_push``, clear of the objects.
-        """
-        p, robot = self.params, self.robot
-        path, q = self._by_label(reach)
-        for need in ("pre_push", "pushing", "midway", "end", "post_push"):
-            if need not in q:
-                raise RobotError(f"cannot execute {action.pddl}: the reachability result has no {need!r} solution")
-        robot.set_gripper(0.0)
-        self._move("to_pre_push", path + [q["pre_push"]], p.joint_speed, segments)
-        self._move("to_pushing", [q["pushing"]], p.contact_joint_speed, segments)
-        self._move("push", [q["midway"], q["end"]], p.contact_joint_speed, segments)
-        self._move("to_post_push", [q["post_push"]], p.contact_joint_speed, segments)
-        if self.faults is not None:
-            after_push(robot, self.faults, target, action.unit_vector())
-            if self.workspace is not None:
-                check_world(robot, self.workspace, f"after the injected push faults of {action.pddl}")
-        self._move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
-        robot.set_gripper(robot.arm.gripper.opening_width)

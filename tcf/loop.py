@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
@@ -39,7 +38,9 @@ from omegaconf import DictConfig
 from tcf.action_checks import PhysicalChecks
 from tcf.config import LoopConfig
 from tcf.errors import PhysicsError, SensorError, TimeLimitError
-from tcf.execution import ExecutionParams, Executor, Outcome, classify
+from tcf.evaluation.episode import EpisodeSummary
+from tcf.evaluation.places import classify, in_bin_footprint
+from tcf.execution import ExecutionParams, Executor, Outcome
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionProblem
 from tcf.planning.backtracking import FEASIBLE, NO_PLAN, Decision
@@ -51,100 +52,6 @@ from tcf.trace import EpisodeTrace, write_json_atomic
 
 log = logging.getLogger("tcf")
 
-SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "execution")
-
-
-@dataclass
-class EpisodeSummary:
-    """The result of one episode (``summary.json``; the metrics are defined in the README).
-
-    Attributes:
-        strategy: the decision strategy (``strategy=...``).
-        cleared: no object is left on the table (ground truth) at the end.
-        stop_reason: ``table_clear``, ``step_limit``, ``no_feasible_action``, ``time_limit``,
-            ``iteration_cap``, ``capture_failed``, ``physics_error`` or ``error: ...``.
-        stop_detail: the message behind ``capture_failed`` / ``physics_error`` / ``time_limit`` (else empty).
-        objects_initial: objects of the scene.
-        objects_removed: objects in the bin at the end (ground truth).
-        objects_lost: objects that left the table without reaching the bin.
-        objects_left: objects still on the table.
-        out_of_reach: how many objects the last decision dropped from its goal because their
-            grasp and pushes are unreachable (they are among ``objects_left``).
-        iterations: iterations run; actions: executed actions by type; grasps_in_bin: grasps
-            that put their object in the bin.
-        backtracks: infeasible first actions over the episode; replans: planner calls beyond
-            the first of each iteration; dropped: objects dropped from a goal (sub-goals).
-        times: wall-clock seconds per subsystem (``capture``, ``perception``, ``state``,
-            ``planning``, ``reachability``, ``execution``) and ``total``; ``sim_time`` simulated s;
-            ``sim_times``: simulated seconds per subsystem (only ``execution`` advances the
-            simulation; perception, state generation, planning and reachability take none).
-        faults: how often each injected fault fired (``faults.*``; empty without).
-        run_dir: the output folder.
-
-    ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
-    stop rules), ``objects_removed``, ``actions`` (total), ``grasps``, ``pushes``,
-    ``grasp_success_rate`` (grasps that put their object in the bin / grasp attempts; None
-    without grasps), ``action_efficiency`` (objects removed / actions; None without actions),
-    ``backtracks``, ``replans``, ``objects_lost`` (fell off the table + out of reach).
-    """
-
-    strategy: str = "symbolic"
-    cleared: bool = False
-    stop_reason: str = ""
-    stop_detail: str = ""
-    objects_initial: int = 0
-    objects_removed: int = 0
-    objects_lost: list[str] = field(default_factory=list)
-    objects_left: list[str] = field(default_factory=list)
-    out_of_reach: int = 0
-    iterations: int = 0
-    actions: dict[str, int] = field(default_factory=lambda: {"grasp": 0, "push": 0})
-    grasps_in_bin: int = 0
-    backtracks: int = 0
-    replans: int = 0
-    dropped: int = 0
-    times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
-    sim_time: float = 0.0
-    sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
-    faults: dict[str, int] = field(default_factory=dict)
-    run_dir: str = ""
-
-    def metrics(self) -> dict[str, Any]:
-        """The per-episode metrics of the README (see the class docstring)."""
-        grasps, pushes = self.actions.get("grasp", 0), self.actions.get("push", 0)
-        total = grasps + pushes
-        return {
-            "completion": bool(self.objects_initial > 0 and self.objects_removed == self.objects_initial),
-            "objects_removed": self.objects_removed,
-            "actions": total, "grasps": grasps, "pushes": pushes,
-            "grasp_success_rate": round(self.grasps_in_bin / grasps, 4) if grasps else None,
-            "action_efficiency": round(self.objects_removed / total, 4) if total else None,
-            "backtracks": self.backtracks, "replans": self.replans,
-            "objects_lost": len(self.objects_lost) + self.out_of_reach,
-        }
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-friendly form, with ``metrics``."""
-        out = dict(self.__dict__)
-        out["times"] = {k: round(v, 4) for k, v in self.times.items()}
-        out["sim_time"] = round(self.sim_time, 3)
-        out["sim_times"] = {k: round(v, 4) for k, v in self.sim_times.items()}
-        out["metrics"] = self.metrics()
-        return out
-
-
-def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> Any:
-    """Whether ``point`` (m, world; (3,) or (N, 3)) lies over the bin's outline (grown by ``margin``, m).
-
-    Why: the default bin's rim is level with the table top, so its rim points join the table
-    plane and objects piled in the bin show up as segments "on the table". A bool for one
-    point, a (N,) bool array for N.
-    """
-    b = robot.scene.bin
-    p = np.asarray(point, float)
-    inside = (np.abs(p[..., 0] - b.center[0]) < b.size[0] / 2 + margin) & (np.abs(p[..., 1] - b.center[1]) < b.size[1] / 2 + margin)
-    return bool(inside) if inside.ndim == 0 else inside
-
 
 def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfig) -> list[dict[str, Any]]:
     """Remove the segments over the bin from ``scene_state`` (relabel ``o0..``, regenerate the state).
@@ -154,7 +61,7 @@ def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfi
     """
     import dataclasses
 
-    from tcf.pipeline import state_config
+    from tcf.pipeline import action_kinds, state_config
     from tcf.state.generator import generate_state
 
     perception = scene_state.perception
@@ -174,7 +81,8 @@ def drop_bin_segments(scene_state: Any, robot: Any, checker: Any, cfg: DictConfi
     perception.labels = np.where(labels > 0, lut[np.clip(labels, 0, None)], labels).astype(np.int32)
     perception.objects = renamed
     t0 = time.perf_counter()
-    scene_state.state = generate_state(renamed, perception.plane, checker, state_config(cfg, robot.arm.gripper))
+    scene_state.state = generate_state(renamed, perception.plane, checker, state_config(cfg, robot.arm.gripper),
+                                       action_kinds(cfg))
     scene_state.timings["state"] += time.perf_counter() - t0
     return removed
 
@@ -202,7 +110,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     Raises:
         The typed errors of the backends (after writing the trace and the summary).
     """
-    from tcf.pipeline import build, make_world, perceive_state, state_config, write_capture, write_resolved
+    from tcf.pipeline import action_kinds, build, make_world, perceive_state, state_config, write_capture, write_resolved
 
     t_start = time.perf_counter()
     run_dir = Path(run_dir)
@@ -253,7 +161,8 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             joint_speed=lcfg.joint_speed, contact_joint_speed=lcfg.contact_joint_speed,
             carry_joint_speed=lcfg.carry_joint_speed,
             move_duration=lcfg.move_duration, drop_height=lcfg.drop_height, release_time=lcfg.release_time,
-            shake=lcfg.shake, release_retries=lcfg.release_retries), faults, Workspace.around(world.scene))
+            shake=lcfg.shake, release_retries=lcfg.release_retries), faults, Workspace.around(world.scene),
+            action_kinds(cfg))
         failed_in_row = 0
         it = 0
         while True:
@@ -428,7 +337,7 @@ def _iteration(it: int, cfg: DictConfig, lcfg: LoopConfig, world: Any, sensor: A
     t0 = time.perf_counter()
     inside = np.asarray(obj.top_centroid, float) - 0.01 * np.asarray(obj.normal, float)
     record["action"] = action.pddl
-    summary.actions[action.kind] += 1
+    summary.actions[action.kind] = summary.actions.get(action.kind, 0) + 1
     try:
         outcome: Outcome = executor.execute(action, decision.reachability, inside)
     except PhysicsError as exc:

@@ -128,6 +128,22 @@ def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
     return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper)
 
 
+_KINDS: dict[tuple[str, ...], Any] = {}
+
+
+def action_kinds(cfg: DictConfig) -> Any:
+    """The run's :class:`~tcf.actions.kinds.ActionKinds` (``cfg.actions``; the thesis's grasp and push
+    when absent), built once per process and list of names."""
+    from tcf.actions.kinds import THESIS_KINDS, build_kinds, thesis_kinds
+
+    names = tuple(cfg.get("actions") or THESIS_KINDS)
+    if names == THESIS_KINDS:
+        return thesis_kinds()
+    if names not in _KINDS:
+        _KINDS[names] = build_kinds(names)
+    return _KINDS[names]
+
+
 def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, robot_gripper: Any = None) -> SceneState:
     """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``.
 
@@ -150,7 +166,7 @@ def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, ro
         t1 - t0,
         ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in perception.timings.items() if k != "total"),
     )
-    state = generate_state(perception.objects, perception.plane, checker, scfg)
+    state = generate_state(perception.objects, perception.plane, checker, scfg, action_kinds(cfg))
     t2 = time.perf_counter()
     log.info(
         "state: %d facts, %d narrow-phase queries in %.1f ms",

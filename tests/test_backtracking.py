@@ -58,7 +58,9 @@ def state_result(objects: dict[str, tuple[float, float]], facts: set, costs: dic
     grasps = {o: grasp(o, *grasp_at[o]) for o in objects}
     pushes = {(o, d): push(o, d, *xy) for o, xy in objects.items() for d in DIRECTIONS}
     push_costs = {(o, d): costs[o] for o in objects for d in DIRECTIONS}
-    return SimpleNamespace(state=SymbolicState(list(objects), set(facts), push_costs), grasps=grasps, pushes=pushes)
+    actions = {a.pddl: a for a in [*grasps.values(), *pushes.values()]}
+    return SimpleNamespace(state=SymbolicState(list(objects), set(facts), push_costs), grasps=grasps, pushes=pushes,
+                           actions=actions)
 
 
 @pytest.fixture(scope="module")
@@ -167,8 +169,13 @@ def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path)
     sr = state_result({"o0": (0.5, 0.0), "o1": (0.5, 0.05)}, facts, {"o0": 1, "o1": 1})
     results = {(o, d): PushResult(0.06, [1 - int(o[1])], 1, 0.05, shoved=[1] if (o, d) == ("o0", "dir4") else [])
                for o in ("o0", "o1") for d in DIRECTIONS}
-    state = StateResult(sr.state, sr.grasps, sr.pushes, {k: 0.06 for k in results}, dict(sr.state.push_costs),
-                        {}, 0, push_results=results)
+    from tcf.actions import KindOutput
+
+    def outputs(push_results):  # noqa: ANN001, ANN202
+        return {"grasp": KindOutput(actions={(o,): a for o, a in sr.grasps.items()}),
+                "push": KindOutput(actions=dict(sr.pushes), info={"results": push_results})}
+
+    state = StateResult(sr.state, sr.actions, outputs(results))
     assert state.shove_facts() == {("block_push", "o1", "o0", "dir4")}
     calls = []
 
@@ -183,8 +190,8 @@ def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path)
     assert ("block_push", "o1", "o0", "dir4") in state.state.facts  # the caller's state is kept
 
     # Without a shove among the blocks the deadlock stands: one decision, no last resort.
-    plain = StateResult(sr.state, sr.grasps, sr.pushes, {}, {}, {}, 0,
-                        push_results={k: PushResult(0.06, r.blockers, 1, 0.05) for k, r in results.items()})
+    plain = StateResult(sr.state, sr.actions,
+                        outputs({k: PushResult(0.06, r.blockers, 1, 0.05) for k, r in results.items()}))
     calls.clear()
     decision, superseded = decide_with_last_resorts(decide, plain, ik)
     assert calls == [""] and not superseded and decision.status == NO_PLAN

@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tcf.evaluation.resting import resting_on
 from tcf.scenes.clutter import generate_clutter
-from tcf.scenes.resolve import load_scene_file, resting_on
+from tcf.scenes.resolve import load_scene_file
 from tcf.scenes.spec import BinSpec, ClutterSpec, ObjectSpec, SceneSpec, TableSpec
 from tcf.state import StateConfig, on_relations
 from tcf.state.from_scene import object_models_from_specs, table_plane
@@ -113,11 +114,11 @@ def test_a_stretched_hull_does_not_make_a_neighbour_on_it():
     b.projected = np.vstack([b.projected, flying * [1, 1, 0]])
     b.hull_vertices = np.vstack([b.hull_vertices, flying, flying * [1, 1, 0]])
     table = table_plane(0.0)
-    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=None))
+    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=0.0))
     assert thesis.facts == {("on", "o0", "o1")} and 0.05 < thesis.counts[0, 1] / len(objs[0].projected) < 0.15
     assert on_relations(objs, table, StateConfig()).facts == set()
     # each rule alone rejects it: the share, and the heights (o0's 5 cm top is below o1's 8 cm top)
-    assert on_relations(objs, table, StateConfig(on_height_margin=None)).facts == set()
+    assert on_relations(objs, table, StateConfig(on_height_margin=0.0)).facts == set()
     assert on_relations(objs, table, StateConfig(on_min_fraction=0.0)).facts == set()
 
 
@@ -139,6 +140,6 @@ def test_an_object_lower_than_a_taller_neighbour_is_not_on_it_but_a_stacked_one_
     tall.projected = np.vstack([tall.projected, bleed * [1, 1, 0]])
     tall.hull_vertices = np.vstack([tall.hull_vertices, bleed, bleed * [1, 1, 0]])
     table = table_plane(0.0)
-    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=None))
+    thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=0.0))
     assert ("on", "o1", "o2") in thesis.facts
     assert on_relations(objs, table, StateConfig(on_min_fraction=0.0)).facts == {("on", "o1", "o0")}

@@ -41,7 +41,9 @@ def state_result(objects: list[str], facts: set[tuple[str, ...]], costs: dict[tu
     grasps = {o: GraspAction(o, []) for o in objects}
     pushes = {(o, d): PushAction(o, [], direction=d, length=0.03, cost=push_costs[(o, d)]) for o in objects
               for d in DIRECTIONS}
-    return SimpleNamespace(state=SymbolicState(list(objects), set(facts), push_costs), grasps=grasps, pushes=pushes)
+    actions = {a.pddl: a for a in [*grasps.values(), *pushes.values()]}
+    return SimpleNamespace(state=SymbolicState(list(objects), set(facts), push_costs), grasps=grasps, pushes=pushes,
+                           actions=actions)
 
 
 def problem(sr, reach=None, planner=None) -> DecisionProblem:
@@ -79,14 +81,14 @@ def test_ties_are_drawn_with_the_seed() -> None:
 def test_candidates_grasp_a_free_blocker_before_pushing_it() -> None:
     # o0 is blocked by o1, which nothing blocks: grasp o1 first.
     sr = state_result(["o0", "o1"], {("block_grasp", "o1", "o0")})
-    assert [a.pddl for a in reactive_candidates(sr.state, "o0", sr.grasps, sr.pushes)][0] == "(grasp o1)"
+    assert [a.pddl for a in reactive_candidates(sr.state, "o0", sr.actions)][0] == "(grasp o1)"
 
 
 def test_candidates_push_a_blocker_that_cannot_be_grasped_cheapest_first() -> None:
     costs = {("o1", "dir1"): 9, ("o1", "dir2"): 2, ("o1", "dir3"): 5, ("o1", "dir4"): 5}
     facts = {("block_grasp", "o1", "o0"), ("block_grasp", "o0", "o1"), ("block_push", "o0", "o1", "dir3")}
     sr = state_result(["o0", "o1"], facts, costs)
-    order = [a.pddl for a in reactive_candidates(sr.state, "o0", sr.grasps, sr.pushes)]
+    order = [a.pddl for a in reactive_candidates(sr.state, "o0", sr.actions)]
     assert order[:3] == ["(push o1 dir2)", "(push o1 dir4)", "(push o1 dir1)"]  # dir3 is blocked
     assert order[3:] == [f"(push o0 {d})" for d in DIRECTIONS]  # last resort: the target itself
 
@@ -96,9 +98,9 @@ def test_candidates_recurse_into_the_blockers_of_an_immovable_blocker() -> None:
     facts = {("block_grasp", "o1", "o0"), ("block_grasp", "o2", "o1")}
     facts |= {("block_push", "o2", "o1", d) for d in DIRECTIONS}
     sr = state_result(["o0", "o1", "o2"], facts)
-    order = [a.pddl for a in reactive_candidates(sr.state, "o0", sr.grasps, sr.pushes, push_target=False)]
+    order = [a.pddl for a in reactive_candidates(sr.state, "o0", sr.actions, push_target=False)]
     assert order == ["(grasp o2)"] + [f"(push o2 {d})" for d in DIRECTIONS]
-    assert [a.pddl for a in reactive_candidates(sr.state, "o0", sr.grasps, sr.pushes, max_depth=1,
+    assert [a.pddl for a in reactive_candidates(sr.state, "o0", sr.actions, max_depth=1,
                                                 push_target=False)] == []
 
 

@@ -29,7 +29,7 @@ from tcf.state.config import StateConfig
 from tcf.state.generator import generate_state
 
 log = logging.getLogger("tcf.bench")
-FAMILIES = ("setup", "on", "block_grasp", "block_push", "actions", "total")
+FAMILIES = ("setup", "on", "block_grasp", "block_push", "total")  # each kind times its actions with its facts
 
 
 @dataclass

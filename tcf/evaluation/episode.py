@@ -77,7 +77,7 @@ class EpisodeSummary:
     def metrics(self) -> dict[str, Any]:
         """The per-episode metrics of the README (see the class docstring), keyed as :data:`METRICS`."""
         grasps, pushes = self.actions.get("grasp", 0), self.actions.get("push", 0)
-        total = grasps + pushes
+        total = sum(self.actions.values())  # every kind's actions (a plugin's too)
         return {
             "completion": bool(self.objects_initial > 0 and self.objects_removed == self.objects_initial),
             "objects_removed": self.objects_removed,

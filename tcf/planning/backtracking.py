@@ -23,10 +23,10 @@ from typing import Any
 
 import numpy as np
 
-from tcf.actions import Action, GraspAction, PushAction
+from tcf.actions import Action
+from tcf.domain import Domain
 from tcf.interfaces.planner import SymbolicPlanner
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
-from tcf.objects import DIRECTIONS
 from tcf.planning.errors import PlanningError
 from tcf.symbolic import PlanResult, SymbolicState, format_fact
 
@@ -106,40 +106,40 @@ class Decision:
         }
 
 
-def ik_fact(action: Action) -> tuple[str, ...]:
-    """The ``ik_unfeasible_*`` fact that marks ``action`` unreachable."""
-    if isinstance(action, PushAction):
-        return ("ik_unfeasible_dir", action.obj, action.direction)
-    return ("ik_unfeasible_grasp", action.obj)
+def ik_fact(action: Action, domain: Domain | None = None) -> tuple[str, ...]:
+    """The ``ik_unfeasible_*`` fact that marks ``action`` unreachable (its kind's unreachable predicate)."""
+    from tcf.domain import thesis_domain
+
+    schema = (domain or thesis_domain()).schema(action.kind)
+    return (schema.unreachable, *action.ground_args)
 
 
-def action_of(step: str, grasps: dict[str, GraspAction], pushes: dict[tuple[str, str], PushAction]) -> Action:
-    """The geometric action of a plan step ``"(grasp o1)"`` / ``"(push o1 dir2)"``."""
-    parts = step.strip().strip("()").split()
+def action_of(step: str, actions: dict[str, Action]) -> Action:
+    """The geometric action of a plan step ``"(grasp o1)"`` / ``"(push o1 dir2)"`` (``actions``: plan text -> action)."""
+    key = "(" + " ".join(step.strip().strip("()").lower().split()) + ")"
     try:
-        if parts[0] == "grasp" and len(parts) == 2:
-            return grasps[parts[1]]
-        if parts[0] == "push" and len(parts) == 3:
-            return pushes[(parts[1], parts[2])]
+        return actions[key]
     except KeyError:
-        pass
-    raise PlanningError(
-        f"plan step {step!r} names no action of the state (objects {sorted(grasps)})",
-        "plan from the state the actions were generated with",
-    )
+        raise PlanningError(
+            f"plan step {step!r} names no action of the state (objects {sorted({a.obj for a in actions.values()})})",
+            "plan from the state the actions were generated with",
+        ) from None
 
 
-def _actions_of(obj: str, grasps: dict, pushes: dict) -> list[Action]:
-    """The five actions of ``obj``: its grasp and its pushes dir1..dir4 (those that exist)."""
-    out: list[Action] = [grasps[obj]] if obj in grasps else []
-    return out + [pushes[(obj, d)] for d in DIRECTIONS if (obj, d) in pushes]
+def _actions_of(obj: str, actions: dict[str, Action]) -> list[Action]:
+    """Every action of ``obj`` (its grasp and its pushes dir1..dir4 for the thesis's kinds), in order."""
+    return [a for a in actions.values() if a.obj == obj]
 
 
-def _unreachable(state: SymbolicState, obj: str) -> list[bool]:
-    """Known-unreachable flags of ``obj``'s grasp and pushes dir1..dir4."""
-    return [("ik_unfeasible_grasp", obj) in state.facts] + [
-        ("ik_unfeasible_dir", obj, d) in state.facts for d in DIRECTIONS
-    ]
+def _unreachable(state: SymbolicState, obj: str, actions: dict[str, Action]) -> list[bool]:
+    """Known-unreachable flags of ``obj``'s actions (in :func:`_actions_of` order)."""
+    domain = state.planning_domain
+    return [ik_fact(a, domain) in state.facts for a in _actions_of(obj, actions)]
+
+
+def removing_kinds(domain: Domain) -> set[str]:
+    """The kinds whose effect removes an object (``grasp``): the others are priced out by ``allow_push=False``."""
+    return {a.name for a in domain.actions if any(atom.predicate == "removed" for atom in a.adds)}
 
 
 def plan_with_backtracking(
@@ -157,8 +157,8 @@ def plan_with_backtracking(
     """Find a plan whose first action is reachable from ``q_start`` (rad), or say why there is none.
 
     Args:
-        state_result: a :class:`tcf.state.generator.StateResult` (``state``, ``grasps``,
-            ``pushes``); its state is not modified (a copy is planned on).
+        state_result: a :class:`tcf.state.generator.StateResult` (``state``, ``actions``:
+            plan text -> action); its state is not modified (a copy is planned on).
         planner: the symbolic planner.
         reachability: checks an action's waypoints (tool poses in ``world``) from ``q_start``.
         q_start: the arm's joints when the action starts (rad), e.g. home.
@@ -184,10 +184,18 @@ def plan_with_backtracking(
         A :class:`Decision`; ``status == "feasible"`` iff ``action`` is set.
     """
     base: SymbolicState = state_result.state
-    grasps, pushes = state_result.grasps, state_result.pushes
-    state = SymbolicState(list(base.objects), set(base.facts), dict(base.push_costs), list(base.goal_objects))
-    if not allow_push:
-        state.push_costs = {(o, d): len(state.objects) + 1 for o in state.objects for d in DIRECTIONS}
+    actions: dict[str, Action] = state_result.actions
+    state = base.copy(goal=list(base.goal_objects))
+    domain = state.planning_domain
+    if not allow_push:  # every non-removing ground action costs more than any plan without them
+        price = len(state.objects) + 1
+        keep = removing_kinds(domain)
+        for g in domain.ground(state.objects):
+            if g.schema.name not in keep and g.schema.cost is None:
+                if g.schema.name == "push":
+                    state.push_costs[g.args] = price  # type: ignore[index]
+                else:
+                    state.costs[(g.schema.name, *g.args)] = price
     backtracks: list[dict[str, Any]] = []
     lazy: list[dict[str, Any]] = []
     plans: list[dict[str, Any]] = []
@@ -224,7 +232,7 @@ def plan_with_backtracking(
         if call_dir is not None:
             call_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        result: PlanResult = _without_pushes(planner.plan(state, call_dir), allow_push)
+        result: PlanResult = _without_pushes(planner.plan(state, call_dir), allow_push, domain)
         timings["planning"] += time.perf_counter() - t0
         plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
                       "goal": list(state.goal_objects),
@@ -233,11 +241,11 @@ def plan_with_backtracking(
             plan = list(result.plan or [])
             if not plan:  # the goal already holds (cannot happen for fresh objects): nothing to do
                 return done(GOAL_EMPTY, plan, message="the planner returned an empty plan")
-            action = action_of(plan[0], grasps, pushes)
+            action = action_of(plan[0], actions)
             reach = checked.get(action.pddl) or check(action)
             if reach.feasible:
                 return done(FEASIBLE, plan, action, reach)
-            fact = ik_fact(action)
+            fact = ik_fact(action, domain)
             state.facts.add(fact)
             backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
                                "reason": reach.reason, "fact": format_fact(fact)})
@@ -250,7 +258,7 @@ def plan_with_backtracking(
             # it, the decision fails cleanly (the loop counts an iteration without an action).
             return done(PLANNER_FAILED, None, message=planner_failure(result))
         plan = None
-        drop = _sub_goal(state, grasps, pushes, checked, check, lazy)
+        drop = _sub_goal(state, actions, checked, check, lazy)
         why = "grasp and pushes unreachable"
         note = ""
         if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
@@ -269,28 +277,30 @@ def plan_with_backtracking(
         log.info("sub-goal: dropped %s (%s); goal %s", ", ".join(drop), why, state.goal)
 
 
-def _sub_goal(state: SymbolicState, grasps: dict, pushes: dict, checked: dict, check: Any,
+def _sub_goal(state: SymbolicState, actions: dict[str, Action], checked: dict, check: Any,
               lazy: list[dict[str, Any]]) -> list[str]:
-    """The goal objects whose five actions are all unreachable (updateGoal of Alg. 1).
+    """The goal objects whose actions are all unreachable (updateGoal of Alg. 1; five for the thesis's kinds).
 
     Candidates are goal objects with at least one known unreachable action; their unknown
     actions are checked now (stopping at the first reachable one), and the facts are added.
     """
     drop = []
+    domain = state.planning_domain
     for obj in state.goal_objects:
-        flags = _unreachable(state, obj)
+        flags = _unreachable(state, obj, actions)
         if not any(flags):
             continue
-        for action, known in zip(_actions_of(obj, grasps, pushes), flags):
+        for action, known in zip(_actions_of(obj, actions), flags):
             if known:
                 continue
             reach = checked.get(action.pddl) or check(action)
+            fact = ik_fact(action, domain)
             lazy.append({"action": action.pddl, "feasible": reach.feasible, "failed_waypoint": reach.failed_waypoint,
-                         "reason": reach.reason, "fact": None if reach.feasible else format_fact(ik_fact(action))})
+                         "reason": reach.reason, "fact": None if reach.feasible else format_fact(fact)})
             if reach.feasible:
                 break
-            state.facts.add(ik_fact(action))
-        if all(_unreachable(state, obj)):
+            state.facts.add(fact)
+        if all(_unreachable(state, obj, actions)):
             drop.append(obj)
     return drop
 
@@ -305,9 +315,10 @@ def planner_failure(result: PlanResult) -> str:
     return f"planner {result.planner}: {result.status}" + (f" ({first[:300]})" if first else "")
 
 
-def _without_pushes(result: PlanResult, allow_push: bool) -> PlanResult:
-    """``result``, or (``allow_push`` False and its plan pushes) the same answer as unsolvable."""
-    if allow_push or not result.solved or not any(step.strip("( ").startswith("push") for step in result.plan or []):
+def _without_pushes(result: PlanResult, allow_push: bool, domain: Domain) -> PlanResult:
+    """``result``, or (``allow_push`` False and its plan has a non-removing step) the same answer as unsolvable."""
+    keep = removing_kinds(domain)
+    if allow_push or not result.solved or all(step.strip("( ").split()[0] in keep for step in result.plan or []):
         return result
     return PlanResult(None, None, "needs_push", result.planner, result.time, result.output, dict(result.timings))
 
@@ -323,12 +334,12 @@ def _relational_sub_goal(state: SymbolicState, planner: SymbolicPlanner, workdir
     """
     keep, drop = [], []
     for obj in state.goal_objects:
-        single = SymbolicState(list(state.objects), set(state.facts), dict(state.push_costs), [obj])
+        single = state.copy(goal=[obj])
         call_dir = None if workdir is None else Path(workdir) / f"plan_{len(plans):02d}_{obj}"
         if call_dir is not None:
             call_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        result = _without_pushes(planner.plan(single, call_dir), allow_push)
+        result = _without_pushes(planner.plan(single, call_dir), allow_push, state.planning_domain)
         timings["planning"] += time.perf_counter() - t0
         plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
                       "goal": [obj], "workdir": None if call_dir is None else str(call_dir)})

@@ -14,14 +14,14 @@ from typing import Any
 
 import numpy as np
 
-from tcf.actions import GraspAction, PushAction
+from tcf.actions import Action, KindOutput
+from tcf.actions.kinds import ActionKinds, thesis_kinds
 from tcf.interfaces.collision import CollisionChecker
-from tcf.objects import DIRECTIONS, ObjectModel
+from tcf.objects import ObjectModel
 from tcf.plane import Plane
 from tcf.state.config import StateConfig
 from tcf.state.errors import StateError
-from tcf.state.poses import grasp_waypoints, push_action
-from tcf.state.predicates import OnResult, PushResult, block_grasp, block_push, build_workspace, on_relations
+from tcf.state.predicates import OnResult, PushResult, build_workspace, on_relations
 from tcf.symbolic import SymbolicState
 
 
@@ -30,32 +30,62 @@ class StateResult:
     """The symbolic state of one iteration and the geometry behind it.
 
     Attributes:
-        state: objects, facts (``on``, ``block_grasp``, ``block_push``) and push costs.
-        grasps: object -> its grasp action (waypoints post_grasp, approach, grasp).
-        pushes: (object, direction) -> push action (waypoints pre_push .. post_push, length,
-            cost, predicted grasp at the final place).
-        push_lengths: (object, direction) -> length (m), a multiple of ``push_step``.
-        push_costs: (object, direction) -> cost (int >= 1).
-        timings: seconds per family: ``setup`` (shapes, poses, broad phase), ``on``,
-            ``block_grasp``, ``block_push``, ``actions``, ``total``.
+        state: objects, facts (``on`` and every kind's blocking facts), costs and the domain.
+        actions: plan text (``(push o0 dir1)``) -> the geometric action (waypoints in ``world``).
+        outputs: kind name -> what that kind generated (:class:`tcf.actions.KindOutput`).
+        timings: seconds per family: ``setup`` (shapes, poses, broad phase), ``on``, one per
+            kind's blocking predicate (``block_grasp``, ``block_push``, ...), ``total``.
         narrow_phase_queries: collision-checker calls (collide / distance), all families.
         queries: the same per family.
         on: the ``on`` computation's counts, areas and densities.
-        push_results: (object, direction) -> the Alg. 4 result (blockers, d_min, exhausted).
-        exhausted: pushes along which the object never became graspable within ``max_push_length``.
+
+    The built-in kinds' results are read through ``grasps``, ``pushes``, ``push_lengths``,
+    ``push_costs``, ``push_results`` and ``exhausted`` (empty when the kind is not chosen).
     """
 
     state: SymbolicState
-    grasps: dict[str, GraspAction]
-    pushes: dict[tuple[str, str], PushAction]
-    push_lengths: dict[tuple[str, str], float]
-    push_costs: dict[tuple[str, str], int]
-    timings: dict[str, float]
-    narrow_phase_queries: int
+    actions: dict[str, Action]
+    outputs: dict[str, KindOutput] = field(default_factory=dict)
+    timings: dict[str, float] = field(default_factory=dict)
+    narrow_phase_queries: int = 0
     queries: dict[str, int] = field(default_factory=dict)
     on: OnResult | None = None
-    push_results: dict[tuple[str, str], PushResult] = field(default_factory=dict)
-    exhausted: set[tuple[str, str]] = field(default_factory=set)
+
+    def of_kind(self, kind: str) -> dict[tuple[str, ...], Action]:
+        """Ground arguments (object first) -> action, for one kind."""
+        out = self.outputs.get(kind)
+        return dict(out.actions) if out is not None else {}
+
+    @property
+    def grasps(self) -> dict[str, Action]:
+        """object -> its grasp action (waypoints post_grasp, approach, grasp)."""
+        return {args[0]: a for args, a in self.of_kind("grasp").items()}
+
+    @property
+    def pushes(self) -> dict[tuple[str, str], Action]:
+        """(object, direction) -> push action (waypoints pre_push .. post_push, length, cost, predicted grasp)."""
+        return self.of_kind("push")  # type: ignore[return-value]
+
+    @property
+    def push_results(self) -> dict[tuple[str, str], PushResult]:
+        """(object, direction) -> the Alg. 4 result (blockers, d_min, exhausted, shoved)."""
+        out = self.outputs.get("push")
+        return dict(out.info.get("results", {})) if out is not None else {}
+
+    @property
+    def push_lengths(self) -> dict[tuple[str, str], float]:
+        """(object, direction) -> length (m), a multiple of ``push_step``."""
+        return {key: float(a.length) for key, a in self.pushes.items()}  # type: ignore[attr-defined]
+
+    @property
+    def push_costs(self) -> dict[tuple[str, str], int]:
+        """(object, direction) -> cost (int >= 1)."""
+        return dict(self.state.push_costs)
+
+    @property
+    def exhausted(self) -> set[tuple[str, str]]:
+        """Pushes along which the object never became graspable within ``max_push_length``."""
+        return {key for key, r in self.push_results.items() if r.exhausted}
 
     def to_dict(self) -> dict:
         """JSON-friendly summary for traces: the state file form plus lengths (m), timings (s), queries."""
@@ -73,10 +103,7 @@ class StateResult:
 
     def allowing_shoves(self) -> StateResult:
         """This result with the :meth:`shove_facts` taken out: Alg. 4's state (pushing pose only)."""
-        state = self.state
-        relaxed = SymbolicState(list(state.objects), state.facts - self.shove_facts(), dict(state.push_costs),
-                                None if state.goal is None else list(state.goal))
-        return replace(self, state=relaxed)
+        return replace(self, state=self.state.copy(facts=self.state.facts - self.shove_facts()))
 
 
 def _check_inputs(objects: list[ObjectModel], table: Plane) -> None:
@@ -104,8 +131,9 @@ def _check_inputs(objects: list[ObjectModel], table: Plane) -> None:
 def generate_state(
     objects: list[ObjectModel],
     table: Plane,
-    checker: CollisionChecker | Any,  # any object with convex / collide / distance
+    checker: CollisionChecker,
     cfg: StateConfig | None = None,
+    kinds: ActionKinds | None = None,
 ) -> StateResult:
     """Compute the symbolic state and the candidate actions of ``objects`` on ``table``.
 
@@ -114,12 +142,15 @@ def generate_state(
         table: the table plane in ``world``, normal pointing up.
         checker: a collision backend (``convex``, ``collide``, ``distance``).
         cfg: thresholds, steps and gripper (thesis defaults when None).
+        kinds: the action kinds to generate (the thesis's grasp and push when None); each
+            adds its blocking facts, ground actions and costs (:meth:`tcf.actions.ActionKind.generate`).
 
     Raises:
         StateError: duplicate labels, a degenerate object model, frames that differ, or a
             table normal pointing down.
     """
     cfg = cfg or StateConfig()
+    kinds = kinds or thesis_kinds()
     t_start = time.perf_counter()
     _check_inputs(objects, table)
     timings: dict[str, float] = {}
@@ -132,39 +163,34 @@ def generate_state(
     ws = build_workspace(objects, table, checker, cfg, on.supports)
     timings["setup"] = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
-    grasp_facts = block_grasp(ws)
-    timings["block_grasp"] = time.perf_counter() - t0
+    facts = set(on.facts)
+    outputs: dict[str, KindOutput] = {}
+    actions: dict[str, Action] = {}
+    push_costs: dict[tuple[str, str], int] = {}
+    costs: dict[tuple[str, ...], int] = {}
+    for kind in kinds:
+        t0 = time.perf_counter()
+        out = kind.generate(ws)
+        blocking = [p.name for p in kind.schema.predicates if p.name != kind.schema.unreachable]
+        timings[blocking[0] if blocking else kind.name] = time.perf_counter() - t0
+        outputs[kind.name] = out
+        facts |= out.facts
+        actions.update({a.pddl: a for a in out.actions.values()})
+        if kind.name == "push":  # the thesis's push costs keep their table (SymbolicState.cost_of)
+            push_costs = {key: int(c) for key, c in out.costs.items()}  # type: ignore[misc]
+        else:
+            costs.update({(kind.name, *key): int(c) for key, c in out.costs.items()})
 
-    t0 = time.perf_counter()
-    push_facts, results = block_push(ws)
-    timings["block_push"] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    grasps = {
-        name: GraspAction(name, grasp_waypoints(ws.grasps[i], table, cfg)) for i, name in enumerate(ws.names)
-    }
-    pushes: dict[tuple[str, str], PushAction] = {}
-    for i, (name, obj) in enumerate(zip(ws.names, objects)):
-        for d in DIRECTIONS:
-            res = results[(name, d)]
-            pushes[(name, d)] = push_action(obj, ws.pushes[(i, d)], res.length, res.cost, ws.grasps[i], table, cfg)
-    timings["actions"] = time.perf_counter() - t0
-
-    costs = {key: r.cost for key, r in results.items()}
-    state = SymbolicState(objects=list(ws.names), facts=on.facts | grasp_facts | push_facts, push_costs=dict(costs))
+    state = SymbolicState(objects=list(ws.names), facts=facts, push_costs=push_costs, costs=costs,
+                          domain=None if kinds is thesis_kinds() else kinds.domain)
     timings["total"] = time.perf_counter() - t_start
     queries = dict(ws.queries)
     return StateResult(
         state=state,
-        grasps=grasps,
-        pushes=pushes,
-        push_lengths={key: r.length for key, r in results.items()},
-        push_costs=costs,
+        actions=actions,
+        outputs=outputs,
         timings=timings,
         narrow_phase_queries=sum(queries.values()),
         queries=queries,
         on=on,
-        push_results=results,
-        exhausted={key for key, r in results.items() if r.exhausted},
     )

@@ -34,9 +34,10 @@ from typing import Any, Iterator
 import numpy as np
 
 from tcf.actions import Action
+from tcf.domain import GroundAction
 from tcf.interfaces.reachability import ReachabilityResult
 from tcf.interfaces.strategy import DecisionProblem
-from tcf.objects import DIRECTIONS
+from tcf.planning.semantics import ground_actions
 from tcf.planning.backtracking import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, Decision, ik_fact
 from tcf.registry import BuildContext
 from tcf.strategies.config import ReactiveStrategyConfig
@@ -45,14 +46,24 @@ from tcf.symbolic import SymbolicState, format_fact
 log = logging.getLogger("tcf.planning")
 
 
+def _removal(state: SymbolicState, obj: str) -> list[GroundAction]:
+    return [g for g in ground_actions(state).values() if g.obj == obj and ("removed", obj) in g.adds]
+
+
+def _blockers(state: SymbolicState, ground: list[GroundAction], obj: str) -> set[str]:
+    """The objects named first in the facts of ``state`` that ``ground``'s preconditions forbid (not ``obj``)."""
+    return {f[1] for g in ground for f in g.forbidden & state.facts if len(f) >= 3 and f[1] != obj}
+
+
 def grasp_blockers(state: SymbolicState, obj: str) -> set[str]:
     """The objects that prevent grasping ``obj``: those on it and those its open gripper would hit."""
-    return {f[1] for f in state.facts if f[0] in ("on", "block_grasp") and len(f) == 3 and f[2] == obj and f[1] != obj}
+    return _blockers(state, _removal(state, obj), obj)
 
 
 def push_blockers(state: SymbolicState, obj: str) -> set[str]:
-    """The objects that block some push of ``obj`` (``block_push(x, obj, d)``)."""
-    return {f[1] for f in state.facts if f[0] == "block_push" and f[2] == obj and f[1] != obj}
+    """The objects that block some other action of ``obj`` (``block_push(x, obj, d)`` for the thesis's push)."""
+    others = [g for g in ground_actions(state).values() if g.obj == obj and ("removed", obj) not in g.adds]
+    return _blockers(state, others, obj)
 
 
 def choose_target(state: SymbolicState, rng: np.random.Generator, exclude: set[str] | frozenset[str] = frozenset()) -> str | None:
@@ -66,25 +77,24 @@ def choose_target(state: SymbolicState, rng: np.random.Generator, exclude: set[s
     return ties[0] if len(ties) == 1 else ties[int(rng.integers(len(ties)))]
 
 
-def _graspable(state: SymbolicState, obj: str, grasps: dict) -> bool:
-    return obj in grasps and not grasp_blockers(state, obj) and ("ik_unfeasible_grasp", obj) not in state.facts
+def _applicable(state: SymbolicState, g: GroundAction) -> bool:
+    return not (g.forbidden & state.facts) and g.required <= state.facts
 
 
-def _pushes(state: SymbolicState, obj: str, pushes: dict) -> list[Action]:
-    """``obj``'s applicable pushes (the domain's preconditions, Listing 3.1), cheapest first."""
-    if any(f[0] == "on" and obj in (f[1], f[2]) for f in state.facts):
-        return []
-    out = []
-    for d in DIRECTIONS:
-        if (obj, d) not in pushes or ("ik_unfeasible_dir", obj, d) in state.facts:
-            continue
-        if any(f[0] == "block_push" and f[2] == obj and f[3] == d for f in state.facts):
-            continue
-        out.append(pushes[(obj, d)])
-    return sorted(out, key=lambda a: (state.push_costs.get((obj, a.direction), 1), DIRECTIONS.index(a.direction)))
+def _grasps(state: SymbolicState, obj: str, actions: dict[str, Action]) -> list[Action]:
+    """``obj``'s applicable removing actions (its grasp)."""
+    return [actions[g.text] for g in _removal(state, obj) if g.text in actions and _applicable(state, g)]
 
 
-def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes: dict, max_depth: int = 3,
+def _pushes(state: SymbolicState, obj: str, actions: dict[str, Action]) -> list[Action]:
+    """``obj``'s applicable other actions (the domain's preconditions, Listing 3.1), cheapest first."""
+    ground = [g for g in ground_actions(state).values()
+              if g.obj == obj and ("removed", obj) not in g.adds and g.text in actions and _applicable(state, g)]
+    ranked = sorted(enumerate(ground), key=lambda ig: (ig[1].cost, ig[0]))
+    return [actions[g.text] for _, g in ranked]
+
+
+def reactive_candidates(state: SymbolicState, target: str, actions: dict[str, Action], max_depth: int = 3,
                         push_target: bool = True) -> Iterator[Action]:
     """The actions that free and grasp ``target``, in the order the reactive strategy tries them.
 
@@ -97,9 +107,8 @@ def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes:
     seen: set[str] = set()
 
     def clear(obj: str, depth: int, path: frozenset[str]) -> Iterator[Action]:
-        if _graspable(state, obj, grasps):
-            yield grasps[obj]
-        yield from _pushes(state, obj, pushes)
+        yield from _grasps(state, obj, actions)
+        yield from _pushes(state, obj, actions)
         if depth < max_depth:
             rank = lambda y: (len(grasp_blockers(state, y)), y)  # noqa: E731
             grasp_side = sorted(grasp_blockers(state, obj) - path, key=rank)
@@ -107,8 +116,9 @@ def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes:
             for y in grasp_side + push_side:
                 yield from clear(y, depth + 1, path | {obj})
 
-    if _graspable(state, target, grasps):
-        yield grasps[target]
+    own = _grasps(state, target, actions)
+    if own:
+        yield from own
         return
     for x in sorted(grasp_blockers(state, target), key=lambda x: (len(grasp_blockers(state, x)), x)):
         for action in clear(x, 1, frozenset({target})):
@@ -116,7 +126,7 @@ def reactive_candidates(state: SymbolicState, target: str, grasps: dict, pushes:
                 seen.add(action.pddl)
                 yield action
     if push_target:
-        for action in _pushes(state, target, pushes):
+        for action in _pushes(state, target, actions):
             if action.pddl not in seen:
                 seen.add(action.pddl)
                 yield action
@@ -134,7 +144,7 @@ class ReactiveStrategy:
         t_start = time.perf_counter()
         sr = problem.state_result
         base: SymbolicState = sr.state
-        state = SymbolicState(list(base.objects), set(base.facts), dict(base.push_costs), list(base.goal_objects))
+        state = base.copy(goal=list(base.goal_objects))
         timings = {"planning": 0.0, "reachability": 0.0}
         backtracks: list[dict[str, Any]] = []
         given_up: list[str] = []
@@ -146,7 +156,8 @@ class ReactiveStrategy:
             timings["planning"] = time.perf_counter() - t_start - timings["reachability"]
             plan = None
             if action is not None:
-                plan = [action.pddl] + ([f"(grasp {target})"] if action.pddl != f"(grasp {target})" else [])
+                removal = [g.text for g in _removal(state, target)]
+                plan = [action.pddl] + ([removal[0]] if removal and action.pddl not in removal else [])
             return Decision(status, action, plan, backtracks, [], list(state.goal_objects), given_up, [], reach,
                             state, timings, message, reasons, info={"strategy": "reactive", "targets": targets})
 
@@ -168,14 +179,13 @@ class ReactiveStrategy:
                 tried.add(target)
                 targets.append({"target": target, "blockers": sorted(grasp_blockers(state, target)),
                                 **({"push_target": True} if push_target else {})})
-                for action in reactive_candidates(state, target, sr.grasps, sr.pushes, self.cfg.max_depth,
-                                                  push_target):
+                for action in reactive_candidates(state, target, sr.actions, self.cfg.max_depth, push_target):
                     t0 = time.perf_counter()
                     reach = problem.reachability.check(action, problem.q_start)
                     timings["reachability"] += time.perf_counter() - t0
                     if reach.feasible:
                         return done(FEASIBLE, action, reach, target)
-                    fact = ik_fact(action)
+                    fact = ik_fact(action, state.planning_domain)
                     state.facts.add(fact)
                     backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
                                        "reason": reach.reason, "fact": format_fact(fact)})

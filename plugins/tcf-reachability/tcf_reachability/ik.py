@@ -6,7 +6,7 @@ values are radians in ``ArmModel.joint_names`` order; times are wall-clock secon
 What is checked (thesis Sec. 3.5 and Ch. 5): every waypoint of the action, in order: a
 grasp's ``post_grasp``, ``approach``, ``grasp``; a push's ``pre_push``, ``pushing``,
 ``midway``, ``end``, ``post_push``, then (``check_predicted_grasp``) the waypoints of the
-object's grasp at its predicted final place (``PushAction.predicted_grasp``: post-grasp,
+object's grasp at its predicted final place (``Action.predicted``, a push's ``predicted_grasp``: post-grasp,
 approach, grasp), reported as ``predicted_post_grasp``, ``predicted_approach``, ``predicted_grasp``. An action is feasible when every one of them has a solution.
 
 Continuity: each waypoint is seeded with the previous waypoint's solution (the first one
@@ -28,7 +28,7 @@ from typing import cast
 
 import numpy as np
 
-from tcf.actions import Action, PushAction
+from tcf.actions import Action
 from tcf.errors import PluginError
 from tcf.interfaces.reachability import ReachabilityResult
 from tcf.interfaces.robot import ArmModel
@@ -117,8 +117,8 @@ class WaypointSolver:
         """The action's own waypoints and the predicted grasp waypoints (renamed ``predicted_*``)."""
         own = list(action.waypoints)
         predicted: list[tuple[str, Pose]] = []
-        if isinstance(action, PushAction) and self.cfg.check_predicted_grasp:
-            predicted = [(PREDICTED_PREFIX + n, p) for n, p in action.predicted_grasp]
+        if self.cfg.check_predicted_grasp:  # the action it prepares (a push's grasp at the new place)
+            predicted = [(PREDICTED_PREFIX + n, p) for n, p in action.predicted]
         for name, pose in own + predicted:
             _check_pose(name, pose)
         return own, predicted

@@ -8,6 +8,7 @@ defaults:
   - _self_
 
 state: ???  # path of the JSON state file (relative to the working directory)
+actions: null  # action kinds of the domain, e.g. [grasp,push,nudge]; null: the file's "actions", else [grasp,push]
 seed: 0
 
 hydra:

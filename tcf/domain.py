@@ -17,7 +17,7 @@ pruning and dead-end test rest on it, and :meth:`Domain.check` enforces it):
   predicates no action changes (static facts, e.g. a pair that touches);
 - effects add atoms over the parameters (only of predicates no precondition forbids:
   ``removed``) and delete every fact matching a ``deletes`` pattern (other variables are
-  universal); every action also deletes every ``ik_unfeasible_*`` fact (the scene changed,
+  universal; patterns of predicates that no chosen kind brings are dropped); every action also deletes every ``ik_unfeasible_*`` fact (the scene changed,
   the IK answers are stale);
 - the cost is a constant or, with ``cost=None``, a per-ground-action value of the state
   (:meth:`tcf.symbolic.SymbolicState.cost_of`), written as the PDDL function ``cost_function``.
@@ -215,7 +215,7 @@ class Domain:
     @cached_property
     def static_predicates(self) -> frozenset[str]:
         """Predicates no action adds or deletes (facts fixed for the whole problem)."""
-        changed = {atom.predicate for a in self.actions for atom in (*a.adds, *a.deletes)}
+        changed = {atom.predicate for a in self.actions for atom in (*a.adds, *self.deletes(a))}
         changed |= set(self.unreachable_predicates)
         return frozenset(p for p in self.predicates if p not in changed)
 
@@ -225,6 +225,11 @@ class Domain:
         names = {*self.directions, *self.predicates, *self.schemas, *TYPES, "total-cost"}
         names |= {a.cost_function for a in self.actions if a.cost_function}
         return frozenset(names)
+
+    def deletes(self, schema: ActionSchema) -> tuple[Atom, ...]:
+        """``schema``'s delete patterns over this domain's predicates: deleting facts of a predicate
+        only an absent kind brings (grasp deletes ``block_push`` in a run without pushes) is a no-op."""
+        return tuple(atom for atom in schema.deletes if atom.predicate in self.predicates)
 
     def schema(self, name: str) -> ActionSchema:
         """The schema called ``name`` (a :class:`DomainError` lists the kinds)."""
@@ -236,7 +241,7 @@ class Domain:
     def variable_types(self, schema: ActionSchema) -> dict[str, str]:
         """Every variable of ``schema`` (parameters and quantified ones) with its type."""
         types = dict(schema.params)
-        for atom in (*schema.forbidden, *schema.deletes, *schema.adds, *schema.required):
+        for atom in (*schema.forbidden, *self.deletes(schema), *schema.adds, *schema.required):
             pred = self.predicates.get(atom.predicate)
             if pred is None:
                 raise DomainError(f"action {schema.name}: unknown predicate {atom.predicate!r} in {atom.text()}")
@@ -348,7 +353,7 @@ class Domain:
                         schema, args, frozenset(forbidden),
                         frozenset(atom.ground(binding) for atom in schema.required),
                         frozenset(atom.ground(binding) for atom in schema.adds),
-                        frozenset(f for atom in schema.deletes for f in self._expand(atom, binding, types, objects)),
+                        frozenset(f for atom in self.deletes(schema) for f in self._expand(atom, binding, types, objects)),
                         cost,
                     ))
         return out

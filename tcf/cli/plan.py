@@ -1,7 +1,8 @@
 """``tcf-plan``: plan once from a symbolic state file with the configured planner.
 
-``tcf-plan state=FILE.json [planner=NAME] [planner.KEY=VALUE ...]`` reads the state (format
-in :mod:`tcf.planning.state`), plans with the selected planner backend, checks the plan
+``tcf-plan state=FILE.json [planner=NAME] [planner.KEY=VALUE ...] [actions=[grasp,push,...]]``
+reads the state (format in :mod:`tcf.planning.state`; ``actions`` names the action kinds of
+the domain when the file does not), plans with the selected planner backend, checks the plan
 against the reference semantics (:mod:`tcf.planning.semantics`) and prints it. The run
 directory gets ``state.json``, the planner's files (``domain.pddl``, ``problem.pddl``,
 ``planner.log``) and ``plan.json``. The last stdout line is one JSON object with ``plan``,
@@ -49,7 +50,12 @@ def plan_task(cfg: DictConfig) -> dict:
         names = ", ".join(get_registry().names("planner")) or "none installed"
         raise ConfigError("no planner selected", f"choose one with planner=NAME; available: {names}")
     run_dir = Path(HydraConfig.get().runtime.output_dir)
-    state = load_state(to_absolute_path(str(cfg.state)))
+    domain = None
+    if cfg.get("actions"):  # the action kinds to plan with; else the file's "actions", else grasp and push
+        from tcf.pipeline import action_kinds
+
+        domain = action_kinds(cfg).domain
+    state = load_state(to_absolute_path(str(cfg.state)), domain)
     save_state(state, run_dir / "state.json")
     planner = get_registry().create("planner", cfg.planner, BuildContext(seed=int(cfg.seed), run_dir=run_dir))
     log.info(

@@ -115,7 +115,7 @@ def _body(domain: Domain, schema: ActionSchema, binding: dict[str, str], cost: s
         pre.append(f"(not {_sub(schema.unreachable_atom, binding)})")
     eff = [_sub(atom, binding) for atom in schema.adds]
     groups: dict[tuple[tuple[str, str], ...], list[str]] = {}
-    for atom in schema.deletes:  # one forall per variable set: UP's reader rejects nested foralls
+    for atom in domain.deletes(schema):  # one forall per variable set: UP's reader rejects nested foralls
         text = _sub(atom, binding)
         groups.setdefault(tuple(_quantified(domain, schema, atom, binding)), []).append(text)
     for free, atoms in groups.items():

@@ -180,8 +180,12 @@ def state_from_dict(data: Mapping[str, Any], domain: Domain | None = None) -> Sy
             raise StateError("key 'actions' is not a list of action kind names", 'write "actions": ["grasp", "push"]')
         if domain is None:
             from tcf.actions.kinds import build_kinds
+            from tcf.errors import TcfError
 
-            domain = build_kinds(kinds).domain
+            try:
+                domain = build_kinds(kinds).domain
+            except TcfError as exc:  # an unknown or broken kind: say so as a problem of this state
+                raise StateError(f"key 'actions': {exc.message}", exc.fix) from None
         elif [a.name for a in domain.actions] != kinds:
             raise StateError(f"the state's actions {kinds} differ from the run's {[a.name for a in domain.actions]}",
                              "give the run the same kinds (actions=[...]) or drop the key")

@@ -74,7 +74,7 @@ class TableClearingModel:
             a.add_precondition(Not(expr(schema.unreachable_atom)))
         for atom in schema.adds:
             a.add_effect(expr(atom), True)
-        for atom in schema.deletes:
+        for atom in self.domain.deletes(schema):
             free = [variables[v] for v in atom.variables() if v in variables]
             a.add_effect(expr(atom), False, expr(atom), forall=free)
         for name in self.domain.unreachable_predicates:  # every IK answer is stale after any action (Sec. 3.5)

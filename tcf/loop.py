@@ -5,7 +5,7 @@
 1. captures the scene (the arm is home, out of the view) and perceives it (objects ``o0..``
    labelled afresh, Sec. 3.6); no object on the table: the episode is done;
 2. generates the symbolic state and plans with backtracking and sub-goals
-   (:func:`tcf.planning.backtracking.plan_with_backtracking`; planner files in
+   (:func:`tcf.decision.backtracking.plan_with_backtracking`; planner files in
    ``iter_NN/plan_KK/``);
 3. executes the first action (:class:`tcf.execution.Executor`) and records its outcome.
 
@@ -42,8 +42,7 @@ from tcf.evaluation.episode import EpisodeSummary
 from tcf.evaluation.places import classify, in_bin_footprint
 from tcf.execution import ExecutionParams, Executor, Outcome
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
-from tcf.interfaces.strategy import DecisionProblem
-from tcf.planning.backtracking import FEASIBLE, NO_PLAN, Decision
+from tcf.interfaces.strategy import FEASIBLE, NO_PLAN, Decision, DecisionProblem
 from tcf.registry import BuildContext, to_dataclass
 from tcf.sanity import Workspace
 from tcf.timeouts import deadline

@@ -13,7 +13,8 @@ import pytest
 
 from tcf.actions import GraspAction, PushAction
 from tcf.objects import DIRECTIONS
-from tcf.planning.backtracking import FEASIBLE, GOAL_EMPTY, NO_PLAN, plan_with_backtracking
+from tcf.decision.backtracking import plan_with_backtracking
+from tcf.interfaces.strategy import FEASIBLE, GOAL_EMPTY, NO_PLAN
 from tcf.pose import Pose
 from tcf.registry import BuildContext, get_registry
 from tcf.symbolic import SymbolicState

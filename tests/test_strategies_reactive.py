@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 
 from tcf.actions import GraspAction, PushAction
+from tcf.decision.config import ReactiveStrategyConfig
+from tcf.decision.reactive import ReactiveStrategy, choose_target, grasp_blockers, reactive_candidates
 from tcf.interfaces.reachability import ReachabilityResult
-from tcf.interfaces.strategy import DecisionProblem, DecisionStrategy
+from tcf.interfaces.strategy import FEASIBLE, NO_PLAN, DecisionProblem, DecisionStrategy
 from tcf.objects import DIRECTIONS
-from tcf.planning.backtracking import FEASIBLE, NO_PLAN
 from tcf.registry import BuildContext, get_registry
-from tcf.strategies import ReactiveStrategy, ReactiveStrategyConfig, choose_target, grasp_blockers, reactive_candidates
 from tcf.symbolic import SymbolicState
 
 

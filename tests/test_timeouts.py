@@ -167,10 +167,11 @@ class _NoReachability:
 
 @pytest.mark.native
 def test_planner_timeout_fails_the_decision_and_names_the_key() -> None:
-    from tcf.planning.backtracking import PLANNER_FAILED, plan_with_backtracking
+    from tcf.decision.backtracking import plan_with_backtracking
+    from tcf.interfaces.strategy import PLANNER_FAILED
     from tcf.planning.random_states import random_state
 
-    state = SimpleNamespace(state=random_state(10, 3), grasps={}, pushes={})
+    state = SimpleNamespace(state=random_state(10, 3), actions={})
     decision = plan_with_backtracking(state, _timeout_prone_native(1e-6), _NoReachability(), [0.0] * 7)
     assert decision.status == PLANNER_FAILED and decision.action is None
     assert decision.plans[-1]["status"] == "timeout"
@@ -185,7 +186,8 @@ def test_planner_timeout_in_the_relational_sub_goals_drops_nothing() -> None:
     from tcf_native_planner.planner import create
 
     from tcf.objects import DIRECTIONS
-    from tcf.planning.backtracking import PLANNER_FAILED, plan_with_backtracking
+    from tcf.decision.backtracking import plan_with_backtracking
+    from tcf.interfaces.strategy import PLANNER_FAILED
     from tcf.planning.random_states import random_state
 
     base = random_state(10, 3)
@@ -200,7 +202,7 @@ def test_planner_timeout_in_the_relational_sub_goals_drops_nothing() -> None:
         def plan(self, state, workdir=None):  # type: ignore[no-untyped-def]
             return (slow if len(state.goal_objects) == 1 else exact).plan(state, workdir)
 
-    decision = plan_with_backtracking(SimpleNamespace(state=base, grasps={}, pushes={}), SinglesTimeOut(),
+    decision = plan_with_backtracking(SimpleNamespace(state=base, actions={}), SinglesTimeOut(),
                                       _NoReachability(), [0.0] * 7)
     assert decision.plans[0]["status"] == "unsolvable" and decision.plans[-1]["status"] == "timeout"
     assert decision.status == PLANNER_FAILED and decision.dropped == []

@@ -153,7 +153,7 @@ class WaypointSolver:
                     result.waypoints.append(WaypointReport(name, False, None))
                     result.failed_waypoint = name
                     # An answer, not an error: like TRAC-IK's timeout in the thesis, the action counts
-                    # as unreachable and the planner backtracks (tcf.planning.backtracking).
+                    # as unreachable and the planner backtracks (tcf.decision.backtracking).
                     result.reason = (f"time limit {self.cfg.time_limit:g} s (reachability.time_limit) reached "
                                      f"while solving the IK of {name!r}")
                     result.time = time.perf_counter() - t0

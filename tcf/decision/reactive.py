@@ -36,11 +36,11 @@ import numpy as np
 from tcf.actions import Action
 from tcf.domain import GroundAction
 from tcf.interfaces.reachability import ReachabilityResult
-from tcf.interfaces.strategy import DecisionProblem
+from tcf.decision.backtracking import ik_fact
+from tcf.decision.config import ReactiveStrategyConfig
+from tcf.interfaces.strategy import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, Decision, DecisionProblem
 from tcf.planning.semantics import ground_actions
-from tcf.planning.backtracking import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, Decision, ik_fact
 from tcf.registry import BuildContext
-from tcf.strategies.config import ReactiveStrategyConfig
 from tcf.symbolic import SymbolicState, format_fact
 
 log = logging.getLogger("tcf.planning")

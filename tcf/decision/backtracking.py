@@ -17,9 +17,8 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,83 +26,14 @@ from tcf.actions import Action
 from tcf.domain import Domain
 from tcf.interfaces.planner import SymbolicPlanner
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
+from tcf.interfaces.strategy import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, PLANNER_FAILED, Decision
 from tcf.planning.errors import PlanningError
 from tcf.symbolic import PlanResult, SymbolicState, format_fact
 
+if TYPE_CHECKING:
+    from tcf.state.generator import StateResult
+
 log = logging.getLogger("tcf.planning")
-
-# Decision.status values.
-FEASIBLE = "feasible"  # a plan whose first action is reachable
-GOAL_EMPTY = "goal_empty"  # every goal object was dropped (or there was none)
-NO_PLAN = "no_plan"  # unsolvable and no object can be dropped from the goal
-BACKTRACK_LIMIT = "backtrack_limit"  # max_backtracks infeasible first actions
-PLANNER_FAILED = "planner_failed"  # the planner timed out or failed
-
-
-@dataclass
-class Decision:
-    """The outcome of one planning step with backtracking.
-
-    Attributes:
-        status: one of ``feasible``, ``goal_empty``, ``no_plan``, ``backtrack_limit``,
-            ``planner_failed``.
-        action: the first action of ``plan`` (reachable), or None.
-        plan: the last plan found (PDDL strings), or None.
-        backtracks: one record per infeasible first action: ``action`` (PDDL),
-            ``failed_waypoint``, ``reason``, ``fact`` (the ``ik_unfeasible_*`` fact added).
-        lazy_checks: reachability checks made to decide the sub-goals (same record form,
-            ``feasible`` added).
-        goal: the goal objects after the sub-goal updates.
-        dropped: objects removed from the goal, in order; ``drop_reasons`` says why.
-        plans: every planner call: ``plan``, ``status``, ``cost``, ``time`` (s), ``workdir``.
-        reachability: the check of ``action`` (joint path to execute), or None.
-        state: the final symbolic state (with the ``ik_unfeasible_*`` facts and the goal).
-        timings: wall-clock seconds: ``planning`` (all planner calls), ``reachability`` (all checks).
-        message: why no action was chosen (empty when ``feasible``).
-        info: strategy-specific notes for the trace (e.g. the reactive strategy's target).
-    """
-
-    status: str
-    action: Action | None
-    plan: list[str] | None
-    backtracks: list[dict[str, Any]]
-    lazy_checks: list[dict[str, Any]]
-    goal: list[str]
-    dropped: list[str]
-    plans: list[dict[str, Any]]
-    reachability: ReachabilityResult | None
-    state: SymbolicState
-    timings: dict[str, float] = field(default_factory=dict)
-    message: str = ""
-    drop_reasons: dict[str, str] = field(default_factory=dict)
-    info: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def replans(self) -> int:
-        """Planner calls after the first one."""
-        return max(len(self.plans) - 1, 0)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-friendly record for the trace (no joint paths)."""
-        reach = self.reachability
-        return {
-            "status": self.status,
-            "action": self.action.pddl if self.action is not None else None,
-            "plan": self.plan,
-            "backtracks": self.backtracks,
-            "lazy_checks": self.lazy_checks,
-            "goal": self.goal,
-            "dropped": self.dropped,
-            "drop_reasons": self.drop_reasons,
-            "plans": self.plans,
-            "reachability": None
-            if reach is None
-            else {"feasible": reach.feasible, "labels": list(reach.labels), "time": reach.time},
-            "ik_facts": sorted(format_fact(f) for f in self.state.facts if f[0].startswith("ik_unfeasible")),
-            "timings": dict(self.timings),
-            "message": self.message,
-            **({"info": self.info} if self.info else {}),
-        }
 
 
 def ik_fact(action: Action, domain: Domain | None = None) -> tuple[str, ...]:
@@ -143,7 +73,7 @@ def removing_kinds(domain: Domain) -> set[str]:
 
 
 def plan_with_backtracking(
-    state_result: Any,
+    state_result: StateResult,
     planner: SymbolicPlanner,
     reachability: ReachabilityChecker,
     q_start: np.ndarray,
@@ -157,7 +87,7 @@ def plan_with_backtracking(
     """Find a plan whose first action is reachable from ``q_start`` (rad), or say why there is none.
 
     Args:
-        state_result: a :class:`tcf.state.generator.StateResult` (``state``, ``actions``:
+        state_result: the state and its actions (``state``, ``actions``:
             plan text -> action); its state is not modified (a copy is planned on).
         planner: the symbolic planner.
         reachability: checks an action's waypoints (tool poses in ``world``) from ``q_start``.

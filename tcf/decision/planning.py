@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from tcf.interfaces.strategy import DecisionProblem
-from tcf.planning.backtracking import Decision, plan_with_backtracking
+from tcf.decision.backtracking import plan_with_backtracking
+from tcf.interfaces.strategy import Decision, DecisionProblem
 from tcf.registry import BuildContext
 
 

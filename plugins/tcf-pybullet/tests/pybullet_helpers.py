@@ -1,23 +1,15 @@
-"""Helpers of the tcf-pybullet tests: one-box scenes and placing the tool with PyBullet's IK."""
+"""Helpers of the tcf-pybullet tests: the PyBullet hooks of the shared Panda suites (tcf.testing.panda_contract)."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import pybullet
 
 from tcf.pose import Pose
-from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
-from tcf_pybullet.backend import PybulletRobot
-
-# Tool frame pointing down (approach = -z world), closing direction along world y.
-TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
-
-
-def one_box_scene(size: float = 0.05, xy: tuple[float, float] = (0.5, 0.0), mass: float = 0.1) -> SceneSpec:
-    """A single cube of edge ``size`` (m) resting on the default table at ``xy`` (world)."""
-    return SceneSpec(
-        "one_box", TableSpec(), BinSpec(), [ObjectSpec("o0", "box", [size] * 3, [xy[0], xy[1], size / 2], mass=mass)]
-    )
+from tcf_pybullet.backend import PybulletRobot, create
+from tcf_pybullet.config import PybulletConfig
 
 
 def ik_for_tool(robot: PybulletRobot, tool: Pose) -> np.ndarray:
@@ -40,10 +32,28 @@ def ik_for_tool(robot: PybulletRobot, tool: Pose) -> np.ndarray:
     return np.clip(np.array(q[:7]), robot.arm.lower, robot.arm.upper)
 
 
-def move_tool(robot: PybulletRobot, position: np.ndarray, duration: float = 1.0) -> None:
-    """Move the tool (pointing down) to ``position`` (m, world) and check that the arm got there."""
-    target = Pose(TOOL_DOWN, position, "world", "tool")
-    result = robot.execute_trajectory(ik_for_tool(robot, target)[None, :], duration)
-    assert result.reached, result.message
-    err = np.linalg.norm(robot.tool_pose().translation - np.asarray(position))
-    assert err < 0.003, f"tool {err * 1000:.1f} mm from {position}"
+def _link_name(robot: PybulletRobot, link: int) -> str:
+    """URDF name of the arm's link ``link`` (PyBullet's index, -1 for the base)."""
+    c = {"physicsClientId": robot.client_id}
+    if link == -1:
+        return pybullet.getBodyInfo(robot.robot_body, **c)[0].decode()
+    return pybullet.getJointInfo(robot.robot_body, link, **c)[12].decode()
+
+
+class PybulletPanda:
+    """The engine hooks of tcf.testing.panda_contract's suites, on PyBullet (default config + overrides)."""
+
+    def make_robot(self, **overrides: Any) -> PybulletRobot:
+        return create(PybulletConfig(**overrides))
+
+    def ik_for_tool(self, robot: PybulletRobot, tool: Pose) -> np.ndarray:
+        return ik_for_tool(robot, tool)
+
+    def finger_contacts(self, robot: PybulletRobot, name: str) -> tuple[set[str], np.ndarray]:
+        c = {"physicsClientId": robot.client_id}
+        contacts = pybullet.getContactPoints(robot.robot_body, robot.object_body(name), **c)
+        links = {_link_name(robot, cp[3]) for cp in contacts}
+        return links, np.array([cp[5] for cp in contacts])  # positionOnA: the points on the robot
+
+    def object_mass(self, robot: PybulletRobot, name: str) -> float:
+        return pybullet.getDynamicsInfo(robot.object_body(name), -1, physicsClientId=robot.client_id)[0]

@@ -1,25 +1,16 @@
-"""Helpers of the tcf-sapien tests: one-box scenes and placing the tool with SAPIEN's IK."""
+"""Helpers of the tcf-sapien tests: the SAPIEN hooks of the shared Panda suites (tcf.testing.panda_contract)."""
 
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 import sapien
 
 from tcf.pose import Pose
-from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
-from tcf_sapien.backend import SapienRobot
-
-# Tool frame pointing down (approach = -z world), closing direction along world y.
-TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
-
-
-def one_box_scene(size: float = 0.05, xy: tuple[float, float] = (0.5, 0.0), mass: float = 0.1) -> SceneSpec:
-    """A single cube of edge ``size`` (m) resting on the default table at ``xy`` (world)."""
-    return SceneSpec(
-        "one_box", TableSpec(), BinSpec(), [ObjectSpec("o0", "box", [size] * 3, [xy[0], xy[1], size / 2], mass=mass)]
-    )
+from tcf_sapien.backend import SapienRobot, create
+from tcf_sapien.config import SapienConfig
 
 
 def ik_for_tool(robot: SapienRobot, tool: Pose) -> np.ndarray:
@@ -46,10 +37,26 @@ def ik_for_tool(robot: SapienRobot, tool: Pose) -> np.ndarray:
     return np.clip(np.asarray(q, float)[idx], robot.arm.lower, robot.arm.upper)
 
 
-def move_tool(robot: SapienRobot, position: np.ndarray, duration: float = 1.0) -> None:
-    """Move the tool (pointing down) to ``position`` (m, world) and check that the arm got there."""
-    target = Pose(TOOL_DOWN, position, "world", "tool")
-    result = robot.execute_trajectory(ik_for_tool(robot, target)[None, :], duration)
-    assert result.reached, result.message
-    err = np.linalg.norm(robot.tool_pose().translation - np.asarray(position))
-    assert err < 0.003, f"tool {err * 1000:.1f} mm from {position}"
+class SapienPanda:
+    """The engine hooks of tcf.testing.panda_contract's suites, on SAPIEN: the default config without
+    the renderer (these tests take no pictures), plus overrides."""
+
+    def make_robot(self, **overrides: Any) -> SapienRobot:
+        return create(SapienConfig(**{"render": False, **overrides}))
+
+    def ik_for_tool(self, robot: SapienRobot, tool: Pose) -> np.ndarray:
+        return ik_for_tool(robot, tool)
+
+    def finger_contacts(self, robot: SapienRobot, name: str) -> tuple[set[str], np.ndarray]:
+        box = robot.object_entity(name).name
+        arm = {lk.name for lk in robot.articulation.get_links()}
+        points, links = [], set()
+        for contact in robot.sapien_scene.physx_system.get_contacts():
+            names = {b.entity.name for b in contact.bodies}
+            if box in names and names & arm:
+                links |= names & arm
+                points += [np.asarray(p.position, float) for p in contact.points]
+        return links, np.array(points)
+
+    def object_mass(self, robot: SapienRobot, name: str) -> float:
+        return robot.object_entity(name).find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).mass

@@ -68,18 +68,3 @@ def test_home_tool_pose_matches_pybullet() -> None:
     finally:
         pb.close()
         sp.close()
-
-
-def test_two_instances_are_independent() -> None:
-    from sapien_helpers import one_box_scene
-
-    a, b = create(SapienConfig(render=False)), create(SapienConfig(render=False))
-    try:
-        a.load_scene(one_box_scene(0.05, xy=(0.5, 0.0)))
-        b.load_scene(one_box_scene(0.05, xy=(0.6, 0.1)))
-        a.execute_trajectory((a.arm.home + 0.1)[None, :], 0.5)
-        assert np.abs(b.joint_positions() - b.arm.home).max() < 1e-3
-        assert b.object_poses()["o0"].translation[:2] == pytest.approx([0.6, 0.1], abs=1e-3)
-    finally:
-        a.close()
-        b.close()

@@ -30,7 +30,7 @@ out of grounding. No engine and no numpy here.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 from tcf.errors import ConfigError
@@ -326,13 +326,16 @@ class Domain:
             out.append(fact)
         return out
 
-    def ground(self, objects: list[str] | tuple[str, ...], cost_of=None) -> list[GroundAction]:  # type: ignore[no-untyped-def]
-        """Every ground action over ``objects``, object-major: for each object, each kind, each binding.
+    @cached_property
+    def _structures(self) -> dict[tuple[str, ...], list[GroundAction]]:
+        return {}
 
-        ``cost_of(name, args) -> int`` gives the per-ground-action costs (1 when None). The
-        order (grasp o0, push o0 dir1..dir4, grasp o1, ...) fixes planners' tie-breaking.
-        """
-        objects = tuple(objects)
+    def _ground_structure(self, objects: tuple[str, ...]) -> list[GroundAction]:
+        """The ground actions over ``objects`` with cost 1 for per-ground-action costs (cached: one
+        planning decision grounds the same objects for every replanning call)."""
+        hit = self._structures.get(objects)
+        if hit is not None:
+            return hit
         out: list[GroundAction] = []
         typed = [(a, self.variable_types(a)) for a in self.actions]
         for obj in objects:
@@ -347,16 +350,29 @@ class Domain:
                     forbidden = {f for atom in schema.forbidden for f in self._expand(atom, binding, types, objects)}
                     if schema.unreachable_atom is not None:
                         forbidden.add(schema.unreachable_atom.ground(binding))
-                    cost = schema.cost if schema.cost is not None else (
-                        int(cost_of(schema.name, args)) if cost_of is not None else 1)
                     out.append(GroundAction(
                         schema, args, frozenset(forbidden),
                         frozenset(atom.ground(binding) for atom in schema.required),
                         frozenset(atom.ground(binding) for atom in schema.adds),
                         frozenset(f for atom in self.deletes(schema) for f in self._expand(atom, binding, types, objects)),
-                        cost,
+                        schema.cost if schema.cost is not None else 1,
                     ))
+        if len(self._structures) > 32:
+            self._structures.clear()
+        self._structures[objects] = out
         return out
+
+    def ground(self, objects: list[str] | tuple[str, ...], cost_of=None) -> list[GroundAction]:  # type: ignore[no-untyped-def]
+        """Every ground action over ``objects``, object-major: for each object, each kind, each binding.
+
+        ``cost_of(name, args) -> int`` gives the per-ground-action costs (1 when None). The
+        order (grasp o0, push o0 dir1..dir4, grasp o1, ...) fixes planners' tie-breaking.
+        """
+        structure = self._ground_structure(tuple(objects))
+        if cost_of is None:
+            return list(structure)
+        return [g if g.schema.cost is not None else replace(g, cost=int(cost_of(g.schema.name, g.args)))
+                for g in structure]
 
     def parse_step(self, text: str) -> tuple[ActionSchema, tuple[str, ...]] | None:
         """``"(push o2 dir1)"`` -> (schema, args) when the name and arity fit a kind, else None."""

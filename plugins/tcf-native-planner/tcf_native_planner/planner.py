@@ -87,6 +87,7 @@ from tcf_native_planner.config import NativeConfig
 
 PLANNER_NAME = "native"
 _TIME_CHECK_EVERY = 256  # expansions between two clock reads
+_SKELETONS: dict[tuple, tuple] = {}  # (domain, objects, usable actions) -> Encoding._skeleton
 
 
 def _bits(mask: int) -> Iterator[int]:
@@ -118,53 +119,65 @@ class Encoding:
         domain = state.planning_domain
         self.objects = list(state.objects)
         n = self.n = len(self.objects)
-        idx = {o: i for i, o in enumerate(self.objects)}
-        self.index = idx
+        self.index = {o: i for i, o in enumerate(self.objects)}
+        self.full = (1 << n) - 1
+        ground = domain.ground(self.objects, state.cost_of)
+        usable = tuple(i for i, g in enumerate(ground) if g.required <= state.facts)  # static facts hold
+        key = (domain, tuple(self.objects), usable)
+        skeleton = _SKELETONS.get(key)
+        if skeleton is None:  # every call with these objects shares it (replanning, later iterations)
+            skeleton = self._skeleton(domain, [ground[i] for i in usable])
+            if len(_SKELETONS) > 64:
+                _SKELETONS.clear()
+            _SKELETONS[key] = skeleton
+        (self.atoms, self.bit, self.ik_all, masks, self._effect_group, self.sole_achiever,
+         achievers, self.single_removal, self.deleters, self.sole_deleter) = skeleton
+        self.actions = actions = [Action(t, pre, keep, add, int(ground[i].cost), o)
+                                  for i, (t, pre, keep, add, o) in zip(usable, masks)]
+        self.min_achiever = [min((actions[i].cost for i in ach), default=0) for ach in achievers]
+        self.group_actions = [sorted((i for i, a in enumerate(actions) if a.obj == o), key=lambda i: actions[i].cost)
+                              for o in range(n)]
+        self.initial = self.encode(state.facts)
+        self.goal = sum(1 << self.index[o] for o in state.goal_objects)
+        self._vc_memo: dict[tuple, int] = {}
+        self.relevant = self._relevant_actions(self.initial & ~self.ik_all)
+        self.relevant_actions = [a for a, r in zip(self.actions, self.relevant) if r]
+
+    def _skeleton(self, domain, ground) -> tuple:  # type: ignore[no-untyped-def]
+        """Everything that depends on the objects and the usable actions only (not on facts or costs)."""
+        n, idx = self.n, self.index
         atoms: list[tuple[str, ...]] = [("removed", o) for o in self.objects]
         for pred in domain.predicates.values():
             if pred.name != "removed":
                 atoms += domain.ground_atoms(pred, self.objects)
         self.atoms = atoms
         self.bit = {a: i for i, a in enumerate(atoms)}
-        self.full = (1 << n) - 1
         unreachable = set(domain.unreachable_predicates)
         ik_all = 0
         for i, a in enumerate(atoms):
             if a[0] in unreachable:
                 ik_all |= 1 << i
-        self.ik_all = ik_all
         everything = (1 << len(atoms)) - 1
-        self.initial = self.encode(state.facts)
-        self.goal = sum(1 << idx[o] for o in state.goal_objects)
-
-        actions: list[Action] = []
-        for g in domain.ground(self.objects, state.cost_of):
-            if not g.required <= state.facts:
-                continue  # a static fact it needs is false: never applicable
-            pre = self._mask(g.forbidden)
+        masks = []
+        for g in ground:
             keep = everything & ~(self._mask(g.deletes) | ik_all)
-            actions.append(Action(g.text, pre, keep, self._mask(g.adds), int(g.cost), idx[g.args[0]]))
-        self.actions = actions
-        self._effect_group = self._effect_groups()
+            masks.append((g.text, self._mask(g.forbidden), keep, self._mask(g.adds), idx[g.args[0]]))
+        self.actions = actions = [Action(t, pre, keep, add, 1, o) for t, pre, keep, add, o in masks]
+        effect_group = self._effect_groups()
         # achievers of removed(o); the sole one is mandatory while o is a goal object on the table
         achievers: list[list[int]] = [[] for _ in range(n)]
         for i, a in enumerate(actions):
             for o in _bits(a.add & self.full):
                 achievers[o].append(i)
-        self.sole_achiever = [ach[0] if len(ach) == 1 else -1 for ach in achievers]
-        self.min_achiever = [min((actions[i].cost for i in ach), default=0) for ach in achievers]
-        self.single_removal = all((a.add & self.full).bit_count() <= 1 for a in actions)
+        sole_achiever = [ach[0] if len(ach) == 1 else -1 for ach in achievers]
+        single_removal = all((a.add & self.full).bit_count() <= 1 for a in actions)
         deleters: dict[int, int] = {}  # fact bit -> mask of the actions deleting it (ik facts aside)
         for i, a in enumerate(actions):
             for b in _bits(~a.keep & everything & ~ik_all):
                 deleters[b] = deleters.get(b, 0) | (1 << i)
-        self.deleters = deleters
-        self.sole_deleter = {b: m.bit_length() - 1 for b, m in deleters.items() if m & (m - 1) == 0}
-        self.group_actions = [sorted((i for i, a in enumerate(actions) if a.obj == o), key=lambda i: actions[i].cost)
-                              for o in range(n)]
-        self._vc_memo: dict[tuple, int] = {}
-        self.relevant = self._relevant_actions(self.initial & ~ik_all)
-        self.relevant_actions = [a for a, r in zip(actions, self.relevant) if r]
+        sole_deleter = {b: m.bit_length() - 1 for b, m in deleters.items() if m & (m - 1) == 0}
+        return (atoms, self.bit, ik_all, masks, effect_group, sole_achiever, achievers, single_removal,
+                deleters, sole_deleter)
 
     def _mask(self, facts) -> int:  # type: ignore[no-untyped-def]
         m = 0

@@ -161,9 +161,10 @@ class Registry:
                     f"plugin's status), or choose an available {kind}: {others}",
                 )
         choices = ", ".join(self.names(kind)) or "none installed"
+        select = "list the kinds with actions=[grasp,push,...]" if kind == "action" else f"choose one with {kind}=NAME"
         return PluginNotFoundError(
             f"unknown {kind} {name!r}; available: {choices}",
-            f"choose one with {kind}=NAME, or install the plugin that provides it (see `tcf-plugins`)",
+            f"{select}, or install the plugin that provides it (see `tcf-plugins`)",
         )
 
     def missing_imports(self, spec: BackendSpec) -> list[str]:

@@ -172,7 +172,8 @@ def generate_state(
         t0 = time.perf_counter()
         out = kind.generate(ws)
         blocking = [p.name for p in kind.schema.predicates if p.name != kind.schema.unreachable]
-        timings[blocking[0] if blocking else kind.name] = time.perf_counter() - t0
+        family = blocking[0] if blocking else kind.name  # kinds sharing a predicate add up
+        timings[family] = timings.get(family, 0.0) + time.perf_counter() - t0
         outputs[kind.name] = out
         facts |= out.facts
         actions.update({a.pddl: a for a in out.actions.values()})

@@ -243,7 +243,7 @@ def test_an_exploding_simulation_ends_the_episode_with_physics_error(tmp_path, m
     register_configs(get_registry())
     with initialize_config_dir(str(CONF_DIR), version_base=None):
         cfg = compose("config", overrides=["scene=clutter", "scene.num_objects=2", *FAST])
-    original = Executor._move
+    original = Executor.move
 
     def exploding_move(self, name, waypoints, speed, log_to):
         original(self, name, waypoints, speed, log_to)
@@ -252,7 +252,7 @@ def test_an_exploding_simulation_ends_the_episode_with_physics_error(tmp_path, m
             self.robot.set_object_pose(victim, Pose(np.eye(3), [0.5, 0.0, 30.0], "world", victim))
             original(self, "after_explosion", [self.robot.joint_positions()], speed, log_to)
 
-    monkeypatch.setattr(Executor, "_move", exploding_move)
+    monkeypatch.setattr(Executor, "move", exploding_move)
     summary = run_episode(cfg, tmp_path)
     assert summary.stop_reason == "physics_error" and "thrown out of the workspace" in summary.stop_detail
     trace = json.loads((tmp_path / "trace.json").read_text())

@@ -1,13 +1,15 @@
-"""Pictures of a perceived scene: a top view of the object models (like thesis Fig. 4.32 / 6.11).
+"""Pictures of a perceived scene: a top view of the object models (like thesis Fig. 4.32 / 6.11)
+and the loop's camera view of an iteration.
 
-The view looks down the table normal; image right is the plane's first basis axis (world x
-for a horizontal table), image up its second (world y). Scale is pixels per metre.
+:func:`draw_top_view` looks down the table normal; image right is the plane's first basis axis
+(world x for a horizontal table), image up its second (world y). Scale is pixels per metre.
+:func:`draw_iteration` draws on the camera picture (``iter_NN.png``).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -15,6 +17,10 @@ from scipy.spatial import ConvexHull, QhullError
 from tcf.objects import DIRECTIONS, ObjectModel
 from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
+
+if TYPE_CHECKING:
+    from tcf.interfaces.sensor import Capture
+    from tcf.interfaces.strategy import Decision
 
 PALETTE = [(230, 25, 75), (60, 180, 75), (255, 225, 25), (0, 130, 200), (245, 130, 48), (145, 30, 180),
            (70, 240, 240), (240, 50, 230), (210, 245, 60), (250, 190, 212), (0, 128, 128), (170, 110, 40)]
@@ -69,3 +75,58 @@ def draw_top_view(
         cv2.putText(image, obj.name, tuple(px(c2)[0] + np.array([6, -6])), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 2)
     cv2.putText(image, "top view, 1 px = %.2f mm" % (1000.0 / px_per_m), (6, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (90, 90, 90), 1)
     cv2.imwrite(str(path), image)
+
+
+def draw_iteration(path: str | Path, it: int, capture: Capture, perception: Any, decision: Decision | None) -> None:
+    """Write ``path``: the camera RGB of ``capture``, the objects of ``perception`` (a
+    :class:`tcf.perception.pipeline.PerceptionResult`) tinted by label, their names and dir1..dir4
+    (5 cm arrows, world), and the decision's action: a push-shaped action's arrow from its
+    ``pushing`` to its ``end`` waypoint, else a circle at its ``grasp`` waypoint."""
+    import cv2
+
+    img = cv2.cvtColor(np.ascontiguousarray(capture.rgb), cv2.COLOR_RGB2BGR)
+    h, w = img.shape[:2]
+    labels = np.asarray(perception.labels)
+    if labels.size == h * w:  # organized cloud: one label per pixel
+        lab = labels.reshape(h, w)
+        tint = np.zeros_like(img)
+        for k in range(1, int(lab.max(initial=0)) + 1):
+            tint[lab == k] = PALETTE[(k - 1) % len(PALETTE)][::-1]
+        mask = lab > 0
+        img[mask] = (0.5 * img[mask] + 0.5 * tint[mask]).astype(np.uint8)
+    k_ = capture.intrinsics
+    cam_T_world = capture.pose.inverse()
+
+    def px(points: np.ndarray) -> np.ndarray:
+        pc = cam_T_world.apply(np.atleast_2d(np.asarray(points, float)))
+        z = np.maximum(pc[:, 2], 1e-6)
+        return np.column_stack([k_.fx * pc[:, 0] / z + k_.cx, k_.fy * pc[:, 1] / z + k_.cy]).round().astype(int)
+
+    for obj in perception.objects:
+        c = np.asarray(obj.centroid, float)
+        tips = px(np.array([c + 0.05 * obj.direction(d) for d in DIRECTIONS]))
+        pc = tuple(px(c)[0])
+        for d, tip in zip(DIRECTIONS, tips):
+            cv2.arrowedLine(img, pc, tuple(tip), (255, 255, 255), 1, tipLength=0.25)
+            cv2.putText(img, d[-1], tuple(tip + 2), cv2.FONT_HERSHEY_SIMPLEX, 0.35, (255, 255, 255), 1)
+        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3)
+        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    text = f"iter {it:02d}: {len(perception.objects)} objects"
+    if decision is not None:
+        action = decision.action
+        if action is not None:
+            poses = dict(action.waypoints)
+            if "pushing" in poses and "end" in poses:
+                a, b = px(np.array([poses["pushing"].translation, poses["end"].translation]))
+                cv2.arrowedLine(img, tuple(a), tuple(b), (0, 0, 255), 3, tipLength=0.25)
+            elif "grasp" in poses:
+                g = px(poses["grasp"].translation)[0]
+                cv2.circle(img, tuple(g), 9, (0, 0, 255), 2)
+            text += f", action {action.pddl}"
+        else:
+            text += f", no action ({decision.status})"
+        text += f", {len(decision.backtracks)} backtracks"
+    (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)
+    cv2.rectangle(img, (0, 0), (min(tw + 16, w - 1), th + 14), (40, 40, 40), -1)
+    cv2.putText(img, text, (8, th + 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+    cv2.imwrite(str(path), img)

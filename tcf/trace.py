@@ -2,7 +2,9 @@
 
 The file is rewritten atomically (temporary file + rename) each time a record is added or
 updated, so a run that dies half-way still leaves a valid ``trace.json`` with every
-iteration it finished.
+iteration it finished. :func:`object_record` and :func:`state_record` are the records of
+what perception and state generation found (m, ``world``), :func:`iteration_line` an
+iteration's record in one line for the log.
 """
 
 from __future__ import annotations
@@ -28,6 +30,41 @@ def write_json_atomic(path: Path, data: Any) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def object_record(obj: Any) -> dict[str, Any]:
+    """A perceived object model for the trace: ``id``, ``points``, ``centroid``, ``box_dims``,
+    ``top_height`` (m, 4 decimals) and ``hull_vertices``."""
+    return {
+        "id": obj.name,
+        "points": int(len(obj.points)),
+        "centroid": [round(float(v), 4) for v in obj.centroid],
+        "box_dims": [round(float(v), 4) for v in obj.box_dims],
+        "top_height": round(float(obj.top_height), 4),
+        "hull_vertices": int(len(obj.hull_vertices)),
+    }
+
+
+def state_record(state: Any) -> dict[str, Any]:
+    """A :class:`tcf.state.generator.StateResult` (or None) for the trace: ``facts`` (PDDL text,
+    sorted), ``push_costs`` and ``push_lengths`` (m) keyed ``"o d"``."""
+    from tcf.symbolic import format_fact
+
+    if state is None:
+        return {"facts": [], "push_costs": {}, "push_lengths": {}}
+    return {
+        "facts": sorted(format_fact(f) for f in state.state.facts),
+        "push_costs": {f"{o} {d}": int(c) for (o, d), c in sorted(state.push_costs.items())},
+        "push_lengths": {f"{o} {d}": round(float(v), 4) for (o, d), v in sorted(state.push_lengths.items())},
+    }
+
+
+def iteration_line(record: dict[str, Any]) -> str:
+    """An iteration record for the log: objects, the action and its outcome, backtracks, status."""
+    outcome = f" ({record['outcome']['result']})" if record.get("outcome") else ""
+    backtracks = len(record["decision"]["backtracks"]) if record.get("decision") else 0
+    return (f"{len(record.get('objects', []))} objects, {record.get('action') or 'no action'}{outcome}, "
+            f"{backtracks} backtracks -> {record['status']}")
 
 
 def _json_default(value: Any) -> Any:

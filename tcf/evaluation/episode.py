@@ -1,15 +1,28 @@
 """An episode's result and its metrics (``summary.json``; the metrics are defined in the README).
 
-The loop (:func:`tcf.loop.run_episode`) fills an :class:`EpisodeSummary` as it goes; its
-:meth:`EpisodeSummary.metrics` derives the per-episode metrics, and ``tcf-bench
+The loop (:func:`tcf.loop.run_episode`) fills an :class:`EpisodeSummary` as it goes (its
+decisions with :meth:`EpisodeSummary.add_decision`, the outcomes with
+:meth:`EpisodeSummary.add_outcome`, the final ground truth with
+:meth:`EpisodeSummary.read_final_places`); :meth:`EpisodeSummary.metrics` derives the
+per-episode metrics, and ``tcf-bench
 bench=clearing`` tabulates the keys of :data:`METRICS` over a sweep. A new episode metric is
 one entry in :meth:`EpisodeSummary.metrics` and one in :data:`METRICS`.
 """
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+from tcf.evaluation.places import classify
+
+if TYPE_CHECKING:
+    from tcf.execution import Outcome
+    from tcf.interfaces.robot import RobotBackend
+    from tcf.interfaces.strategy import Decision
+
+log = logging.getLogger("tcf")
 
 #: The timed subsystems of an iteration, in the order of Alg. 1 (wall-clock and simulated seconds).
 SUBSYSTEMS = ("capture", "perception", "state", "planning", "reachability", "execution")
@@ -73,6 +86,46 @@ class EpisodeSummary:
     sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
     faults: dict[str, int] = field(default_factory=dict)
     run_dir: str = ""
+
+    def add_decision(self, decision: Decision, superseded: bool = False) -> None:
+        """Count one iteration's ``decision``: its planning and reachability seconds, backtracks and
+        replans; a ``superseded`` one (a last resort decided again) counts its first planner call
+        as a replan too, the final one its dropped objects and those out of reach."""
+        self.times["planning"] += decision.timings["planning"]
+        self.times["reachability"] += decision.timings["reachability"]
+        self.backtracks += len(decision.backtracks)
+        if superseded:
+            self.replans += decision.replans + 1
+            return
+        self.replans += decision.replans
+        self.dropped += len(decision.dropped)
+        self.out_of_reach = sum(1 for why in decision.drop_reasons.values() if "unreachable" in why)
+
+    def add_outcome(self, outcome: Outcome) -> None:
+        """Count an executed action's outcome: its simulated seconds, a grasp that reached the bin."""
+        self.sim_times["execution"] += outcome.sim_time
+        if outcome.result == "in_bin":
+            self.grasps_in_bin += 1
+
+    def read_final_places(self, robot: RobotBackend) -> None:
+        """The episode's end by ground truth: objects in the bin, lost and left, ``cleared``, and the
+        simulated time; a robot that died with the episode's error leaves the counts as they are."""
+        try:
+            places = classify(robot) if robot.scene is not None else {}
+            self.objects_removed = sum(1 for w in places.values() if w == "bin")
+            self.objects_lost = sorted(n for n, w in places.items() if w == "lost")
+            self.objects_left = sorted(n for n, w in places.items() if w == "table")
+            self.cleared = bool(places) and not self.objects_left
+            self.sim_time = float(robot.sim_time)
+        except Exception as exc:  # the robot died with the error: keep what we have
+            log.warning("could not read the final ground truth: %s", exc)
+
+    def one_line(self) -> str:
+        """The episode's result for the log, e.g. ``cleared, 4/5 objects in the bin, 1 lost, ...``."""
+        return (f"{'cleared' if self.cleared else 'NOT cleared'}, {self.objects_removed}/{self.objects_initial} objects "
+                f"in the bin, {len(self.objects_lost)} lost, {self.iterations} iterations, "
+                f"{self.actions.get('grasp', 0)} grasps, {self.actions.get('push', 0)} pushes, {self.backtracks} "
+                f"backtracks, {self.times['total']:.1f} s ({self.stop_reason})")
 
     def metrics(self) -> dict[str, Any]:
         """The per-episode metrics of the README (see the class docstring), keyed as :data:`METRICS`."""

@@ -63,3 +63,10 @@ def in_bin_footprint(robot: Any, point: np.ndarray, margin: float = 0.02) -> Any
     p = np.asarray(point, float)
     inside = (np.abs(p[..., 0] - b.center[0]) < b.size[0] / 2 + margin) & (np.abs(p[..., 1] - b.center[1]) < b.size[1] / 2 + margin)
     return bool(inside) if inside.ndim == 0 else inside
+
+
+def truth_record(robot: RobotBackend) -> dict[str, Any]:
+    """The trace's ground truth of one iteration: ``positions`` (object -> centre, m, world, 4
+    decimals) and ``places`` (:func:`classify`)."""
+    positions = {n: [round(float(v), 4) for v in p.translation] for n, p in robot.object_poses().items()}
+    return {"positions": positions, "places": classify(robot)}

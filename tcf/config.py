@@ -59,7 +59,9 @@ class LoopConfig:
     release_time: float = 0.7  # simulated time for a released object to fall into the bin (s)
     shake: float = 0.6  # wrist tilt (rad) to free an object that stays wedged between the open fingers; 0: off
     release_retries: int = 1  # after releasing, close to check the hand is empty; re-squeeze/open/tilt this often
-    # The physical pre-checks (tcf.action_checks) reject an action like an unreachable one (Sec. 3.5).
+    # The physical pre-checks (tcf.decision.checks) reject an action like an unreachable one (Sec. 3.5),
+    # in this order, each on the actions whose kind names it (ActionKind.checks()); their parameters follow.
+    checks: list[str] = field(default_factory=lambda: ["grasp_width", "grip_depth", "tipping", "table_edge"])
     # Rule: grasps of objects wider than the open gripper minus this (m) are rejected; boxes of 6.6-7 cm
     # jammed in the 7 cm gripper and stayed in the hand. 0: off (the thesis tries every grasp).
     grasp_width_margin: float = 0.004
@@ -72,6 +74,9 @@ class LoopConfig:
     # Rule: pushes leaving their object under this (m) inside the seen table outline are rejected;
     # objects pushed to the near edge fell off. 0: off.
     table_edge_margin: float = 0.04
+    # Rule (tcf.decision.last_resorts): with no feasible action, decide again, in this order, with shoves
+    # allowed (a deadlock blocked only by the approach test) and with tipping pushes allowed. []: none.
+    last_resorts: list[str] = field(default_factory=lambda: ["shove", "tipping"])
     images: bool = True  # write iter_NN.png (camera RGB with labels, directions, chosen action)
 
     def __post_init__(self) -> None:
@@ -93,6 +98,11 @@ class LoopConfig:
                               f"({self.grasp_width_margin} m), loop.min_grip_depth ({self.min_grip_depth} m) and "
                               f"loop.table_edge_margin ({self.table_edge_margin} m) must not be negative",
                               "give e.g. loop.push_tipping_friction=0.5, loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01 (0: off)")
+        from tcf.decision.checks import check_classes
+        from tcf.decision.last_resorts import build_last_resorts
+
+        check_classes(self.checks)  # a ConfigError names the known ones
+        build_last_resorts(self.last_resorts)
         if not (min(self.joint_speed, self.contact_joint_speed, self.carry_joint_speed) > 0 and self.episode_time_limit > 0):
             raise ConfigError("loop.joint_speed, contact_joint_speed, carry_joint_speed and episode_time_limit must be positive",
                               "give positive values (rad/s, s)")

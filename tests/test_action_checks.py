@@ -1,11 +1,14 @@
-"""The physical pre-checks (tcf.action_checks): grasp width and push tipping, on modelled boxes (world, m)."""
+"""The physical pre-checks (tcf.decision.checks): grasp width, grip depth, push tipping and table edge, on
+modelled boxes (world, m); each applies to the kinds that name it, in the order of loop.checks."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from tcf.action_checks import PhysicalChecks
+from tcf.config import LoopConfig
+from tcf.decision.checks import GripDepth, PhysicalChecks, TableEdge, Tipping, build_checks
+from tcf.errors import ConfigError
 from tcf.gripper import GripperParams
 from tcf.interfaces.reachability import ReachabilityResult
 from tcf.objects import DIRECTIONS
@@ -32,14 +35,20 @@ def box(name: str, size, xy, z0: float = 0.0) -> ObjectSpec:
     return ObjectSpec(name=name, shape="box", size=list(size), position=[xy[0], xy[1], z0 + size[2] / 2])
 
 
-def checks_for(specs, friction: float = 0.5, margin: float = 0.004):
+def checks_for(specs, friction: float = 0.5, margin: float = 0.004, edge: float = 0.04):
     pytest.importorskip("tcf_coal", exc_type=ModuleNotFoundError)
     objs = object_models_from_specs(specs)
     res = generate_state(objs, TABLE, discover().create("collision", {"name": "coal"}), StateConfig())
     inner = Feasible()
-    pc = PhysicalChecks(inner, GripperParams(), margin, friction)
+    lcfg = LoopConfig(grasp_width_margin=margin, push_tipping_friction=friction, table_edge_margin=edge)
+    pc = PhysicalChecks.from_config(inner, GripperParams(), lcfg)
     pc.update(objs, TABLE, res.state.facts)
     return pc, res, inner, objs
+
+
+def check(pc: PhysicalChecks, name: str):
+    """The check called ``name`` of ``pc``."""
+    return next(c for c in pc.checks if c.name == name)
 
 
 def across_and_along(objs, res, name: str = "o0"):
@@ -55,7 +64,7 @@ def test_a_tall_thin_box_tips_when_pushed_across_its_width_not_along_its_length(
     across, along = across_and_along(objs, res)
     assert len(across) == 2 and len(along) == 2
     for act in across:
-        h, e = pc.tipping(act)
+        h, e = check(pc, "tipping").measure(act, pc.scene)
         assert e == pytest.approx(0.04, abs=0.004)
         # fingertips 4.5 cm below the 5 mm palm clearance over the top: contact 6 .. 10 cm
         assert h == pytest.approx(0.08, abs=0.005)
@@ -69,7 +78,7 @@ def test_a_tall_thin_box_tips_when_pushed_across_its_width_not_along_its_length(
 
 def test_a_low_box_never_tips_and_friction_zero_turns_the_check_off():
     pc, res, _, _ = checks_for([box("low", [0.10, 0.04, 0.04], [0.5, 0.0])])
-    assert all(pc.tips_over(res.pushes[("o0", d)]) is None for d in DIRECTIONS)
+    assert all(check(pc, "tipping").reject(res.pushes[("o0", d)], pc.scene) is None for d in DIRECTIONS)
     pc, res, _, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])], friction=0.0)
     assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
 
@@ -79,8 +88,8 @@ def test_a_stacked_box_is_measured_from_its_support():
     pc, res, _, objs = checks_for([box("base", [0.10, 0.10, 0.06], [0.5, 0.0]),
                                    box("top", [0.04, 0.04, 0.04], [0.5, 0.0], z0=0.06)])
     top = next(o.name for o in objs if o.top_height > 0.09)
-    assert pc.supports[top] == pytest.approx(0.06, abs=0.003)
-    h, _ = pc.tipping(res.pushes[(top, "dir1")])
+    assert pc.scene.supports[top] == pytest.approx(0.06, abs=0.003)
+    h, _ = check(pc, "tipping").measure(res.pushes[(top, "dir1")], pc.scene)
     assert 0.0 < h < 0.04
 
 
@@ -98,11 +107,12 @@ def test_a_grasp_raised_over_its_object_is_rejected_for_grip_depth():
 
     pc, res, _, _ = checks_for([box("b", [0.08, 0.05, 0.05], [0.5, 0.0])])
     grasp = res.grasps["o0"]
-    assert pc.grip_depth(grasp) == pytest.approx(0.045, abs=0.003)  # the whole finger: 2.25 cm + 2.25 cm
+    depth: GripDepth = check(pc, "grip_depth")
+    assert depth.depth(grasp, pc.scene) == pytest.approx(0.045, abs=0.003)  # the whole finger: 2.25 cm + 2.25 cm
     assert pc.check(grasp, np.zeros(7)).feasible
     raised = replace(grasp, waypoints=[(n, Pose(p.rotation, p.translation + [0, 0, 0.04], p.frame, p.child))
                                        for n, p in grasp.waypoints])
-    assert pc.grip_depth(raised) == pytest.approx(0.005, abs=0.003)
+    assert depth.depth(raised, pc.scene) == pytest.approx(0.005, abs=0.003)
     result = pc.check(raised, np.zeros(7))
     assert not result.feasible and "loop.min_grip_depth" in result.reason
 
@@ -113,28 +123,77 @@ def test_a_push_that_leaves_its_object_at_the_table_edge_is_rejected():
         return np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
 
     pc, res, inner, objs = checks_for([box("b", [0.06, 0.04, 0.04], [0.5, 0.0])])
-    pc.update(objs, TABLE, res.state.facts, table_grid(0.70), 0.04)
-    assert pc.inside_table(np.array([0.5, 0.0, 0.02])) == pytest.approx(0.20)
-    assert pc.inside_table(np.array([0.72, 0.0, 0.02])) == pytest.approx(-0.02)
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.70))
+    assert pc.scene.inside_table(np.array([0.5, 0.0, 0.02])) == pytest.approx(0.20)
+    assert pc.scene.inside_table(np.array([0.72, 0.0, 0.02])) == pytest.approx(-0.02)
     assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
     # the far edge 5.5 cm past the object's centre: the push away from the robot (+x) leaves it
     # 0.5 cm + 3 cm push + 2 cm overshoot past the 4 cm margin; the others stay on the table
-    pc.update(objs, TABLE, res.state.facts, table_grid(0.555), 0.04)
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.555))
     for d in DIRECTIONS:
         result = pc.check(res.pushes[("o0", d)], np.zeros(7))
         away = objs[0].direction(d)[0] > 0.9
         assert result.feasible != away, d
         if away:
             assert "loop.table_edge_margin" in result.reason
-    pc.update(objs, TABLE, res.state.facts, table_grid(0.555), 0.0)  # 0: off
-    assert all(pc.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
+    off, res, _, objs = checks_for([box("b", [0.06, 0.04, 0.04], [0.5, 0.0])], edge=0.0)  # 0: off
+    off.update(objs, TABLE, res.state.facts, table_grid(0.555))
+    assert all(off.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
 
 
 def test_tipping_is_soft_it_can_be_allowed_and_counts_its_rejections():
     pc, res, _, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])])
     across, _ = across_and_along(objs, res)
-    assert not pc.check(across[0], np.zeros(7)).feasible and pc.rejected_tipping == 1
-    pc.allow_tipping = True
-    assert pc.check(across[0], np.zeros(7)).feasible
+    assert not pc.check(across[0], np.zeros(7)).feasible and pc.rejected["tipping"] == 1
+    with pc.allowing("tipping"):
+        assert pc.check(across[0], np.zeros(7)).feasible
+    assert not pc.check(across[0], np.zeros(7)).feasible and pc.rejected["tipping"] == 2  # allowed only in the block
     pc.update(objs, TABLE, res.state.facts)
-    assert pc.rejected_tipping == 0
+    assert pc.rejected["tipping"] == 0
+
+
+def test_a_check_applies_only_to_the_kinds_that_name_it_in_the_configured_order():
+    """The tipping check rejects the tall box's pushes; its grasp is not tipping's business. Without the
+    tipping check in loop.checks (or a kind that does not name it) the pushes pass; the order decides
+    which of two failing checks answers."""
+    pc, res, inner, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])])
+    across, _ = across_and_along(objs, res)
+    assert not pc.check(across[0], np.zeros(7)).feasible
+    assert pc.rejection(res.grasps["o0"]) is None
+    without = PhysicalChecks(Feasible(), build_checks(["grasp_width", "grip_depth", "table_edge"], GripperParams(),
+                                                      LoopConfig()))
+    without.update(objs, TABLE, res.state.facts)
+    assert without.check(across[0], np.zeros(7)).feasible
+
+    class EdgeFirst(TableEdge):  # rejects everything: the first in the list answers
+        def reject(self, action, scene):  # noqa: ANN001, ANN201
+            return "edge"
+
+    both = [EdgeFirst(0.04), Tipping(GripperParams(), 0.5)]
+    for order, why in ((both, "edge"), (both[::-1], "tip it over")):
+        ordered = PhysicalChecks(Feasible(), order)
+        ordered.update(objs, TABLE, res.state.facts)
+        assert why in ordered.check(across[0], np.zeros(7)).reason
+
+
+def test_unknown_check_names_are_config_errors_that_list_the_known_ones():
+    with pytest.raises(ConfigError, match="loop.checks.*unknown check.*tiping") as err:
+        LoopConfig(checks=["grasp_width", "tiping"])
+    assert "table_edge" in err.value.one_line()
+    with pytest.raises(ConfigError, match="a check twice"):
+        build_checks(["tipping", "tipping"], GripperParams(), LoopConfig())
+    with pytest.raises(ConfigError, match="loop.last_resorts.*unknown"):
+        LoopConfig(last_resorts=["shove", "pray"])
+
+
+def test_obstacles_go_to_an_inner_checker_that_takes_them_and_nowhere_else():
+    class WithObstacles(Feasible):
+        hulls = None
+
+        def set_obstacles(self, hulls):  # noqa: ANN001, ANN201
+            self.hulls = hulls
+
+    inner = WithObstacles()
+    PhysicalChecks(inner, []).set_obstacles([np.zeros((4, 3))])
+    assert len(inner.hulls) == 1
+    PhysicalChecks(Feasible(), []).set_obstacles([np.zeros((4, 3))])  # a checker without obstacles: nothing

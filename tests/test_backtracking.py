@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from tcf.actions import GraspAction, PushAction
-from tcf.objects import DIRECTIONS
 from tcf.decision.backtracking import plan_with_backtracking
+from tcf.objects import DIRECTIONS
 from tcf.interfaces.strategy import FEASIBLE, GOAL_EMPTY, NO_PLAN
 from tcf.pose import Pose
 from tcf.registry import BuildContext, get_registry
@@ -160,7 +160,8 @@ def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path)
     """Two objects block each other's grasp and every push; one of those blocks, (push o0 dir4), is
     only a shove (o1 stands in the gripper's approach). The loop's first last resort decides again
     on Alg. 4's state: that push is chosen, the strict decision is kept as superseded."""
-    from tcf.loop import decide_with_last_resorts
+    from tcf.decision.checks import PhysicalChecks
+    from tcf.decision.last_resorts import build_last_resorts, decide_with_last_resorts
     from tcf.state.generator import StateResult
     from tcf.state.predicates import PushResult
 
@@ -184,7 +185,8 @@ def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path)
         calls.append(subdir)
         return plan_with_backtracking(st, planner, ik, robot.arm.home, tmp_path / (subdir or "strict"))
 
-    decision, superseded = decide_with_last_resorts(decide, state, ik)
+    checks, resorts = PhysicalChecks(ik, []), build_last_resorts(["shove", "tipping"])
+    decision, superseded = decide_with_last_resorts(decide, state, checks, resorts)
     assert calls == ["", "shoving_allowed"]
     assert [(k, d.status) for k, d in superseded] == [("shove_fallback", NO_PLAN)]
     assert decision.status == FEASIBLE and decision.action.pddl == "(push o0 dir4)"
@@ -194,5 +196,52 @@ def test_a_deadlock_is_decided_again_with_the_shoves_allowed(backends, tmp_path)
     plain = StateResult(sr.state, sr.actions,
                         outputs({k: PushResult(0.06, r.blockers, 1, 0.05) for k, r in results.items()}))
     calls.clear()
-    decision, superseded = decide_with_last_resorts(decide, plain, ik)
+    decision, superseded = decide_with_last_resorts(decide, plain, checks, resorts)
     assert calls == [""] and not superseded and decision.status == NO_PLAN
+
+    # rules=thesis has no last resorts: the deadlock stands even with a shove among the blocks.
+    calls.clear()
+    decision, superseded = decide_with_last_resorts(decide, state, checks, build_last_resorts([]))
+    assert calls == [""] and not superseded and decision.status == NO_PLAN
+
+
+def test_the_tipping_last_resort_decides_again_with_tipping_allowed_then_restores_the_check() -> None:
+    """No action without a push the tipping check rejects: the last resort decides again with the check
+    allowed (trace key tipping_fallback); afterwards the check rejects again. It applies only when the
+    check rejected something, and not at all without it in loop.last_resorts."""
+    from tcf.decision.checks import PhysicalChecks, Tipping
+    from tcf.decision.last_resorts import build_last_resorts, decide_with_last_resorts
+    from tcf.gripper import GripperParams
+    from tcf.interfaces.reachability import ReachabilityResult
+    from tcf.interfaces.strategy import Decision
+    from tcf.state.from_scene import table_plane
+
+    class Tips(Tipping):
+        def reject(self, action, scene):  # noqa: ANN001, ANN201
+            return "would tip it over" if self.friction > 0 else None
+
+    class Feasible:
+        def check(self, action, q_start):  # noqa: ANN001, ANN201
+            return ReachabilityResult(True)
+
+    act = push("o0", "dir1", 0.5, 0.0)
+    state = SimpleNamespace(shove_facts=set)  # no shoves: the shove resort never applies
+    calls: list[str] = []
+
+    def decide_with(checks):  # noqa: ANN001, ANN202
+        def decide(st, subdir):  # noqa: ANN001, ANN202
+            calls.append(subdir)
+            ok = checks.check(act, None).feasible
+            return Decision(FEASIBLE if ok else NO_PLAN, act if ok else None, None, [], [], [], [], [], None, None)
+        return decide
+
+    for friction, names, expected in ((0.5, ["shove", "tipping"], ["", "tipping_allowed"]),
+                                      (0.5, [], [""]), (0.0, ["tipping"], [""])):
+        checks = PhysicalChecks(Feasible(), [Tips(GripperParams(), friction)])
+        checks.update([], table_plane(0.0), set())
+        calls.clear()
+        decision, superseded = decide_with_last_resorts(decide_with(checks), state, checks, build_last_resorts(names))
+        assert calls == expected, (friction, names)
+        assert [k for k, _ in superseded] == (["tipping_fallback"] if len(expected) == 2 else [])
+        assert (decision.status == FEASIBLE) == (len(expected) == 2 or friction == 0.0)
+        assert checks.check(act, None).feasible == (friction == 0.0)  # the relaxation ended with the decision

@@ -107,7 +107,7 @@ class ActionKind(ABC):
         return (self.schema.unreachable, *action.ground_args)
 
     def checks(self) -> tuple[str, ...]:
-        """Names of the physical pre-checks (:mod:`tcf.action_checks`) that apply to this kind."""
+        """Names of the physical pre-checks (:data:`tcf.decision.checks.CHECKS`) that apply to this kind."""
         return ()
 
     @abstractmethod

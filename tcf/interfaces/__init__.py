@@ -7,11 +7,11 @@ knows, which are also the names of the Hydra config groups.
 
 from tcf.interfaces.collision import CollisionChecker
 from tcf.interfaces.planner import SymbolicPlanner
-from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
+from tcf.interfaces.reachability import ObstacleAware, ReachabilityChecker, ReachabilityResult
 from tcf.interfaces.robot import ArmModel, RobotBackend, TrajectoryResult
 from tcf.interfaces.segmenter import Segmenter
 from tcf.interfaces.sensor import Capture, DepthSensor
-from tcf.interfaces.strategy import DecisionProblem, DecisionStrategy
+from tcf.interfaces.strategy import Decision, DecisionProblem, DecisionStrategy
 
 KINDS: dict[str, type] = {
     "sensor": DepthSensor,
@@ -28,9 +28,11 @@ __all__ = [
     "ArmModel",
     "Capture",
     "CollisionChecker",
+    "Decision",
     "DecisionProblem",
     "DecisionStrategy",
     "DepthSensor",
+    "ObstacleAware",
     "ReachabilityChecker",
     "ReachabilityResult",
     "RobotBackend",

@@ -5,9 +5,11 @@ Contract: ``check(action, q_start)`` solves every waypoint of ``action`` (tool p
 :class:`ReachabilityResult` whose joint solutions the robot backend can execute, or says
 which waypoint failed and why. Seeded: the same inputs give the same answer.
 
-A checker that plans collision-free paths may also offer ``set_obstacles(hulls)``: (K, 3)
-world vertex arrays of the object models, replacing the previous set; the loop calls it
-before each check when present. The table and bin come from the robot backend's ``scene``.
+A checker that plans collision-free paths may also offer ``set_obstacles(hulls)``
+(:class:`ObstacleAware`): (K, 3) world vertex arrays of the object models, replacing the
+previous set. The loop gives them every iteration to its checker (the physical pre-checks,
+:class:`tcf.decision.checks.PhysicalChecks`), which passes them on to a plugin that offers
+it. The table and bin come from the robot backend's ``scene``.
 """
 
 from __future__ import annotations
@@ -51,3 +53,11 @@ class ReachabilityChecker(Protocol):
 
     def check(self, action: Action, q_start: np.ndarray) -> ReachabilityResult:
         """Solve the waypoints of ``action`` starting from ``q_start`` (rad)."""
+
+
+@runtime_checkable
+class ObstacleAware(Protocol):
+    """The optional part of a reachability checker: obstacles its paths must avoid."""
+
+    def set_obstacles(self, hulls: list[np.ndarray]) -> None:
+        """Replace the obstacles by ``hulls``: (K, 3) convex-hull vertices (m) in ``world`` each."""

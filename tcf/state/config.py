@@ -37,7 +37,7 @@ class StateConfig:
     push_contact_tolerance: float = 0.005
     # Rule: the closed gripper is also tested every this many m on its approach to the object; on the
     # default scene a box with a stack behind it was pushed, stack and all, five times. 0: Alg. 4 (pushing
-    # pose only; also no shove fallback, tcf/loop.py decide_with_last_resorts).
+    # pose only; also no shove fallback, loop.last_resorts' shove in tcf/decision/last_resorts.py).
     push_approach_step: float = 0.01
 
     # --- push cost (Sec. 3.4.3) -------------------------------------------------------------

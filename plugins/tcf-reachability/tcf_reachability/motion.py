@@ -96,8 +96,8 @@ def table_box(center: Sequence[float], size: Sequence[float], height: float, thi
 class OmplChecker:
     """:class:`tcf.interfaces.reachability.ReachabilityChecker` by IK plus OMPL motion planning.
 
-    Beyond the Protocol it has :meth:`set_obstacles`: the decision loop calls it (when
-    present) with the object models' convex hulls before ``check``.
+    Beyond the Protocol it has :meth:`set_obstacles` (:class:`tcf.interfaces.reachability.ObstacleAware`):
+    the decision loop passes it the object models' convex hulls every iteration, before ``check``.
     """
 
     def __init__(self, cfg: OmplConfig, ctx: BuildContext | None = None) -> None:

@@ -92,21 +92,26 @@ def test_the_command_line_wins_over_the_preset():
 
 
 def test_the_thesis_preset_turns_every_change_off():
-    """Off is 0 or false (true for end_at_centroid, the thesis's own path end); no null anywhere."""
+    """Off is 0 or false (true for end_at_centroid, the thesis's own path end), an empty list for the
+    last resorts; no null anywhere."""
     thesis = preset("thesis")
     assert None not in thesis.values()
     kept = {"state.max_push_length", "state.gripper.opening_width"}  # the same in both presets
     for key, value in thesis.items():
         if key in kept:
             continue
+        if isinstance(value, list):
+            assert value == [], key
+            continue
         assert value == (key == "state.end_at_centroid"), key
+    assert thesis["loop.last_resorts"] == []  # no shove or tipping fallback
     assert thesis["state.gripper.opening_width"] == 0.07  # the thesis's gripper opens 7 cm (Sec. 1.5)
 
 
 def test_the_thesis_loop_values_turn_every_physical_pre_check_off(checker):
     """A box wider than the open gripper and a tall thin one: the tcf checks reject their grasp and
     tipping pushes, the thesis's values none (so the loop has no tipping fallback either)."""
-    from tcf.action_checks import PhysicalChecks
+    from tcf.decision.checks import PhysicalChecks
     from tcf.gripper import GripperParams
     from tcf.scenes.spec import ObjectSpec
 
@@ -124,8 +129,7 @@ def test_the_thesis_loop_values_turn_every_physical_pre_check_off(checker):
 
     def rejected(name: str) -> set[str]:
         lcfg = LoopConfig(**{k.split(".", 1)[1]: v for k, v in preset(name).items() if k.startswith("loop.")})
-        pc = PhysicalChecks(Feasible(), GripperParams(), lcfg.grasp_width_margin, lcfg.push_tipping_friction,
-                            lcfg.min_grip_depth)
+        pc = PhysicalChecks.from_config(Feasible(), GripperParams(), lcfg)
         pc.update(objs, table, res.state.facts)
         actions = [res.grasps["o0"], *(res.pushes[("o1", d)] for d in ("dir1", "dir2", "dir3", "dir4"))]
         return {a.pddl for a in actions if not pc.check(a, None).feasible}

@@ -10,6 +10,7 @@ loop:
   push_tipping_friction: 0.5
   min_grip_depth: 0.01
   table_edge_margin: 0.04
+  last_resorts: [shove, tipping]
 state:
   raised_grasp_min_hold: 0.015
   min_push_steps: 1

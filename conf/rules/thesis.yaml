@@ -11,6 +11,7 @@ loop:
   push_tipping_friction: 0    # no tipping pre-check, hence no tipping fallback (0: off)
   min_grip_depth: 0           # no grip-depth pre-check (0: off)
   table_edge_margin: 0        # no table-edge pre-check (0: off)
+  last_resorts: []            # no last resorts: no shove or tipping fallback (tcf.decision.last_resorts)
 state:
   raised_grasp_min_hold: 0    # Alg. 3: a grasp pose is where Sec. 5.2 puts it
   min_push_steps: 0           # Alg. 4: push until graspable, zero steps if it already is

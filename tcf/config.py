@@ -121,6 +121,7 @@ class TcfConfig:
     robot: Any = None
     strategy: Any = None  # the decision strategy (symbolic, grasp_only, reactive, or a plugin's)
     actions: list[str] = field(default_factory=lambda: ["grasp", "push"])  # the action kinds planned (tcf.actions)
+    action_params: dict[str, Any] = field(default_factory=dict)  # kind -> its config overrides: +action_params.nudge.length=0.02
     scene: SceneConfig = field(default_factory=SceneConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     state: StateConfig = field(default_factory=StateConfig)

@@ -117,6 +117,7 @@ class SceneState:
     perception: Any  # tcf.perception.pipeline.PerceptionResult
     state: Any  # tcf.state.generator.StateResult | None (None when the table frame is not world)
     timings: dict[str, float] = field(default_factory=dict)
+    excluded: list[dict[str, Any]] = field(default_factory=list)  # segments left out (tcf.perception.regions)
 
 
 def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
@@ -128,29 +129,42 @@ def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
     return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper)
 
 
-_KINDS: dict[tuple[str, ...], Any] = {}
+_KINDS: dict[tuple[tuple[str, ...], str], Any] = {}
 
 
 def action_kinds(cfg: DictConfig) -> Any:
     """The run's :class:`~tcf.actions.kinds.ActionKinds` (``cfg.actions``; the thesis's grasp and push
-    when absent), built once per process and list of names."""
+    when absent), each kind built with its ``cfg.action_params.<name>`` overrides (a run gives them as
+    ``+action_params.nudge.length=0.02``), once per process, list of names and overrides."""
     from tcf.actions.kinds import THESIS_KINDS, build_kinds, thesis_kinds
 
     names = tuple(cfg.get("actions") or THESIS_KINDS)
-    if names == THESIS_KINDS:
+    raw = cfg.get("action_params") or {}
+    params = OmegaConf.to_container(raw, resolve=True) if OmegaConf.is_config(raw) else dict(raw)
+    unused = sorted(set(params) - set(names))
+    if unused:
+        raise ConfigError(f"action_params has keys {unused} for kinds the run does not use (actions={list(names)})",
+                          f"add them to actions=[{','.join([*names, *unused])}] or drop +action_params.{unused[0]}")
+    if names == THESIS_KINDS and not params:
         return thesis_kinds()
-    if names not in _KINDS:
-        _KINDS[names] = build_kinds(names)
-    return _KINDS[names]
+    key = (names, json.dumps(params, sort_keys=True, default=str))
+    if key not in _KINDS:
+        _KINDS[key] = build_kinds(names, params=params)
+    return _KINDS[key]
 
 
-def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, robot_gripper: Any = None) -> SceneState:
+def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, robot_gripper: Any = None,
+                   exclude: Any = None) -> SceneState:
     """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``.
 
     ``robot_gripper``: the robot backend's measured gripper (``robot.arm.gripper``), whose tool
     frame the state's grasp and push poses then use (``state.tool_from_robot``); None without a robot.
+    ``exclude``: ``inside(points (N, 3), m) -> (N,) bool``, regions known not to be the table (the
+    robot's bin): the objects whose centroid is inside are left out before state generation
+    (:func:`tcf.perception.regions.exclude_regions`; they are ``SceneState.excluded``).
     """
     from tcf.perception.pipeline import perceive
+    from tcf.perception.regions import exclude_regions
     from tcf.registry import to_dataclass
     from tcf.perception.config import PerceptionConfig
     from tcf.state.generator import generate_state
@@ -159,6 +173,7 @@ def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, ro
     scfg = state_config(cfg, robot_gripper)
     t0 = time.perf_counter()
     perception = perceive(cloud, segmenter, pcfg, seed=int(cfg.seed))
+    excluded = exclude_regions(perception, exclude) if exclude is not None else []
     t1 = time.perf_counter()
     log.info(
         "perception: table + %d objects in %.3f s (%s)",
@@ -174,4 +189,4 @@ def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, ro
         state.narrow_phase_queries,
         (t2 - t1) * 1000,
     )
-    return SceneState(perception, state, {"perception": t1 - t0, "state": t2 - t1})
+    return SceneState(perception, state, {"perception": t1 - t0, "state": t2 - t1}, excluded)

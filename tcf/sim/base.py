@@ -32,6 +32,8 @@ The engine hooks a subclass writes (each says what it must do; none is called be
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 import logging
 import os
 from typing import Any, Callable
@@ -136,7 +138,7 @@ def object_shape(obj: ObjectSpec) -> tuple[list[float], str]:
     raise SceneLoadError(f"object {obj.name!r}: unknown shape {obj.shape!r}", "use box, cylinder or mesh")
 
 
-class SimulatedRobot:
+class SimulatedRobot(ABC):
     """A Franka Panda, a table, a bin and the scene's objects in a simulated world (module docstring).
 
     Implements :class:`tcf.interfaces.robot.RobotBackend`. Poses are in ``world`` (the robot
@@ -445,101 +447,101 @@ class SimulatedRobot:
     # ------------------------------------------------------------------------------------
     # engine hooks: a subclass implements these (the module docstring lists them)
     # ------------------------------------------------------------------------------------
+    @abstractmethod
     def _open_engine(self) -> None:
         """Start the engine (connect, create the render system); called once, before ``_new_world``."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _close_engine(self) -> None:
         """Release the engine's world and resources; called once, by ``close``."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _new_world(self) -> None:
         """Replace the world by an empty one with the physics parameters (time step, gravity, solver)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _load_arm(self) -> tuple[Any, dict[str, Any], dict[str, Any]]:
         """Load ``self._urdf`` at ``cfg.base_position`` / ``cfg.base_rpy`` with a fixed base and no
         self-collision; return the arm's handle and its joints and links by URDF name."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _bind_arm(self, joints: dict[str, Any], links: dict[str, Any]) -> None:
         """Keep the handles of the Panda's joints and links (:mod:`tcf.sim.panda`) from ``_load_arm``'s maps."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) limits (rad, float64) of the 7 arm joints, in ``ARM_JOINTS`` order."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _gripper_hulls(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
         """The collision hull vertices (m, ``panda_hand``) of the left finger, the right finger and
         the hand, and the two finger joint values (m) they were read at."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _configure_arm(self, finger_upper: float) -> None:
         """Set up the arm's drives, friction and finger travel (0..``finger_upper`` m per finger)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _reset_arm(self, home: np.ndarray, finger_q: float) -> None:
         """Put the arm at ``home`` (rad) and both fingers at ``finger_q`` (m), at rest."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _command_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
         """Drive the 7 arm joints towards ``q`` (rad) with feed-forward velocity ``qd`` (rad/s)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _command_fingers(self, q_finger: float) -> None:
         """Drive both finger joints to ``q_finger`` (m each) with the gripper force limit."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _simulate(self, n: int) -> None:
         """``n`` >= 0 physics steps of ``cfg.time_step`` with the current commands."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _arm_positions(self) -> np.ndarray:
         """The 7 arm joint values (rad), in ``ARM_JOINTS`` order."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _finger_positions(self) -> np.ndarray:
         """The two finger joint values (m), in ``FINGER_JOINTS`` order."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _hand_pose(self) -> Pose:
         """Pose (``world`` <- ``panda_hand``) of the hand link's URDF frame."""
-        raise NotImplementedError
 
     def _prepare_scene(self, scene: SceneSpec) -> None:
         """Called before the scene's first body is built (e.g. to set scene-wide materials). Default: nothing."""
 
+    @abstractmethod
     def _make_table(self, table: TableSpec, half: list[float], centre: list[float]) -> Any:
         """A static box of half extents ``half`` at ``centre`` (m, world) with the table's colour and friction."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _make_bin(self, spec: BinSpec, halves: list[list[float]], centres: list[list[float]]) -> Any:
         """One static body of the boxes ``halves`` at ``centres`` (m, relative to ``(spec.center, 0)``)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _make_object(self, obj: ObjectSpec, size: list[float], mesh: str) -> Any:
         """One dynamic body of the checked ``obj`` (box, cylinder along z, or convex ``mesh`` file scaled by
         ``size``) at its pose, with its mass and friction; its frame is the centre of its bounding box."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _body_id(self, handle: Any, index: int, name: str) -> int:
         """The id of body ``handle`` in the segmentation of ``render`` (``index``: its place, robot 0, table 1,
         bin 2, objects 3..); an engine that numbers its bodies itself may return its own id."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _object_pose(self, handle: Any, name: str) -> Pose:
         """Pose (``world`` <- ``name``) of an object body."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _object_height(self, handle: Any) -> float:
         """z (m, world) of an object body's frame (read after every step: keep it cheap)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _place_object(self, handle: Any, pose: Pose) -> None:
         """Put an object body at ``pose`` (world) with zero linear and angular velocity."""
-        raise NotImplementedError
 
+    @abstractmethod
     def _remove_object(self, handle: Any) -> None:
         """Remove an object body from the world (it fell off the table)."""
-        raise NotImplementedError

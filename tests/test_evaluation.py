@@ -131,6 +131,28 @@ def test_match_object_skips_objects_off_the_table() -> None:
     assert match_object(robot, np.array([0.4, -0.3, 0.02])) == "on_table"
 
 
+def _cube_obj(path, edge: float) -> str:
+    """An .obj cube of ``edge`` metres centred on the origin (its file units are metres)."""
+    h = edge / 2
+    corners = [(x, y, z) for x in (-h, h) for y in (-h, h) for z in (-h, h)]
+    faces = ["1 2 4 3", "5 7 8 6", "1 5 6 2", "3 4 8 7", "1 3 7 5", "2 6 8 4"]
+    path.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in corners) + "".join(f"f {f}\n" for f in faces))
+    return str(path)
+
+
+def test_match_object_uses_a_meshs_extents_not_its_scale(tmp_path) -> None:
+    # A mesh's `size` is its scale (1, 1, 1): read as box edges it would make a 1 m box that
+    # holds every point, and every grasp would be credited to the first mesh on the table.
+    mesh = _cube_obj(tmp_path / "cube.obj", 0.05)
+    objects = [ObjectSpec(name=n, shape="mesh", mesh=mesh, size=[1.0, 1.0, 1.0]) for n in ("first", "second")]
+    robot = FakeRobot(objects, {"first": _at(0.5, 0.0, 0.025), "second": _at(0.62, 0.0, 0.025)})
+    assert match_object(robot, np.array([0.62, 0.0, 0.04])) == "second"
+    assert match_object(robot, np.array([0.5, 0.0, 0.04])) == "first"
+    scaled = [ObjectSpec(name="big", shape="mesh", mesh=mesh, size=[2.0, 2.0, 2.0]), _box("cube")]
+    robot = FakeRobot(scaled, {"big": _at(0.5, 0.0, 0.05), "cube": _at(0.6, 0.0, 0.025)})
+    assert match_object(robot, np.array([0.545, 0.0, 0.02])) == "big"  # inside the 10 cm scaled cube
+
+
 # --- segmentation IoU --------------------------------------------------------------------------
 def test_object_ious_perfect_segmentation() -> None:
     truth = np.array([0] * 40 + [1] * 40)

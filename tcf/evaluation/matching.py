@@ -10,13 +10,15 @@ import numpy as np
 
 from tcf.evaluation.places import on_table
 from tcf.interfaces.robot import RobotBackend
+from tcf.scenes.resolve import object_extent
 
 
 def match_object(robot: RobotBackend, point: np.ndarray) -> str | None:
     """The scene object on the table that contains ``point`` (m, world), else the nearest within 15 cm.
 
     ``point`` should lie inside the object, e.g. 1 cm below its perceived top-surface
-    centroid: containment (in the object's box of its spec ``size``, at its true pose) tells a
+    centroid: containment (in the object's bounding box, ``object_extent``: a mesh's scaled
+    extents, not its scale factors, at its true pose) tells a
     stacked object from the one under it, which centre distances cannot.
     """
     point = np.asarray(point, float)
@@ -26,7 +28,7 @@ def match_object(robot: RobotBackend, point: np.ndarray) -> str | None:
         if not on_table(robot, pose.translation) or name not in specs:
             continue
         local = np.abs(pose.inverse().apply(point[None])[0])
-        half = np.asarray(specs[name].size, float) / 2.0
+        half = object_extent(specs[name]) / 2.0
         # 0 inside the box, else the distance outside it (m).
         score = float(np.linalg.norm(np.maximum(local - half, 0.0)))
         if score < best_score:

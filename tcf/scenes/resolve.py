@@ -348,13 +348,24 @@ def _mesh_path(mesh: str, base_dir: Path | None) -> Path:
 # --- validation ---------------------------------------------------------------------------------
 
 
-def object_prism(obj: ObjectSpec, base_dir: Path | None = None) -> Footprint:
-    """The vertical prism (footprint and z interval, ``world``, m) that approximates ``obj``."""
+def object_extent(obj: ObjectSpec, base_dir: Path | None = None) -> np.ndarray:
+    """Full x, y, z edges (m, the object's own frame) of ``obj``'s bounding box.
+
+    A box's ``size``; a cylinder's (diameter, diameter, height); a mesh's scaled bounding box
+    (for a mesh ``size`` holds scale factors, not lengths). The body frame of every backend is
+    centred on this box.
+    """
     extent = np.asarray(obj.size, dtype=float)
     if obj.shape == "mesh":
-        extent = mesh_extent(_mesh_path(str(obj.mesh), base_dir), extent)
-    elif obj.shape == "cylinder":
-        extent = np.array([extent[0], extent[0], extent[2]])  # (diameter, diameter, height)
+        return mesh_extent(_mesh_path(str(obj.mesh), base_dir), extent)
+    if obj.shape == "cylinder":
+        return np.array([extent[0], extent[0], extent[2]])
+    return extent
+
+
+def object_prism(obj: ObjectSpec, base_dir: Path | None = None) -> Footprint:
+    """The vertical prism (footprint and z interval, ``world``, m) that approximates ``obj``."""
+    extent = object_extent(obj, base_dir)
     return footprint(obj.shape, extent, np.asarray(obj.position, float), np.asarray(obj.rpy, float))
 
 

@@ -11,8 +11,9 @@ thesis's numbers beside ours for ``bench.reference=thesis_table_7_1``) and the p
 
 Scene sets (``bench.scene_set``):
 
-- ``clutter``: the ``scene`` group's seeded clutter generator with ``bench.num_objects``
-  objects and the run's ``seed``;
+- ``clutter`` / ``packed``: the seeded clutter generator (tcf.scenes.clutter) or the packed
+  blocks generator (tcf.scenes.packed) with ``bench.num_objects`` objects and the run's ``seed``
+  (the ``scene`` group's ``clutter`` / ``packed`` parameters);
 - ``scene``: the composed ``scene`` as it is (e.g. ``scene=thesis_fig_7_8``);
 - a named set shipped in ``tcf/scenes/data/<name>/`` (``thesis_fig_7_1``), or any folder of
   scene files (``bench.scene_set=/path/to/my_scenes``): the ``bench.arrangement``-th file
@@ -22,6 +23,12 @@ Resuming: a job whose folder already holds a ``clearing_job.json`` with the same
 is not rerun (``bench.resume=false`` reruns it), unless that job raised. Experiments put every
 job in a folder named after its overrides, so rerunning an interrupted sweep redoes only the
 unfinished and the failed jobs.
+
+Dying workers: with ``bench.isolate=true`` (the default) the episode runs in a child process
+(:mod:`tcf.bench.isolated`); when that process dies (a segfault, ``os.abort()``, an out-of-memory
+kill; ``faults.abort_at_iteration`` is the test fault) the job fails with the signal as its
+reason and the sweep goes on, on every launcher. ``clearing_job.json`` records where the job
+ran (``worker``: host, pid, Ray node id, SLURM job id) and the job's JSON line has it too.
 
 Failed episodes: a job that raises (a time limit such as ``sensor.render_timeout``, a backend
 error, a bad scene) still writes ``summary.json`` (``stop_reason`` ``error: ...``) and a
@@ -50,6 +57,7 @@ from typing import Any, Optional, Sequence
 
 from omegaconf import DictConfig, OmegaConf
 
+from tcf.app import HydraCallback
 from tcf.bench.common import clutter_config, format_table
 from tcf.errors import ConfigError
 from tcf.evaluation.episode import METRICS, SUBSYSTEMS
@@ -58,6 +66,8 @@ from tcf.trace import write_json_atomic
 log = logging.getLogger("tcf.bench")
 
 JOB_FILE = "clearing_job.json"
+#: Scene sets drawn by a scene generator with ``bench.num_objects`` and the run's seed.
+GENERATED_SETS = ("clutter", "packed")
 
 #: Thesis Table 7.1 (mean +- sample std over the trials of Fig. 7.1 that finished correctly).
 THESIS_TABLE_7_1: dict[int, dict[str, tuple[float, float] | float]] = {
@@ -81,7 +91,7 @@ class ClearingBenchConfig:
 
     name: str = "clearing"
     experiment: str = "clearing"  # label written into every row (experiment/*.yaml sets it)
-    scene_set: str = "clutter"  # clutter | scene | a named set in tcf/scenes/data | a folder of scene files
+    scene_set: str = "clutter"  # clutter | packed | scene | a named set in tcf/scenes/data | a folder of scene files
     num_objects: int = 5  # clutter size; for file sets, pick files with this many objects (0: any)
     arrangement: int = 0  # index among the file set's scenes with num_objects objects
     resume: bool = True  # keep a finished job's result instead of rerunning it
@@ -91,6 +101,9 @@ class ClearingBenchConfig:
     # A scene object's name (ground truth, e.g. `yellow` in thesis_fig_7_8): also report the actions
     # executed before it reached the bin (`actions_to_target`; empty when it never did).
     target_object: Optional[str] = None
+    # Run the episode in a child process (tcf.bench.isolated): a crash in it (segfault, abort,
+    # out-of-memory kill) fails this job, not the launcher's worker and with it the sweep.
+    isolate: bool = True
 
 
 # --- one job -----------------------------------------------------------------------------------
@@ -134,12 +147,11 @@ def base_params(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
 def job_config(cfg: DictConfig, bcfg: ClearingBenchConfig) -> tuple[DictConfig, dict[str, Any]]:
     """The episode's config (its ``scene`` set from the scene set) and the job's parameters."""
     params = base_params(cfg, bcfg)
-    if bcfg.scene_set == "clutter":
+    if bcfg.scene_set in GENERATED_SETS:
         if bcfg.num_objects < 1:
-            raise ConfigError(f"bench.num_objects must be >= 1 for the clutter set, got {bcfg.num_objects}",
+            raise ConfigError(f"bench.num_objects must be >= 1 for the {bcfg.scene_set} set, got {bcfg.num_objects}",
                               "give e.g. bench.num_objects=5")
-        episode = clutter_config(cfg, bcfg.num_objects, int(cfg.seed))
-        episode.scene.name = f"clutter_{bcfg.num_objects}_{int(cfg.seed)}"
+        episode = clutter_config(cfg, bcfg.num_objects, int(cfg.seed), generator=bcfg.scene_set)
         params.update(num_objects=bcfg.num_objects, arrangement=None)
     elif bcfg.scene_set == "scene":
         episode = cfg
@@ -192,6 +204,7 @@ def actions_to_target(trace_path: Path, target: str | None) -> int | None:
 def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     """One episode (or, with ``bench.aggregate``, the aggregation of a sweep folder)."""
     from tcf.app import run_dir_of_job
+    from tcf.bench.isolated import run_episode_isolated, worker_identity
     from tcf.cli.run import failed_summary, run_episode_recorded
 
     if bcfg.reference is not None and bcfg.reference not in REFERENCES:
@@ -202,6 +215,8 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     run_dir = run_dir_of_job()
     job_path = run_dir / JOB_FILE
     params = {**base_params(cfg, bcfg), "num_objects": bcfg.num_objects or None, "arrangement": None}
+    worker = worker_identity()
+    log.info("clearing: job on %s", ", ".join(f"{k} {v}" for k, v in worker.items()))
     try:
         episode_cfg, params = job_config(cfg, bcfg)
         if bcfg.resume and job_path.is_file():
@@ -212,19 +227,22 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
             if previous.get("params") == params and not previous.get("error"):
                 log.info("clearing: %s already finished (bench.resume=true): not rerun", run_dir)
                 return _job_output(previous, skipped=True)
-        summary = run_episode_recorded(episode_cfg, run_dir).to_dict()
+        if bcfg.isolate:
+            summary = run_episode_isolated(episode_cfg, run_dir)
+        else:
+            summary = run_episode_recorded(episode_cfg, run_dir).to_dict()
     except Exception as exc:
         # Recorded as a failed episode (results.csv / results.md), then raised: the sweep reports
         # the job as failed and goes on (tcf.app), a single run exits non-zero.
         record = {"params": params, "scene": _scene_name(run_dir), "summary": failed_summary(run_dir, exc),
                   "iterations": _iteration_times(run_dir / "trace.json"), "target_object": bcfg.target_object,
-                  "actions_to_target": None, "error": f"{type(exc).__name__}: {exc}"}
+                  "actions_to_target": None, "error": f"{type(exc).__name__}: {exc}", "worker": worker}
         write_json_atomic(job_path, record)
         raise
     record = {"params": params, "scene": _scene_name(run_dir), "summary": summary,
               "iterations": _iteration_times(run_dir / "trace.json"),
               "target_object": bcfg.target_object,
-              "actions_to_target": actions_to_target(run_dir / "trace.json", bcfg.target_object)}
+              "actions_to_target": actions_to_target(run_dir / "trace.json", bcfg.target_object), "worker": worker}
     write_json_atomic(job_path, record)
     done = len(list(run_dir.parent.glob(f"*/{JOB_FILE}")))
     log.info("clearing: job finished (%d finished in %s)", done, run_dir.parent)
@@ -247,7 +265,7 @@ def _job_output(record: dict[str, Any], skipped: bool) -> dict[str, Any]:
     row = [p["strategy"], record.get("scene", ""), s["objects_initial"], m["completion"], m["objects_removed"],
            m["grasps"], m["pushes"], m["backtracks"], round(float(s["times"].get("total", 0.0)), 1)]
     figures = {**p, "scene": record.get("scene", ""), "objects": s["objects_initial"], "skipped": skipped,
-               "stop_reason": s["stop_reason"], **m}
+               "stop_reason": s["stop_reason"], **m, "worker": record.get("worker", {})}
     return {"table": format_table(header, [row]), "figures": figures}
 
 
@@ -317,11 +335,11 @@ def fmt(ms: tuple[float, float], digits: int = 2) -> str:
 
 def _group_key(row: dict[str, Any]) -> tuple:
     objects = row["num_objects"] if row.get("num_objects") is not None else row["objects"]
-    return (row["strategy"], row["planner"], row["robot"], int(objects))
+    return (row["strategy"], row["planner"], row["robot"], int(objects), str(row.get("scene_set") or ""))
 
 
 def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Per (strategy, planner, robot, objects): episodes, failed episodes, completion rate and mean +- std of the metrics.
+    """Per (strategy, planner, robot, objects, scene set): episodes, failed episodes, completion rate and mean +- std of the metrics.
 
     The completion rate is over every episode (a failed one did not complete); the means are
     over the episodes that did not fail (a crashed or cut-off episode's counts are partial).
@@ -330,10 +348,10 @@ def summarize(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     for row in rows:
         groups.setdefault(_group_key(row), []).append(row)
     out = []
-    for key in sorted(groups, key=lambda k: (k[3], str(k[0]), str(k[1]), str(k[2]))):
+    for key in sorted(groups, key=lambda k: (k[4], k[3], str(k[0]), str(k[1]), str(k[2]))):
         g = groups[key]
         measured = [r for r in g if r.get("status", "ok") == "ok"]
-        entry: dict[str, Any] = {"strategy": key[0], "planner": key[1], "robot": key[2], "objects": key[3],
+        entry: dict[str, Any] = {"strategy": key[0], "planner": key[1], "robot": key[2], "objects": key[3], "scene_set": key[4],
                                  "episodes": len(g), "failed": len(g) - len(measured),
                                  "completion_rate": sum(bool(r["completion"]) for r in g) / len(g)}
         for k in (*(k for k in METRICS if k != "completion"), "iterations", "time_total", "sim_execution",
@@ -365,7 +383,7 @@ def markdown(summary: list[dict[str, Any]], reference: str | None, sweep_dir: Pa
              failed: list[dict[str, Any]] | None = None) -> str:
     """``results.md``: the strategies table, Table 7.1 in our numbers, the thesis's beside them, and
     the ``failed`` rows (``results.csv`` rows with ``status`` failed) with their reasons."""
-    extra = [k for k in ("planner", "robot") if _varying(summary, k)]
+    extra = [k for k in ("scene_set", "planner", "robot") if _varying(summary, k)]
     lines = [f"# Table clearing results: {sweep_dir}", "",
              f"{sum(e['episodes'] for e in summary)} episodes, {sum(e['failed'] for e in summary)} failed. "
              "Mean ± sample std over the episodes of each row that did not fail (the completion rate counts "
@@ -431,11 +449,15 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
 
     written = []
     strategies = sorted({e["strategy"] for e in summary})
+    # One series per strategy, and per scene set when the sweep has several (experiment=density).
+    series = sorted({(e["scene_set"], e["strategy"]) for e in summary})
+    label = {k: (k[1] if not _varying(summary, "scene_set") else f"{k[0]}: {k[1]}") for k in series}
     fig, ax = plt.subplots(figsize=(6, 4))
-    for s in strategies:
-        es = [e for e in summary if e["strategy"] == s]
+    for key in series:
+        es = [e for e in summary if (e["scene_set"], e["strategy"]) == key]
         xs = [e["objects"] for e in es]
-        ax.errorbar(xs, [e["actions"][0] for e in es], yerr=[e["actions"][1] for e in es], marker="o", capsize=3, label=s)
+        ax.errorbar(xs, [e["actions"][0] for e in es], yerr=[e["actions"][1] for e in es], marker="o", capsize=3,
+                    label=label[key])
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("objects")
     ax.set_ylabel("actions per episode (mean ± std)")
@@ -448,11 +470,11 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
 
     fig, ax = plt.subplots(figsize=(6, 4))
     sizes = sorted({e["objects"] for e in summary})
-    width = 0.8 / max(len(strategies), 1)
-    for k, s in enumerate(strategies):
-        rate = {e["objects"]: e["completion_rate"] for e in summary if e["strategy"] == s}
-        ax.bar([x + (k - (len(strategies) - 1) / 2) * width for x in sizes], [100 * rate.get(x, 0.0) for x in sizes],
-               width, label=s)
+    width = 0.8 / max(len(series), 1)
+    for k, key in enumerate(series):
+        rate = {e["objects"]: e["completion_rate"] for e in summary if (e["scene_set"], e["strategy"]) == key}
+        ax.bar([x + (k - (len(series) - 1) / 2) * width for x in sizes], [100 * rate.get(x, 0.0) for x in sizes],
+               width, label=label[key])
     ax.set_xlabel("objects")
     ax.set_ylabel("completion rate [%]")
     ax.set_ylim(0, 105)
@@ -511,7 +533,8 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
     md_path = sweep_dir / "results.md"
     md_path.write_text(md)
     written = plot(rows, records, summary, sweep_dir) if plots else []
-    groups = [{"strategy": e["strategy"], "planner": e["planner"], "robot": e["robot"], "objects": e["objects"],
+    groups = [{"strategy": e["strategy"], "scene_set": e["scene_set"], "planner": e["planner"], "robot": e["robot"],
+               "objects": e["objects"],
                "episodes": e["episodes"], "failed": e["failed"], "completion_rate": round(e["completion_rate"], 4),
                "actions_mean": None if math.isnan(e["actions"][0]) else round(e["actions"][0], 3),
                **({} if math.isnan(e["actions_to_target"][0]) else
@@ -519,12 +542,6 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
     return {"table": md, "episodes": len(rows), "failed": [{"job_dir": r["job_dir"], "failure": r["failure"]} for r in failed],
             "results_csv": str(csv_path), "results_md": str(md_path),
             "plots": [str(sweep_dir / p) for p in written], "groups": groups}
-
-
-try:  # Hydra's callback API (hydra-core >= 1.1)
-    from hydra.experimental.callback import Callback as _Callback
-except ImportError:  # pragma: no cover
-    _Callback = object  # type: ignore[assignment,misc]
 
 
 def _quiet_ray() -> None:
@@ -537,7 +554,7 @@ def _quiet_ray() -> None:
         ray.shutdown()
 
 
-class AggregateCallback(_Callback):  # type: ignore[misc,valid-type]
+class AggregateCallback(HydraCallback):  # type: ignore[misc]
     """Hydra callback (conf/bench.yaml): after a ``tcf-bench -m`` sweep, aggregate its clearing jobs.
 
     Runs in the launching process with every launcher (basic, joblib, ray, submitit); prints

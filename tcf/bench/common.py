@@ -22,14 +22,14 @@ class CapturedScene:
     capture: Capture
 
 
-def clutter_config(cfg: DictConfig, num_objects: int, seed: int) -> DictConfig:
-    """``cfg`` with ``scene`` set to a seeded clutter of ``num_objects`` objects."""
+def clutter_config(cfg: DictConfig, num_objects: int, seed: int, generator: str = "clutter") -> DictConfig:
+    """``cfg`` with ``scene`` set to a seeded ``generator`` scene (clutter or packed) of ``num_objects`` objects."""
     copy = OmegaConf.create(OmegaConf.to_container(cfg, resolve=False))
     OmegaConf.set_struct(copy, False)
-    copy.scene.generator = "clutter"
+    copy.scene.generator = generator
     copy.scene.file = None
     copy.scene.objects = []
-    copy.scene.name = f"clutter_{num_objects}_{seed}"
+    copy.scene.name = f"{generator}_{num_objects}_{seed}"
     copy.scene.num_objects = num_objects
     copy.scene.seed = seed
     copy.seed = seed

@@ -68,7 +68,7 @@ _RESTARTS = 20  # whole-scene attempts before giving up
 
 
 @dataclass
-class _Item:
+class PlacedItem:
     """An object being placed: its shape, dimensions (length, width, height; m) and pose."""
 
     shape: str
@@ -87,10 +87,10 @@ class _Item:
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         return np.array([c, s]), np.array([-s, c])
 
-    def build(self) -> "_Item":
+    def build(self) -> "PlacedItem":
         """Round the pose (10 um, 10 urad) and compute the footprint prism from the rounded values."""
         self.xy = np.round(self.xy, 5)
-        self.yaw = round(_wrap(self.yaw), 5)
+        self.yaw = round(wrap_yaw(self.yaw), 5)
         self.fp = footprint(self.shape, self.dims, self._position(), np.array([0.0, 0.0, self.yaw]))
         return self
 
@@ -98,7 +98,7 @@ class _Item:
         return np.array([self.xy[0], self.xy[1], round(self.z_bottom + float(self.dims[2]) / 2, 6)])
 
 
-def _wrap(yaw: float) -> float:
+def wrap_yaw(yaw: float) -> float:
     """Yaw in [-pi, pi)."""
     return (yaw + math.pi) % (2 * math.pi) - math.pi
 
@@ -153,14 +153,14 @@ def _sample_dims(rng: np.random.Generator, shape: str, params: ClutterSpec) -> n
     return dims
 
 
-class _Layout:
+class Layout:
     """The objects placed so far and the region they must stay in; collision tests against them."""
 
     def __init__(self, lo: np.ndarray, hi: np.ndarray) -> None:
         self.lo, self.hi = lo, hi
-        self.items: list[_Item] = []
+        self.items: list[PlacedItem] = []
 
-    def fits(self, item: _Item) -> bool:
+    def fits(self, item: PlacedItem) -> bool:
         """Inside the region and interpenetrating nothing placed (vectorised far-pair rejection first)."""
         fp = item.fp
         assert fp is not None
@@ -173,14 +173,14 @@ class _Layout:
         near = np.nonzero(np.linalg.norm(centers - fp.center, axis=1) < radii + fp.radius + _PLACE_TOL)[0]
         return all(penetration(fp, self.items[j].fp) <= _PLACE_TOL for j in near)
 
-    def add(self, item: _Item) -> _Item:
+    def add(self, item: PlacedItem) -> PlacedItem:
         self.items.append(item)
         return item
 
 
 def _beside(
-    anchor: _Item, item: _Item, direction: np.ndarray, offset: np.ndarray, gap: float
-) -> _Item:
+    anchor: PlacedItem, item: PlacedItem, direction: np.ndarray, offset: np.ndarray, gap: float
+) -> PlacedItem:
     """Move ``item`` to the ``direction`` side of ``anchor`` (plus ``offset``), ``gap`` m away from it.
 
     Start from the gap along ``direction`` (exact for parallel faces), then slide along
@@ -188,7 +188,7 @@ def _beside(
     distance by at most d, so the iteration approaches from above and never overlaps.
     """
     assert anchor.fp is not None
-    probe = _Item(item.shape, item.dims, np.zeros(2), item.yaw, item.z_bottom).build()
+    probe = PlacedItem(item.shape, item.dims, np.zeros(2), item.yaw, item.z_bottom).build()
     assert probe.fp is not None
     s = anchor.fp.support(direction) + probe.fp.support(-direction) + gap
     base = anchor.xy + offset
@@ -203,14 +203,14 @@ def _beside(
 
 
 def _place_cluster(
-    rng: np.random.Generator, layout: _Layout, members: list[tuple[str, np.ndarray]], params: ClutterSpec, z0: float
+    rng: np.random.Generator, layout: Layout, members: list[tuple[str, np.ndarray]], params: ClutterSpec, z0: float
 ) -> bool:
     """Place one cluster: a seed, its blocked partner, then the rest attached to random members."""
-    placed: list[_Item] = []
+    placed: list[PlacedItem] = []
     gap_lo, gap_hi = params.touching_gap_range
     for k, (shape, dims) in enumerate(members):
         for _ in range(params.max_tries):
-            item = _Item(shape, dims.copy(), np.zeros(2), 0.0, z0)
+            item = PlacedItem(shape, dims.copy(), np.zeros(2), 0.0, z0)
             if k == 0:
                 item.xy = rng.uniform(layout.lo, layout.hi)
                 item.yaw = rng.uniform(-math.pi / 2, math.pi / 2) if shape == "box" else 0.0
@@ -259,19 +259,19 @@ def _place_cluster(
 
 
 def _place_free(
-    rng: np.random.Generator, layout: _Layout, shape: str, dims: np.ndarray, params: ClutterSpec, z0: float
+    rng: np.random.Generator, layout: Layout, shape: str, dims: np.ndarray, params: ClutterSpec, z0: float
 ) -> bool:
     """Place an object anywhere in the region (no neighbour required)."""
     for _ in range(params.max_tries):
         yaw = rng.uniform(-math.pi / 2, math.pi / 2) if shape == "box" else 0.0
-        item = _Item(shape, dims.copy(), rng.uniform(layout.lo, layout.hi), yaw, z0).build()
+        item = PlacedItem(shape, dims.copy(), rng.uniform(layout.lo, layout.hi), yaw, z0).build()
         if layout.fits(item):
             layout.add(item)
             return True
     return False
 
 
-def _stack_on(rng: np.random.Generator, base: _Item, params: ClutterSpec) -> _Item | None:
+def _stack_on(rng: np.random.Generator, base: PlacedItem, params: ClutterSpec) -> PlacedItem | None:
     """A smaller box resting on ``base``, roughly centred, inside its top face (3 mm overhang at most)."""
     L, W = float(base.dims[0]), float(base.dims[1])
     m = -_STACK_OVERHANG  # margin from the base's edges (negative: overhang allowed)
@@ -302,11 +302,25 @@ def _stack_on(rng: np.random.Generator, base: _Item, params: ClutterSpec) -> _It
         ex, ey = base.axes()
         # "Centred-ish": within 40% of the free play either way.
         offset = rng.uniform(-0.4, 0.4) * slack_x * ex + rng.uniform(-0.4, 0.4) * slack_y * ey
-        return _Item("box", dims, base.xy + offset, base.yaw + phi, base.top).build()
+        return PlacedItem("box", dims, base.xy + offset, base.yaw + phi, base.top).build()
     return None
 
 
-def _to_spec(index: int, item: _Item, rgb: tuple[float, float, float], density: float) -> ObjectSpec:
+def object_specs(items: list[PlacedItem], rng: np.random.Generator) -> list[ObjectSpec]:
+    """``obj0``.. for the placed items: palette colours shuffled and densities drawn by ``rng``."""
+    colours = rng.permutation(len(PALETTE))
+    densities = rng.uniform(*DENSITY_RANGE, size=len(items))
+    result = []
+    for i, item in enumerate(items):
+        name, rgb = PALETTE[int(colours[i % len(PALETTE)])]
+        if i >= len(PALETTE):  # more objects than colours: darker shades of the palette
+            rgb = tuple(c * 0.6 ** (i // len(PALETTE)) for c in rgb)
+        result.append(object_spec(i, item, rgb, float(densities[i])))
+    return result
+
+
+def object_spec(index: int, item: PlacedItem, rgb: tuple[float, float, float], density: float) -> ObjectSpec:
+    """The spec ``obj{index}`` of a placed item (``world``, m; mass from its volume times ``density``, kg/m^3)."""
     l, w, h = (float(v) for v in item.dims)
     volume = math.pi * (l / 2) ** 2 * h if item.shape == "cylinder" else l * w * h
     pos = item._position()
@@ -365,7 +379,7 @@ def generate_clutter(num_objects: int, seed: int, params: ClutterSpec, table: Ta
             for i in rng.choice(cylinders, size=missing_boxes, replace=False):
                 shapes[int(i)] = "box"
         members = [(s, _sample_dims(rng, s, params)) for s in shapes]
-        layout = _Layout(lo, hi)
+        layout = Layout(lo, hi)
         ok, start = True, 0
         for size in cluster_sizes:
             ok = _place_cluster(rng, layout, members[start : start + size], params, z0)
@@ -390,15 +404,7 @@ def generate_clutter(num_objects: int, seed: int, params: ClutterSpec, table: Ta
                         break
             ok = len(tops) == n_tops
         if ok:
-            colours = rng.permutation(len(PALETTE))
-            densities = rng.uniform(*DENSITY_RANGE, size=num_objects)
-            result = []
-            for i, item in enumerate(layout.items):
-                name, rgb = PALETTE[int(colours[i % len(PALETTE)])]
-                if i >= len(PALETTE):  # more objects than colours: darker shades of the palette
-                    rgb = tuple(c * 0.6 ** (i // len(PALETTE)) for c in rgb)
-                result.append(_to_spec(i, item, rgb, float(densities[i])))
-            return result
+            return object_specs(layout.items, rng)
     raise SceneError(
         f"could not place {num_objects} objects ({n_tops} stacked, clusters of {cluster_sizes or 'none'}) in the "
         f"clutter region x {lo[0]}..{hi[0]}, y {lo[1]}..{hi[1]} after {_RESTARTS} attempts of "

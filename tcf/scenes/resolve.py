@@ -31,9 +31,10 @@ from omegaconf.errors import (
 
 from tcf.errors import SceneError
 from tcf.scenes.clutter import generate_clutter
+from tcf.scenes.packed import generate_packed
 from tcf.scenes.geometry import Footprint, convex_hull_2d, footprint, margin_inside_rect, mesh_extent, penetration
 from tcf.scenes.geometry import signed_distance_2d, z_overlap
-from tcf.scenes.spec import MATERIALS, SHAPES, BinSpec, ClutterSpec, ObjectSpec, SceneConfig, SceneSpec, TableSpec
+from tcf.scenes.spec import MATERIALS, SHAPES, BinSpec, ClutterSpec, ObjectSpec, PackedSpec, SceneConfig, SceneSpec, TableSpec
 
 #: Scene files shipped with the package; a relative ``scene.file`` is also looked up here.
 SCENE_DATA_DIR = Path(__file__).resolve().parent / "data"
@@ -45,9 +46,9 @@ SUPPORT_TOL = 3e-3
 #: A footprint may stick out of the table top by this much (m): rounding slack.
 TABLE_EDGE_TOL = 1e-4
 
-GENERATORS = ("fixed", "clutter")
+GENERATORS = ("fixed", "clutter", "packed")
 
-_SCENE_SECTIONS = {"table": TableSpec, "bin": BinSpec, "clutter": ClutterSpec}
+_SCENE_SECTIONS = {"table": TableSpec, "bin": BinSpec, "clutter": ClutterSpec, "packed": PackedSpec}
 
 
 # --- resolution ---------------------------------------------------------------------------------
@@ -58,8 +59,9 @@ def resolve_scene(cfg: SceneConfig | DictConfig | dict, *, base_dir: str | Path 
 
     ``cfg.file`` set: the YAML scene file wins (looked up as given, then relative to the
     working directory / Hydra's original working directory, then in ``tcf/scenes/data``).
-    Otherwise ``cfg.generator`` is ``fixed`` (``cfg.objects`` as given) or ``clutter``
-    (``generate_clutter(cfg.num_objects, cfg.seed, cfg.clutter, cfg.table)``).
+    Otherwise ``cfg.generator`` is ``fixed`` (``cfg.objects`` as given), ``clutter``
+    (``generate_clutter(cfg.num_objects, cfg.seed, cfg.clutter, cfg.table)``) or ``packed``
+    (``generate_packed(cfg.num_objects, cfg.seed, cfg.packed, cfg.table)``).
 
     Args:
         cfg: the ``scene`` node of the composed config, a :class:`SceneConfig`, or a plain mapping
@@ -111,22 +113,22 @@ def _build(
     generator = str(node.generator)
     if generator == "fixed":
         objects = [_to_object(o, source, f"objects[{i}]") for i, o in enumerate(node.objects)]
-    elif generator == "clutter":
+    elif generator in ("clutter", "packed"):
         if len(node.objects):
             raise SceneError(
-                f"{source}: 'objects' lists {len(node.objects)} objects but generator is 'clutter', which ignores them",
+                f"{source}: 'objects' lists {len(node.objects)} objects but generator is '{generator}', which ignores them",
                 fix="remove 'objects', or set generator: fixed to use exactly those objects",
             )
         seed = _seed_of(node, seed_fallback, source)
-        params: ClutterSpec = _to_object(node.clutter, source, "clutter")
-        objects = generate_clutter(int(node.num_objects), seed, params, table)
+        generate = generate_clutter if generator == "clutter" else generate_packed
+        objects = generate(int(node.num_objects), seed, _to_object(node[generator], source, generator), table)
     else:
         close = difflib.get_close_matches(generator, GENERATORS, n=1)
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise SceneError(
             f"{source}: unknown scene generator '{generator}'{hint}; valid generators: {', '.join(GENERATORS)}",
-            fix="set scene.generator to 'fixed' (use scene.objects) or 'clutter' (seeded clutter of "
-            "scene.num_objects objects), or set scene.file to a scene file",
+            fix="set scene.generator to 'fixed' (use scene.objects), 'clutter' or 'packed' (seeded clutter or "
+            "packed blocks of scene.num_objects objects), or set scene.file to a scene file",
         )
     for obj in objects:  # absolute mesh paths, so a robot backend does not depend on the working directory
         if obj.mesh:
@@ -186,7 +188,7 @@ def _seed_of(node: DictConfig, fallback: int | Callable[[], int | None] | None, 
         seed = _try_seed(node)
     if seed is None:
         raise SceneError(
-            f"{source}: generator 'clutter' needs a seed, but scene.seed is '${{seed}}' and there is no top-level seed",
+            f"{source}: generator '{node.generator}' needs a seed, but scene.seed is '${{seed}}' and there is no top-level seed",
             fix="set scene.seed=<int> (or seed: <int> in the scene file), or the top-level seed=<int>",
         )
     return seed

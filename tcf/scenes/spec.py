@@ -88,11 +88,27 @@ class ClutterSpec:
 
 
 @dataclass
+class PackedSpec:
+    """Parameters of the seeded packed-blocks generator (tcf.scenes.packed; metres)."""
+
+    region_min: List[float] = field(default_factory=lambda: [0.38, -0.22])  # x, y of the placement area
+    region_max: List[float] = field(default_factory=lambda: [0.66, 0.22])
+    block_range: List[float] = field(default_factory=lambda: [0.04, 0.06])  # footprint edges
+    height_range: List[float] = field(default_factory=lambda: [0.04, 0.06])
+    gap_range: List[float] = field(default_factory=lambda: [0.0, 0.002])  # between touching faces
+    layouts: List[str] = field(default_factory=lambda: ["row", "grid", "ring"])
+    stack_fraction: float = 0.15  # share of objects resting on another block (at most a third)
+    max_group: int = 8  # blocks per group; more objects make more groups
+    group_gap: float = 0.06  # least distance between two groups
+    max_tries: int = 300
+
+
+@dataclass
 class SceneConfig:
     """The ``scene`` config group: a fixed object list, a generated clutter, or a file.
 
     ``file`` (a YAML scene file) wins over everything else; otherwise ``generator`` is
-    ``fixed`` (use ``objects``) or ``clutter`` (generate ``num_objects`` with ``seed``).
+    ``fixed`` (use ``objects``), ``clutter`` or ``packed`` (generate ``num_objects`` with ``seed``).
     """
 
     name: str = "scene"
@@ -103,6 +119,7 @@ class SceneConfig:
     table: TableSpec = field(default_factory=TableSpec)
     bin: BinSpec = field(default_factory=BinSpec)
     clutter: ClutterSpec = field(default_factory=ClutterSpec)
+    packed: PackedSpec = field(default_factory=PackedSpec)
     objects: List[ObjectSpec] = field(default_factory=list)
 
 

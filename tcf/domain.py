@@ -17,8 +17,10 @@ pruning and dead-end test rest on it, and :meth:`Domain.check` enforces it):
   predicates no action changes (static facts, e.g. a pair that touches);
 - effects add atoms over the parameters (only of predicates no precondition forbids:
   ``removed``) and delete every fact matching a ``deletes`` pattern (other variables are
-  universal; patterns of predicates that no chosen kind brings are dropped); every action also deletes every ``ik_unfeasible_*`` fact (the scene changed,
-  the IK answers are stale);
+  universal; patterns of predicates that no chosen kind brings are dropped; an action that
+  removes its object, or ``clears`` it of its neighbours, also deletes the blocking facts that
+  implies, whichever kind brought them); every action also deletes every ``ik_unfeasible_*``
+  fact (the scene changed, the IK answers are stale);
 - the cost is a constant or, with ``cost=None``, a per-ground-action value of the state
   (:meth:`tcf.symbolic.SymbolicState.cost_of`), written as the PDDL function ``cost_function``.
 
@@ -30,6 +32,7 @@ out of grounding. No engine and no numpy here.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cached_property
 
@@ -90,6 +93,15 @@ class Atom:
         return (self.predicate, *(binding.get(a, a) for a in self.args))
 
 
+def _covers(pattern: Atom, atom: Atom, params: tuple[str, ...]) -> bool:
+    """True when delete ``pattern`` matches every fact ``atom`` does (same parameters in the same
+    places, free variables elsewhere)."""
+    if pattern.predicate != atom.predicate or len(pattern.args) != len(atom.args):
+        return False
+    return all(p == a if a in params else (p.startswith("?") and p not in params)
+               for p, a in zip(pattern.args, atom.args))
+
+
 def _atoms(items: tuple | list) -> tuple[Atom, ...]:
     return tuple(a if isinstance(a, Atom) else Atom.parse(a) for a in items)
 
@@ -110,6 +122,8 @@ class ActionSchema:
         cost_function: the PDDL function name of a per-ground-action cost (``push-cost``).
         predicates: the predicates this kind brings (its blocking predicates and ``unreachable``).
         doc: one line for the domain listing.
+        clears: the action moves its object clear of every neighbour (a push): every blocking
+            fact with the object in either place is deleted (:meth:`Domain.deletes`).
     """
 
     name: str
@@ -123,18 +137,19 @@ class ActionSchema:
     cost_function: str = ""
     predicates: tuple[Predicate, ...] = ()
     doc: str = ""
+    clears: bool = False
 
     @staticmethod
     def make(name: str, params: str, *, forbidden: list[str] = (), deletes: list[str] = (), adds: list[str] = (),
              required: list[str] = (), unreachable: str = "", cost: int | None = 1, cost_function: str = "",
-             predicates: tuple[Predicate, ...] = (), doc: str = "") -> ActionSchema:
+             predicates: tuple[Predicate, ...] = (), doc: str = "", clears: bool = False) -> ActionSchema:
         """A schema from PDDL-like text: ``params="?o - obj ?d - direction"``, atoms as ``"(on ?x ?o)"``."""
         words = params.split()
         if len(words) % 3 or any(words[i + 1] != "-" for i in range(0, len(words), 3)):
             raise DomainError(f"action {name}: parameters {params!r} are not '?v - type ...'")
         pairs = [(words[i], words[i + 2]) for i in range(0, len(words), 3)]
         return ActionSchema(name, tuple(pairs), _atoms(forbidden), _atoms(deletes), _atoms(adds), _atoms(required),
-                            unreachable, cost, cost_function, tuple(predicates), doc)
+                            unreachable, cost, cost_function, tuple(predicates), doc, clears)
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -226,10 +241,38 @@ class Domain:
         names |= {a.cost_function for a in self.actions if a.cost_function}
         return frozenset(names)
 
+    @cached_property
+    def blocking_predicates(self) -> tuple[Predicate, ...]:
+        """The kinds' relations of two objects (``(block_grasp a b)``: a blocks b): not the base
+        predicates, not ``ik_unfeasible_*``, not static facts some kind requires."""
+        base = {p.name for p in self.base_predicates}
+        skip = base | set(self.unreachable_predicates) | {atom.predicate for a in self.actions for atom in a.required}
+        return tuple(p for p in self.predicates.values() if p.self_relation and p.name not in skip)
+
     def deletes(self, schema: ActionSchema) -> tuple[Atom, ...]:
-        """``schema``'s delete patterns over this domain's predicates: deleting facts of a predicate
-        only an absent kind brings (grasp deletes ``block_push`` in a run without pushes) is a no-op."""
-        return tuple(atom for atom in schema.deletes if atom.predicate in self.predicates)
+        """``schema``'s delete patterns over this domain's predicates, and the ones every kind implies.
+
+        Patterns of a predicate only an absent kind brings (grasp deletes ``block_push`` in a
+        run without pushes) are dropped. Implied: an action that removes its object deletes
+        every blocking fact the object is the blocker of (a gone object blocks nothing), and
+        one that ``clears`` its object (moves it clear of every neighbour) every blocking fact
+        it is in, either way. So a kind with its own blocking predicate needs no edit of the
+        other kinds' schemas.
+        """
+        own = [atom for atom in schema.deletes if atom.predicate in self.predicates]
+        o = schema.param_names[0]
+        removes = any(atom.predicate == GOAL_PREDICATE and atom.args[:1] == (o,) for atom in schema.adds)
+        implied = []
+        for p in self.blocking_predicates:
+            rest = tuple(f"?_{k}" for k in range(len(p.types) - 1))
+            if removes or schema.clears:
+                implied.append(Atom(p.name, (o, *rest)))
+            if schema.clears:
+                implied.append(Atom(p.name, (rest[0], o, *rest[1:])))
+        for atom in implied:
+            if not any(_covers(e, atom, schema.param_names) for e in own):
+                own.append(atom)
+        return tuple(own)
 
     def schema(self, name: str) -> ActionSchema:
         """The schema called ``name`` (a :class:`DomainError` lists the kinds)."""
@@ -330,9 +373,11 @@ class Domain:
     def _structures(self) -> dict[tuple[str, ...], list[GroundAction]]:
         return {}
 
-    def _ground_structure(self, objects: tuple[str, ...]) -> list[GroundAction]:
+    def _ground_structure(self, objects: tuple[str, ...], tick: Callable[[], None] | None = None) -> list[GroundAction]:
         """The ground actions over ``objects`` with cost 1 for per-ground-action costs (cached: one
-        planning decision grounds the same objects for every replanning call)."""
+        planning decision grounds the same objects for every replanning call). ``tick`` is called
+        before each ground action is built (a caller's deadline check; what it raises ends the
+        grounding, and nothing is cached)."""
         hit = self._structures.get(objects)
         if hit is not None:
             return hit
@@ -342,6 +387,8 @@ class Domain:
             for schema, types in typed:
                 rest = schema.params[1:]
                 for values in itertools.product(*(self.values(t, objects) for _, t in rest)):
+                    if tick is not None:
+                        tick()
                     args = (obj, *values)
                     binding = dict(zip(schema.param_names, args))
                     if any(binding[v] == binding[w] for (v, tv), (w, tw) in itertools.combinations(schema.params, 2)
@@ -362,13 +409,15 @@ class Domain:
         self._structures[objects] = out
         return out
 
-    def ground(self, objects: list[str] | tuple[str, ...], cost_of=None) -> list[GroundAction]:  # type: ignore[no-untyped-def]
+    def ground(self, objects: list[str] | tuple[str, ...], cost_of=None,  # type: ignore[no-untyped-def]
+               tick: Callable[[], None] | None = None) -> list[GroundAction]:
         """Every ground action over ``objects``, object-major: for each object, each kind, each binding.
 
         ``cost_of(name, args) -> int`` gives the per-ground-action costs (1 when None). The
         order (grasp o0, push o0 dir1..dir4, grasp o1, ...) fixes planners' tie-breaking.
+        ``tick``: see :meth:`_ground_structure` (a planner's time limit).
         """
-        structure = self._ground_structure(tuple(objects))
+        structure = self._ground_structure(tuple(objects), tick)
         if cost_of is None:
             return list(structure)
         return [g if g.schema.cost is not None else replace(g, cost=int(cost_of(g.schema.name, g.args)))

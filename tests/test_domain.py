@@ -121,3 +121,20 @@ def test_state_file_names_its_kinds_and_their_costs(tmp_path: Path) -> None:
     path.write_text(json.dumps({**data, "facts": ["(block_pair o1 o0 dir1)"]}))
     with pytest.raises(StateError, match="unknown predicate 'block_pair'"):
         load_state(path)
+
+
+def test_a_new_blocking_predicate_is_cleared_by_the_thesis_kinds() -> None:
+    # The grasp and push schemas do not name block_pair, yet a grasped blocker blocks nothing
+    # any more and a pushed object is clear of its neighbours: Domain.deletes implies it.
+    grasp = {g.text: g for g in PAIR_DOMAIN.ground(["o0", "o1", "o2"])}
+    assert ("block_pair", "o2", "o0", "dir3") in grasp["(grasp o2)"].deletes
+    assert ("block_pair", "o0", "o2", "dir3") not in grasp["(grasp o2)"].deletes  # o2 as the blocked one stays
+    push = grasp["(push o2 dir1)"]
+    assert {("block_pair", "o2", "o0", "dir3"), ("block_pair", "o0", "o2", "dir3")} <= push.deletes
+    # The static `touching` is no blocking relation: nothing deletes it.
+    assert "touching" in PAIR_DOMAIN.static_predicates
+    assert not any(f[0] == "touching" for g in grasp.values() for f in g.deletes)
+    # The thesis domain's own deletes are the ones of Listing 3.1, no more.
+    d = thesis_domain()
+    assert [a.text() for a in d.deletes(d.schema("grasp"))] == ["(on ?o ?x)", "(block_grasp ?o ?x)",
+                                                              "(block_push ?o ?x ?e)"]

@@ -41,6 +41,7 @@ PUSH_SCHEMA = ActionSchema.make(
         Predicate("ik_unfeasible_dir", ("obj", "direction"), "no IK solution for pushing the object along d"),
     ),
     doc="push the object along one of its principal directions until its grasp is free",
+    clears=True,
 )
 
 

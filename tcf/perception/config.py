@@ -41,6 +41,28 @@ class PerceptionConfig:
     # not the dominant surface (an error, not a silently wrong table). Camera-frame clouds without
     # extrinsics have no known up and are not checked.
     max_table_tilt_deg: float = 30.0
+    # A plausible table, not the largest plane (tcf.perception.tabletop): up to table_candidates planes
+    # of at least table_candidate_fraction of the valid points are found one after the other; of the
+    # ones that qualify (min_plane_fraction, tilt) a plane with a parallel one nearer the sensor is not
+    # the table (a floor behind a table: the floor was the largest plane), then the most points above it
+    # in its prism wins. Planes within table_parallel_deg are parallel.
+    table_candidates: int = 3
+    table_candidate_fraction: float = 0.05
+    table_parallel_deg: float = 15.0
+    # ... and "nearer" means at least this far (m) on the sensor's side: a table top stands higher over a floor,
+    # a plane through the tops of objects on the table (mOSD learn39: 23k inliers) lower over the table.
+    table_floor_gap: float = 0.3
+    # A plane after the largest competes only when its patches cover this share of their hull's 2 cm cells:
+    # planes RANSAC fitted through box tops at several heights covered 0.2-0.4 of it (tests/test_perception.py).
+    table_min_coverage: float = 0.5
+    # The table's full extent: inlier patches of at least this share of the largest one's points join it
+    # (a pile of objects cut a real table in two: one strip was the table and the pile was dropped).
+    table_join_fraction: float = 0.2
+    # Warnings (a log line and a flag in perception.json): the table holds less than warn_table_fraction
+    # of the valid points; more points above the table lie outside its hull, within warn_discard_margin
+    # (m) of it, than inside; the chosen plane is the farthest of the large parallel planes (the floor?).
+    warn_table_fraction: float = 0.15
+    warn_discard_margin: float = 0.15
 
     # --- polygonal prism (Sec. 4.3.1 steps 2-3): height band above the table (m) ---
     # The thesis gives no value; the author's tos_supervoxels uses zmin = 0.02 and zmax = 2.0

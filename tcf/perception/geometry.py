@@ -174,13 +174,16 @@ def convex_hull_3d(points: np.ndarray) -> np.ndarray:
 
 
 def largest_patch_hull(
-    points2d: np.ndarray, cell: float, max_cells: int = 4_000_000
+    points2d: np.ndarray, cell: float, max_cells: int = 4_000_000, join_fraction: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
     """The largest connected patch of 2D points and its convex hull.
 
     Points are binned on a grid of ``cell`` (m; grown when the grid would exceed ``max_cells``);
     the patch is the largest 8-connected set of occupied cells, "largest" counting points,
-    ties to the lowest component id (deterministic).
+    ties to the lowest component id (deterministic). With ``join_fraction`` > 0 every other
+    patch of at least that share of the largest one's points joins it (a table cut in pieces
+    by a pile of objects and their shadows is one table; a robot base or a bin rim at table
+    height is a small patch and stays out).
 
     Returns:
         (N,) bool: the points of the patch; (K, 2) their convex hull, counter-clockwise.
@@ -211,8 +214,12 @@ def largest_patch_hull(
         sizes = np.bincount(of_point, minlength=count + 1)
         sizes[0] = 0
         best = int(np.argmax(sizes))
-        in_patch = of_point == best
-        patch = components == best
+        keep = np.flatnonzero(sizes >= max(join_fraction, 1e-12) * sizes[best]) if join_fraction > 0 else [best]
+        keep_mask = np.zeros(count + 1, dtype=bool)
+        keep_mask[keep] = True
+        keep_mask[0] = False
+        in_patch = keep_mask[of_point]
+        patch = keep_mask[components]
     else:
         in_patch = np.ones(len(points2d), dtype=bool)
         patch = occupied.reshape(shape)

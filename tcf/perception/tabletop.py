@@ -8,16 +8,28 @@ Order of the work, so that the expensive steps run on few points:
 
 1. RANSAC (:func:`tcf.perception.geometry.ransac_plane`: open3d's ``segment_plane`` algorithm,
    vectorised and deterministic for a seed, which open3d's is not) on a voxel-downsampled copy
-   (open3d, 5 mm: a 250k-point Kinect frame becomes ~45k points);
-2. the plane is refitted to the RANSAC inliers by least squares (as PCL's
+   (open3d, 5 mm: a 250k-point Kinect frame becomes ~45k points), repeated on what the earlier
+   planes left for up to ``table_candidates`` large planes (the candidates);
+2. each plane is refitted to its RANSAC inliers by least squares (as PCL's
    ``setOptimizeCoefficients``), its normal oriented (up, +z, in ``world``; towards the sensor,
    the origin, in any other frame), and the inliers are recomputed on the full cloud by
    distance (one vectorised product), so every input point is classified;
-3. the table is the largest connected patch of inliers (a coarse 2D grid): inliers at the
-   table's height elsewhere (the robot's base, a bin rim far away) must not widen the hull;
-4. 2D convex hull of the table points in the plane's own basis (:func:`plane_basis`);
+3. a candidate's table is its largest connected patch of inliers (a coarse 2D grid) joined by
+   the patches of at least ``table_join_fraction`` of its points (a table cut in two by a pile is
+   one table; inliers at the table's height elsewhere, the robot's base or a bin rim, are small
+   patches and must not widen the hull); 2D convex hull in the plane's basis (:func:`plane_basis`);
+4. the table is a plausible candidate, not the largest (:func:`_choose_table`): enough inliers,
+   tilted at most ``max_table_tilt_deg`` when up is known, one surface (a later plane's patches
+   cover ``table_min_coverage`` of its hull, not box tops at several heights); a candidate with a
+   parallel one at least ``table_floor_gap`` nearer the sensor with objects on it is the floor;
+   then the one with the most points above it in its prism (other candidates' inliers not
+   counted), ties to the larger. Doubts are :data:`WARNINGS` (logged, ``Tabletop.warnings``);
 5. polygonal prism: points whose height above the plane is in the band and whose projection
    is inside the hull (half-plane tests, only on the points of the height band).
+
+Why hand-written: open3d and PCL give single planes (``segment_plane``) and PCL's prism, not a
+choice among planes; the rule is ours (issue 17: a floor taken for the table, a table found as
+one strip of a real cluttered frame).
 
 The thesis filters outliers (Sec. 4.3 step 1) before this; tcf runs the statistical filter
 afterwards and only on the prism points (:func:`tcf.perception.pipeline.perceive`): RANSAC is
@@ -37,6 +49,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy.spatial import QhullError
@@ -79,6 +92,8 @@ class Tabletop:
         finite_mask: (N,) bool: rows with finite coordinates.
         timings: seconds per step (``validate``, ``downsample``, ``ransac``, ``refit``,
             ``hull``, ``prism``, ``total``).
+        warnings: ``{"code", "message"}`` per doubt about the table (:data:`WARNINGS`), also logged.
+        candidates: per large plane found: coefficients, inliers, tilt, prism points, ``chosen``.
     """
 
     plane: Plane
@@ -89,6 +104,8 @@ class Tabletop:
     basis: np.ndarray
     finite_mask: np.ndarray
     timings: dict[str, float] = field(default_factory=dict)
+    warnings: list[dict[str, str]] = field(default_factory=list)
+    candidates: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def frame(self) -> str:
@@ -115,6 +132,8 @@ class Tabletop:
             "table_points": int(self.table_mask.sum()),
             "object_points": int(self.object_mask.sum()),
             "hull_3d": self.hull_3d.round(5).tolist(),
+            "warnings": list(self.warnings),
+            "candidates": list(self.candidates),
             "timings": dict(self.timings),
         }
 
@@ -164,9 +183,179 @@ def _no_plane(found: int, valid: int, cfg: PerceptionConfig, why: str = "") -> N
     return NoPlaneError(
         f"no table plane: the best plane has {found} inliers within {cfg.plane_threshold} m "
         f"({100.0 * found / max(valid, 1):.1f}% of {valid} valid points), at least {need} are needed{why}",
-        "check that the table is in the sensor's view and the cloud is in metres; or lower "
-        "perception.min_plane_fraction / perception.min_plane_points, or raise perception.plane_threshold",
+        "check that the table is in the sensor's view and the cloud is in metres; crop the cloud to the table "
+        "and what stands on it (input.crop=[xmin,ymin,zmin,xmax,ymax,zmax] in the input frame, or "
+        "input.max_depth=METRES for a camera-frame input); a lower perception.min_plane_fraction can pick the "
+        "floor or a wall instead",
     )
+
+
+@dataclass
+class _Candidate:
+    """One large plane of the cloud and, once :func:`_fit_extent` ran, its table patch and prism count."""
+
+    coefficients: np.ndarray  # oriented (up / towards the sensor)
+    plane: Plane
+    height: np.ndarray  # (valid,) signed distance of every finite point (m)
+    inliers: np.ndarray  # (valid,) bool, within plane_threshold
+    count: int
+    tilt: float = 0.0
+    on_table: np.ndarray | None = None  # (inliers,) bool: in the table's patches
+    hull: np.ndarray | None = None
+    origin: np.ndarray | None = None
+    basis: np.ndarray | None = None
+    found: int = 0  # points of the table patches
+    coverage: float = 0.0  # share of the hull's grid cells holding table points
+    above: int = 0  # prism points that are no other large plane's inliers
+
+    def to_dict(self, chosen: bool) -> dict[str, Any]:
+        return {"coefficients": [round(float(v), 6) for v in self.coefficients], "inliers": self.count,
+                "table_points": self.found, "points_above": self.above, "tilt_deg": round(self.tilt, 1),
+                "coverage": round(self.coverage, 3),
+                "chosen": chosen}
+
+
+def _tilt(plane: Plane, frame: str, up: np.ndarray | None) -> float:
+    """Degrees between the plane's normal and up (0 when up is unknown: a camera frame without ``up``)."""
+    if up is None and frame != "world":
+        return 0.0
+    axis = np.asarray(up, float) / np.linalg.norm(up) if up is not None else np.array([0.0, 0.0, 1.0])
+    return float(np.degrees(np.arccos(np.clip(abs(plane.normal @ axis), 0.0, 1.0))))
+
+
+def _candidate_planes(
+    sampled: np.ndarray, p: np.ndarray, cfg: PerceptionConfig, seed: int, frame: str,
+    up: np.ndarray | None, viewpoint: np.ndarray | None, timings: dict[str, float],
+) -> list[_Candidate]:
+    """Up to ``cfg.table_candidates`` planes, largest first: RANSAC on the sample, the plane's sample
+    inliers (within 2 thresholds) removed, again; a plane after the first needs ``table_candidate_fraction``
+    of the valid points. Each is refitted by least squares (PCL's setOptimizeCoefficients), oriented and
+    its inliers counted on every finite point."""
+    out: list[_Candidate] = []
+    rest = sampled
+    t = time.perf_counter()
+    for k in range(max(1, cfg.table_candidates)):
+        if len(rest) < max(cfg.ransac_points, 3):
+            break
+        coeffs, sample_inliers = ransac_plane(rest, cfg.plane_threshold, cfg.ransac_iterations, cfg.ransac_points,
+                                              seed + k)
+        if np.linalg.norm(coeffs[:3]) < 1e-12:
+            break
+        if np.count_nonzero(sample_inliers) >= 3:
+            # the voxel centroids already average the noise, and 45k points cost 1 ms where 230k cost 6
+            coeffs = fit_plane_lsq(rest[sample_inliers])
+        coeffs = orient_plane(coeffs, frame, up, viewpoint)
+        height = dot_rows(p, coeffs[:3]) + coeffs[3]  # signed, positive above the table / towards the sensor
+        inliers = np.abs(height) <= cfg.plane_threshold
+        count = int(inliers.sum())
+        if k and count < cfg.table_candidate_fraction * len(p):
+            break
+        plane = Plane(coeffs, frame)
+        out.append(_Candidate(coeffs, plane, height, inliers, count, _tilt(plane, frame, up)))
+        rest = rest[np.abs(dot_rows(rest, coeffs[:3]) + coeffs[3]) > 2.0 * cfg.plane_threshold]
+    timings["ransac"] = time.perf_counter() - t
+    return out
+
+
+def _band(height: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
+    """(N,) bool: the prism's height band (m above the table)."""
+    if cfg.prism_excludes_table:  # a point is table or object, never both
+        return (height > cfg.plane_threshold) & (height >= cfg.min_height) & (height <= cfg.max_height)
+    return (height >= cfg.min_height) & (height <= cfg.max_height)
+
+
+def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: list[_Candidate]) -> None:
+    """The candidate's table patches (:func:`largest_patch_hull`), hull and the points above it that are
+    no other candidate's inliers (a table's points are not objects standing on the floor)."""
+    rows = np.flatnonzero(c.inliers)
+    c.basis = plane_basis(c.plane.normal)
+    q = np.take(p, rows, axis=0)
+    c.origin = c.plane.project(column_mean(q)[None])[0]
+    uv = dot_rows(q, c.basis) - c.basis @ c.origin  # no centred (N, 3) copy
+    try:
+        on_table, hull = largest_patch_hull(uv, cfg.table_component_cell, join_fraction=cfg.table_join_fraction)
+    except (QhullError, ValueError):
+        return
+    # Inliers outside the patches but inside their hull (a patch boxed in by objects) are table too.
+    other = ~on_table
+    on_table[other] = points_in_convex_polygon(uv[other], hull)
+    c.on_table, c.hull, c.found = on_table, hull, int(on_table.sum())
+    c.coverage = _coverage(uv[on_table], hull, cfg.table_component_cell)
+    band = _band(c.height, cfg)
+    for o in others:
+        if o is not c:
+            band &= ~o.inliers
+    rows = np.flatnonzero(band)
+    c.above = int(points_in_convex_polygon(dot_rows(p[rows], c.basis) - c.basis @ c.origin, hull).sum())
+
+
+def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float) -> float:
+    """Share of the ``cell``-sized squares centred inside ``hull`` (m, plane basis) that hold a point of ``uv``:
+    a table is one surface (0.7-1 with objects' shadows), a plane through box tops at several heights is fragments (0.3 in one test scene)."""
+    lo, hi = hull.min(axis=0), hull.max(axis=0)
+    n = np.maximum(np.ceil((hi - lo) / cell).astype(int), 1)
+    if n[0] * n[1] > 4_000_000:  # a huge plane: coarser cells, the share barely changes
+        cell *= float(np.sqrt(n[0] * n[1] / 4_000_000)) + 1e-9
+        n = np.maximum(np.ceil((hi - lo) / cell).astype(int), 1)
+    gi, gj = np.meshgrid(np.arange(n[0]), np.arange(n[1]), indexing="ij")
+    centres = lo + (np.column_stack([gi.ravel(), gj.ravel()]) + 0.5) * cell
+    inside = points_in_convex_polygon(centres, hull)
+    ij = np.clip(((uv - lo) / cell).astype(int), 0, n - 1)
+    occupied = np.zeros(n[0] * n[1], dtype=bool)
+    occupied[ij[:, 0] * n[1] + ij[:, 1]] = True
+    return float((occupied & inside).sum() / max(int(inside.sum()), 1))
+
+
+def _nearer(a: _Candidate, b: _Candidate, cfg: PerceptionConfig) -> bool:
+    """True when ``a`` is parallel to ``b`` and at least ``table_floor_gap`` on the sensor's side of it: a table
+    over the floor, not the tops of objects standing on ``b`` (they form planes too, 0.1-0.2 m up on mOSD)."""
+    parallel = abs(a.plane.normal @ b.plane.normal) >= np.cos(np.radians(cfg.table_parallel_deg))
+    return bool(parallel and np.median(b.height[a.inliers]) >= cfg.table_floor_gap)
+
+
+def _choose_table(qualified: list[_Candidate], cfg: PerceptionConfig) -> _Candidate:
+    """The plausible table among qualified planes: no parallel qualified plane nearer the sensor with objects
+    on it (a box top at one height has none), then the most points above it (ties: the larger plane)."""
+    front = [c for c in qualified
+             if not any(_nearer(o, c, cfg) and o.above >= cfg.min_object_points for o in qualified if o is not c)]
+    def objects_above(c: _Candidate) -> int:  # a few stray points above a box top or a wall are no objects
+        return c.above if c.above >= cfg.min_object_points else 0
+
+    pool = front or qualified
+    best = max(objects_above(c) for c in pool)
+    return next(c for c in pool if objects_above(c) == best)  # ties: the larger plane (candidates come largest first)
+
+
+#: The codes of :attr:`Tabletop.warnings`.
+WARNINGS = ("small_table", "discarded_above", "farthest_plane")
+
+
+def _warnings(
+    chosen: _Candidate, candidates: list[_Candidate], cfg: PerceptionConfig, valid: int, table_points: int,
+    uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
+) -> list[dict[str, str]]:
+    """The doubts about the chosen table (:data:`WARNINGS`), one line each."""
+    fix = "crop the cloud to the table (input.crop=[...], input.max_depth=M)"
+    out = []
+    share = table_points / max(valid, 1)
+    if share < cfg.warn_table_fraction:
+        out.append({"code": "small_table", "message": (
+            f"the table covers {100 * share:.1f}% of the {valid} valid points (< perception.warn_table_fraction="
+            f"{cfg.warn_table_fraction:g}): is it the table? {fix}")})
+    kept = int(in_prism.sum())
+    near = points_in_convex_polygon(uv_band[~in_prism], hull, cfg.warn_discard_margin)
+    discarded = int(near.sum())
+    if discarded > kept and discarded >= cfg.min_object_points:
+        out.append({"code": "discarded_above", "message": (
+            f"{discarded} points above the table lie outside its hull within {cfg.warn_discard_margin:g} m, more "
+            f"than the {kept} inside it: the table may have been found only in part; {fix}")})
+    nearer = [c for c in candidates if c is not chosen and _nearer(c, chosen, cfg) and c.above >= cfg.min_object_points]
+    if nearer:
+        out.append({"code": "farthest_plane", "message": (
+            f"the table is the farthest of {len(nearer) + 1} large parallel planes with objects on them (the nearer "
+            f"one has {nearer[0].count} inliers, too few for perception.min_plane_fraction={cfg.min_plane_fraction:g}): "
+            f"it may be the floor; {fix}")})
+    return out
 
 
 def _check_tilt(
@@ -182,7 +371,7 @@ def _check_tilt(
     if up is None and frame != "world":
         return
     axis = np.asarray(up, float) / np.linalg.norm(up) if up is not None else np.array([0.0, 0.0, 1.0])
-    tilt = float(np.degrees(np.arccos(np.clip(abs(plane.normal @ axis), 0.0, 1.0))))
+    tilt = _tilt(plane, frame, up)
     if tilt <= cfg.max_table_tilt_deg:
         return
     what = "world +z" if up is None else f"up {np.round(axis, 3).tolist()}"
@@ -256,56 +445,44 @@ def extract_tabletop(
         sample = cloud  # tiny cloud: RANSAC on every point
     lap("downsample")
 
-    sampled = np.asarray(sample.points)
-    coeffs, sample_inliers = ransac_plane(
-        sampled, cfg.plane_threshold, cfg.ransac_iterations, cfg.ransac_points, seed
-    )
-    lap("ransac")
-
-    if np.linalg.norm(coeffs[:3]) < 1e-12:
+    candidates = _candidate_planes(np.asarray(sample.points), p, cfg, seed, frame, up, viewpoint, timings)
+    lap("refit")
+    if not candidates:
         raise _no_plane(0, valid, cfg, ": no sample of points spans a plane")
-    if np.count_nonzero(sample_inliers) >= 3:
-        # Least-squares refit on the RANSAC inliers (PCL's setOptimizeCoefficients); the voxel
-        # centroids already average the noise, and 45k points cost 1 ms where 230k cost 6.
-        coeffs = fit_plane_lsq(sampled[sample_inliers])
-    coeffs = orient_plane(coeffs, frame, up, viewpoint)
-    height = dot_rows(p, coeffs[:3]) + coeffs[3]  # signed, positive above the table / towards the sensor
-    inliers = np.abs(height) <= cfg.plane_threshold
-    if abs(coeffs[3]) > cfg.millimetre_offset:
+    first = candidates[0]
+    if abs(first.coefficients[3]) > cfg.millimetre_offset:
         raise CloudUnitsError(
-            f"the table plane is {abs(coeffs[3]):.1f} units from the frame origin; a sensor in metres "
+            f"the table plane is {abs(first.coefficients[3]):.1f} units from the frame origin; a sensor in metres "
             f"is within {cfg.millimetre_offset} m of it: looks like millimetres",
             _SCALE_FIX,
         )
-    plane = Plane(coeffs, frame)
-    lap("refit")
-
+    need = max(cfg.min_plane_points, cfg.min_plane_fraction * valid, 3)
+    large = [c for c in candidates if c.count >= need]
+    if not large:
+        raise _no_plane(first.count, valid, cfg)
+    qualified = [c for c in large if _tilt(c.plane, frame, up) <= cfg.max_table_tilt_deg]
+    if not qualified:
+        _check_tilt(large[0].plane, frame, up, large[0].count, valid, cfg)
+    for c in candidates:
+        _fit_extent(c, p, cfg, candidates)
+    # The largest plane always competes; a later one must be one surface, not a plane through box tops.
+    qualified = [c for c in qualified if c.hull is not None and c.found >= need
+                 and (c is first or c.coverage >= cfg.table_min_coverage)]
+    if not qualified:
+        best = max((c for c in large if c.hull is not None), key=lambda c: c.found, default=large[0])
+        raise _no_plane(best.found, valid, cfg, " in one connected patch" if best.hull is not None
+                        else ": the table points are collinear")
+    chosen = _choose_table(qualified, cfg)
+    plane, height, inliers, on_table, hull, origin, basis = (
+        chosen.plane, chosen.height, chosen.inliers, chosen.on_table, chosen.hull, chosen.origin, chosen.basis)
     inlier_rows = np.flatnonzero(inliers)
-    if len(inlier_rows) < max(cfg.min_plane_points, cfg.min_plane_fraction * valid, 3):
-        raise _no_plane(len(inlier_rows), valid, cfg)
-    _check_tilt(plane, frame, up, len(inlier_rows), valid, cfg)
-    basis = plane_basis(plane.normal)
-    q = np.take(p, inlier_rows, axis=0)
-    origin = plane.project(column_mean(q)[None])[0]
-    uv = dot_rows(q, basis) - basis @ origin  # no centred (N, 3) copy
-    try:
-        on_table, hull = largest_patch_hull(uv, cfg.table_component_cell)
-    except (QhullError, ValueError) as exc:
-        raise _no_plane(len(inlier_rows), valid, cfg, ": the table points are collinear") from exc
-    found = int(on_table.sum())
-    if found < max(cfg.min_plane_points, cfg.min_plane_fraction * valid, 3):
-        raise _no_plane(found, valid, cfg, " in one connected patch")
-    # Inliers outside the largest patch but inside its hull (a patch boxed in by objects) are table too.
-    other = ~on_table
-    on_table[other] = points_in_convex_polygon(uv[other], hull)
     lap("hull")
 
-    if cfg.prism_excludes_table:  # a point is table or object, never both
-        band = (height > cfg.plane_threshold) & (height >= cfg.min_height) & (height <= cfg.max_height)
-    else:
-        band = (height >= cfg.min_height) & (height <= cfg.max_height)
-    band_rows = np.flatnonzero(band)
-    in_prism = points_in_convex_polygon(dot_rows(p[band_rows], basis) - basis @ origin, hull)
+    in_band = _band(height, cfg)
+    band_rows = np.flatnonzero(in_band)
+    uv_band = dot_rows(p[band_rows], basis) - basis @ origin
+    in_prism = points_in_convex_polygon(uv_band, hull)
+    warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), uv_band, in_prism, hull)
 
     table_mask = np.zeros(len(pts), dtype=bool)
     table_mask[index[inlier_rows[on_table]]] = True
@@ -313,6 +490,8 @@ def extract_tabletop(
     object_mask[index[band_rows[in_prism]]] = True
     table_mask &= ~object_mask  # only when prism_excludes_table is False: objects win, as PCL's prism
     lap("prism")
+    for w in warnings:
+        log.warning("perception: %s", w["message"])
     timings["total"] = time.perf_counter() - t_start
     log.debug(
         "tabletop: plane %s, %d table and %d object points of %d valid (%.1f ms)",
@@ -322,4 +501,5 @@ def extract_tabletop(
         valid,
         1e3 * timings["total"],
     )
-    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings)
+    summary = [c.to_dict(c is chosen) for c in candidates]
+    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings, warnings, summary)

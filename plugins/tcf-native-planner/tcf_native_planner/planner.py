@@ -27,8 +27,18 @@ A* with duplicate detection (best g per state; a state reached again more cheapl
 reopened, so an admissible heuristic keeps the plan optimal). Ties of f are broken by larger
 g, then by insertion order; successors are generated in the domain's ground order (grasp o0,
 push o0 dir1..dir4, grasp o1, ...): the same state gives the same plan. ``max_nodes``
-bounds expansions and ``time_limit`` the wall clock (checked every 256 expansions); both end
-in status ``timeout``.
+bounds expansions and ``time_limit`` the wall clock; both end in status ``timeout``.
+
+The time limit covers the whole :meth:`NativePlanner.plan` call (grounding, masks, search)
+and is read at a fixed wall-clock granularity, not every k expansions: a :class:`_Clock`
+is ticked at every expansion, at every ground action built, in every round of the dead-end
+fixpoint and of ``mandatory``, and at every branch of the exact vertex cover / hitting set of
+the heuristic (the evaluation that can take seconds on a dense 60-object state). The longest
+stretch without a clock read is one of those steps (a few milliseconds at 200 objects), so
+a 1 s limit ends the call within milliseconds of 1 s. Ticks count too: the search's node
+budget (``max_nodes``) and the clock are the only two ways a call ends early, and with the
+default limits every state the loop meets is solved or proved unsolvable long before either
+(the decision does not depend on the machine's speed; README "Time limits").
 
 Pruning (``prune=True``, the default; each keeps an optimal path from every state):
 
@@ -86,16 +96,51 @@ from tcf.symbolic import PlanResult, SymbolicState
 from tcf_native_planner.config import NativeConfig
 
 PLANNER_NAME = "native"
-_TIME_CHECK_EVERY = 256  # expansions between two clock reads
 _SKELETONS: dict[tuple, tuple] = {}  # (domain, objects, usable actions) -> Encoding._skeleton
 
 
+_BIG = 4096  # bits: above, iterate via the binary string (each ``mask ^= low`` copies the whole int)
+
+
 def _bits(mask: int) -> Iterator[int]:
-    """The indices of the set bits of ``mask``, lowest first."""
+    """The indices of the set bits of ``mask``, lowest first (linear in the mask's size)."""
+    if mask.bit_length() > _BIG:
+        text = bin(mask)[:1:-1]  # lowest bit first, without the "0b"
+        i = text.find("1")
+        while i >= 0:
+            yield i
+            i = text.find("1", i + 1)
+        return
     while mask:
         low = mask & -mask
         yield low.bit_length() - 1
         mask ^= low
+
+
+class _OutOfTime(Exception):
+    """Raised by :meth:`_Clock.tick` past the deadline; :meth:`NativePlanner.plan` makes it a ``timeout``."""
+
+
+class _Clock:
+    """The planner call's deadline, read at every :meth:`tick` (``time.perf_counter`` s).
+
+    A tick costs about 0.1 microsecond; the steps between two ticks cost microseconds to
+    milliseconds, so the deadline is read at a wall-clock granularity of at most a few ms.
+    ``deadline=inf`` never expires (the encoding built outside a timed call).
+    """
+
+    __slots__ = ("deadline",)
+
+    def __init__(self, deadline: float = float("inf")) -> None:
+        self.deadline = deadline
+
+    def tick(self) -> None:
+        """Raise :class:`_OutOfTime` when the deadline has passed."""
+        if time.perf_counter() > self.deadline:
+            raise _OutOfTime
+
+
+_NO_CLOCK = _Clock()
 
 
 @dataclass(frozen=True)
@@ -113,15 +158,18 @@ class Action:
 class Encoding:
     """A problem in bitset form: the initial state, the ground actions, the goal and the heuristics."""
 
-    def __init__(self, state: SymbolicState) -> None:
+    def __init__(self, state: SymbolicState, clock: _Clock = _NO_CLOCK) -> None:
+        """Encode ``state``; ``clock`` bounds the encoding and every later search step
+        (:class:`_OutOfTime` past its deadline)."""
         validate_state(state)
         self.state = state
+        self.clock = clock
         domain = state.planning_domain
         self.objects = list(state.objects)
         n = self.n = len(self.objects)
         self.index = {o: i for i, o in enumerate(self.objects)}
         self.full = (1 << n) - 1
-        ground = domain.ground(self.objects, state.cost_of)
+        ground = domain.ground(self.objects, state.cost_of, tick=clock.tick)
         usable = tuple(i for i, g in enumerate(ground) if g.required <= state.facts)  # static facts hold
         key = (domain, tuple(self.objects), usable)
         skeleton = _SKELETONS.get(key)
@@ -159,7 +207,9 @@ class Encoding:
                 ik_all |= 1 << i
         everything = (1 << len(atoms)) - 1
         masks = []
+        tick = self.clock.tick
         for g in ground:
+            tick()
             keep = everything & ~(self._mask(g.deletes) | ik_all)
             masks.append((g.text, self._mask(g.forbidden), keep, self._mask(g.adds), idx[g.args[0]]))
         self.actions = actions = [Action(t, pre, keep, add, 1, o) for t, pre, keep, add, o in masks]
@@ -173,6 +223,7 @@ class Encoding:
         single_removal = all((a.add & self.full).bit_count() <= 1 for a in actions)
         deleters: dict[int, int] = {}  # fact bit -> mask of the actions deleting it (ik facts aside)
         for i, a in enumerate(actions):
+            tick()
             for b in _bits(~a.keep & everything & ~ik_all):
                 deleters[b] = deleters.get(b, 0) | (1 << i)
         sole_deleter = {b: m.bit_length() - 1 for b, m in deleters.items() if m & (m - 1) == 0}
@@ -204,6 +255,7 @@ class Encoding:
         changed = True
         while changed:
             changed = False
+            self.clock.tick()
             for i, a in enumerate(self.actions):
                 if not relevant[i] and ~a.keep & facts:
                     relevant[i], changed = True, True
@@ -261,7 +313,9 @@ class Encoding:
                 m |= 1 << i
                 todo.append(i)
         plain = s & ~self.ik_all
+        tick = self.clock.tick
         while todo:
+            tick()
             i = todo.pop()
             for b in _bits(actions[i].pre & plain):
                 j = sole.get(b, -1)
@@ -317,6 +371,7 @@ class Encoding:
         goal = self.goal
         pending = self.relevant_actions  # a plan exists iff a relevant one does
         while s & goal != goal:
+            self.clock.tick()
             waiting = [a for a in pending if s & a.pre]
             if len(waiting) == len(pending):
                 return True
@@ -352,7 +407,9 @@ class Encoding:
             return out
 
         edges: set[int] = set()
+        tick = self.clock.tick
         for a_i in _bits(m):
+            tick()
             for b in _bits(actions[a_i].pre & plain):
                 dm = deleters.get(b, 0)
                 inside = dm & m
@@ -392,9 +449,9 @@ class Encoding:
                     adj[x] |= 1 << y
                     adj[y] |= 1 << x
                 wl = [w.get(v, 0) for v in range(self.n)]
-                cover = _min_weight_cover(adj, wl, verts, {})
+                cover = _min_weight_cover(adj, wl, verts, {}, tick)
             else:
-                cover = _min_weight_hitting_set(tuple(sorted(edges)), w, {})
+                cover = _min_weight_hitting_set(tuple(sorted(edges)), w, {}, tick)
             if len(self._vc_memo) > 500_000:
                 self._vc_memo.clear()
             self._vc_memo[key] = cover
@@ -405,26 +462,30 @@ class Encoding:
         return {"blocking": self.h_blocking, "grasps": self.h_grasps, "zero": self.h_zero}[name]
 
 
-def _min_weight_hitting_set(edges: tuple[int, ...], w: dict[int, int], memo: dict[tuple[int, ...], int]) -> int:
-    """Exact minimum weight set of groups meeting every hyperedge (group bit masks)."""
+def _min_weight_hitting_set(edges: tuple[int, ...], w: dict[int, int], memo: dict[tuple[int, ...], int],
+                            tick: Callable[[], None]) -> int:
+    """Exact minimum weight set of groups meeting every hyperedge (group bit masks); ``tick`` at every branch."""
     if not edges:
         return 0
     if edges in memo:
         return memo[edges]
+    tick()
     e = min(edges, key=lambda x: x.bit_count())
     best = None
     for v in _bits(e):
         rest = tuple(x for x in edges if not x >> v & 1)
-        c = w[v] + _min_weight_hitting_set(rest, w, memo)
+        c = w[v] + _min_weight_hitting_set(rest, w, memo, tick)
         best = c if best is None else min(best, c)
     memo[edges] = best or 0
     return best or 0
 
 
-def _min_weight_cover(adj: list[int], w: list[int], alive: int, memo: dict[int, int]) -> int:
-    """Exact minimum weight vertex cover of the graph ``adj`` induced on ``alive``."""
+def _min_weight_cover(adj: list[int], w: list[int], alive: int, memo: dict[int, int],
+                      tick: Callable[[], None]) -> int:
+    """Exact minimum weight vertex cover of the graph ``adj`` induced on ``alive``; ``tick`` at every branch."""
     if alive in memo:
         return memo[alive]
+    tick()
     best_v, best_deg = -1, 0
     for v in _bits(alive):
         deg = (adj[v] & alive).bit_count()
@@ -434,8 +495,8 @@ def _min_weight_cover(adj: list[int], w: list[int], alive: int, memo: dict[int, 
         return 0
     rest = alive & ~(1 << best_v)
     nbrs = adj[best_v] & alive
-    take_v = w[best_v] + _min_weight_cover(adj, w, rest, memo)
-    take_nbrs = sum(w[u] for u in _bits(nbrs)) + _min_weight_cover(adj, w, rest & ~nbrs, memo)
+    take_v = w[best_v] + _min_weight_cover(adj, w, rest, memo, tick)
+    take_nbrs = sum(w[u] for u in _bits(nbrs)) + _min_weight_cover(adj, w, rest & ~nbrs, memo, tick)
     memo[alive] = out = min(take_v, take_nbrs)
     return out
 
@@ -452,73 +513,82 @@ class SearchResult:
     h0: int
 
 
-def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float, prune: bool = True) -> SearchResult:
-    """A* from ``enc.initial``; ``deadline`` is a ``time.perf_counter()`` value.
+def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float | None = None,
+          prune: bool = True) -> SearchResult:
+    """A* from ``enc.initial``; ``deadline`` is a ``time.perf_counter()`` value (None: ``enc.clock``'s).
 
     With ``prune``, successors are :meth:`Encoding.successors` ``(prune=True)`` and new
-    states that are dead ends (:meth:`Encoding.dead_end`) are dropped (h = infinity).
+    states that are dead ends (:meth:`Encoding.dead_end`) are dropped (h = infinity). Past the
+    deadline (read at every expansion and inside the heuristic, :class:`_Clock`) the status
+    is ``time_limit``.
     """
-    h = enc.heuristic(heuristic)
-    actions = enc.actions
-    start = enc.initial
-    h0 = h(start)
-    if prune and enc.dead_end(start):
-        return SearchResult("unsolvable", None, None, 0, 0, h0)
-    tie = itertools.count()
-    # entries: (f, -g, tie, g, state); best: state -> (g, h); parent: state -> (prev, action)
-    frontier = [(h0, 0, next(tie), 0, start)]
-    best: dict[int, tuple[int, int]] = {start: (0, h0)}
-    parent: dict[int, tuple[int, int]] = {}
-    closed: set[int] = set()
-    dead: set[int] = set()
+    if deadline is not None:
+        enc.clock = _Clock(deadline)
+    tick = enc.clock.tick
     expanded = generated = 0
-    goal = enc.goal
-    successors, dead_end = enc.successors, enc.dead_end
-    pop, push = heapq.heappop, heapq.heappush
-    while frontier:
-        _, _, _, g, s = pop(frontier)
-        if s in closed:
-            continue
-        if s & goal == goal:
-            plan = []
-            while s != start:
-                s, i = parent[s]
-                plan.append(i)
-            plan.reverse()
-            return SearchResult("solved", plan, g, expanded, generated, h0)
-        closed.add(s)
-        expanded += 1
-        if expanded > max_nodes:
-            return SearchResult("node_limit", None, None, expanded - 1, generated, h0)
-        if expanded % _TIME_CHECK_EVERY == 0 and time.perf_counter() > deadline:
-            return SearchResult("time_limit", None, None, expanded, generated, h0)
-        forced_grasp = enc.forced_grasp(s) if prune else None
-        # A forced grasp keeps an optimal plan (module docstring): its child is no dead end.
-        forced = forced_grasp is not None
-        if forced_grasp is not None:
-            succ = [forced_grasp]
-        else:
-            succ = enc.unforced_successors(s) if prune else successors(s, False)
-        for i, t in succ:
-            if t in dead:
+    h0 = -1
+    try:
+        h = enc.heuristic(heuristic)
+        actions = enc.actions
+        start = enc.initial
+        h0 = h(start)
+        if prune and enc.dead_end(start):
+            return SearchResult("unsolvable", None, None, 0, 0, h0)
+        tie = itertools.count()
+        # entries: (f, -g, tie, g, state); best: state -> (g, h); parent: state -> (prev, action)
+        frontier = [(h0, 0, next(tie), 0, start)]
+        best: dict[int, tuple[int, int]] = {start: (0, h0)}
+        parent: dict[int, tuple[int, int]] = {}
+        closed: set[int] = set()
+        dead: set[int] = set()
+        goal = enc.goal
+        successors, dead_end = enc.successors, enc.dead_end
+        pop, push = heapq.heappop, heapq.heappush
+        while frontier:
+            _, _, _, g, s = pop(frontier)
+            if s in closed:
                 continue
-            generated += 1
-            ng = g + actions[i].cost
-            known = best.get(t)
-            if known is None:
-                if prune and not forced and dead_end(t):
-                    dead.add(t)
-                    continue
-                ht = h(t)
-            elif ng < known[0]:  # cheaper: (re)open it (never with a consistent heuristic)
-                ht = known[1]
-                closed.discard(t)
+            if s & goal == goal:
+                plan = []
+                while s != start:
+                    s, i = parent[s]
+                    plan.append(i)
+                plan.reverse()
+                return SearchResult("solved", plan, g, expanded, generated, h0)
+            closed.add(s)
+            expanded += 1
+            if expanded > max_nodes:
+                return SearchResult("node_limit", None, None, expanded - 1, generated, h0)
+            tick()
+            forced_grasp = enc.forced_grasp(s) if prune else None
+            # A forced grasp keeps an optimal plan (module docstring): its child is no dead end.
+            forced = forced_grasp is not None
+            if forced_grasp is not None:
+                succ = [forced_grasp]
             else:
-                continue
-            best[t] = (ng, ht)
-            parent[t] = (s, i)
-            push(frontier, (ng + ht, -ng, next(tie), ng, t))
-    return SearchResult("unsolvable", None, None, expanded, generated, h0)
+                succ = enc.unforced_successors(s) if prune else successors(s, False)
+            for i, t in succ:
+                if t in dead:
+                    continue
+                generated += 1
+                ng = g + actions[i].cost
+                known = best.get(t)
+                if known is None:
+                    if prune and not forced and dead_end(t):
+                        dead.add(t)
+                        continue
+                    ht = h(t)
+                elif ng < known[0]:  # cheaper: (re)open it (never with a consistent heuristic)
+                    ht = known[1]
+                    closed.discard(t)
+                else:
+                    continue
+                best[t] = (ng, ht)
+                parent[t] = (s, i)
+                push(frontier, (ng + ht, -ng, next(tie), ng, t))
+        return SearchResult("unsolvable", None, None, expanded, generated, h0)
+    except _OutOfTime:
+        return SearchResult("time_limit", None, None, expanded, generated, h0)
 
 
 class NativePlanner:
@@ -530,12 +600,18 @@ class NativePlanner:
     def plan(self, state: SymbolicState, workdir: Path | None = None) -> PlanResult:
         """Plan from ``state``; ``workdir`` receives the equivalent ``domain.pddl``/``problem.pddl`` and a log."""
         t0 = time.perf_counter()
-        deadline = t0 + self.cfg.time_limit
-        enc = Encoding(state)  # validates the state (StateError)
+        clock = _Clock(t0 + self.cfg.time_limit)  # the limit covers grounding and masks too
+        try:
+            enc: Encoding | None = Encoding(state, clock)  # validates the state (StateError)
+        except _OutOfTime:
+            enc = None
         t_encode = time.perf_counter() - t0
-        res = astar(enc, self.cfg.heuristic, self.cfg.max_nodes, deadline, self.cfg.prune)
+        if enc is None:
+            res = SearchResult("time_limit", None, None, 0, 0, -1)
+        else:
+            res = astar(enc, self.cfg.heuristic, self.cfg.max_nodes, prune=self.cfg.prune)
         t_search = time.perf_counter() - t0 - t_encode
-        plan = None if res.plan is None else [enc.actions[i].text for i in res.plan]
+        plan = None if res.plan is None or enc is None else [enc.actions[i].text for i in res.plan]
         summary = (
             f"native A* ({self.cfg.heuristic}): {res.status}, cost {res.cost}, h(init) {res.h0}, "
             f"{res.expanded} expanded, {res.generated} generated, {t_search:.4f} s search"

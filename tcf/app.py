@@ -32,8 +32,10 @@ one line ``<prog>: error: job #N (overrides) failed: <problem>``, its traceback 
 ``<job dir>/error.txt`` and its last stdout line is ``{"failed": true, "error": ...}``; the
 other jobs run and the sweep's end callbacks (``tcf-bench``'s aggregation) still run. After
 the sweep, if any job failed, one line ``<prog>: error: K of N sweep jobs failed: ...`` and
-exit code 1. (Local launchers: basic, joblib, a local Ray; the jobs report to a file named by
-``TCF_SWEEP_FAILURES``, set by the launching process.)
+exit code 1. Every launcher (basic, joblib, Ray, also a Ray cluster, submitit, SLURM): each job
+writes how it ended into ``<sweep dir>/.tcf_sweep/<sweep id>/<job>.json`` (the sweep folder is
+the one place every launcher's jobs share), and the launching process reads them when the sweep
+ends (:class:`SweepReport`, a Hydra callback every tcf app adds to its sweeps) and removes them.
 """
 
 from __future__ import annotations
@@ -43,9 +45,11 @@ import logging
 import os
 import re
 import sys
+import warnings
 from pathlib import Path
 from typing import Any, Callable
 
+from hydra.experimental.callback import Callback as HydraCallback
 from omegaconf import DictConfig
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException, ValidationError
 
@@ -189,37 +193,73 @@ def _is_multirun() -> bool:
     return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
 
 
-#: Environment variable naming the file where a sweep's jobs report how they ended (one JSON
-#: object per line). The launching process sets it; jobs in worker processes inherit it.
-SWEEP_REPORT_ENV = "TCF_SWEEP_FAILURES"
+#: Folder (in the sweep folder) where a sweep's jobs report how they ended, one file per job.
+SWEEP_REPORT_DIR = ".tcf_sweep"
+#: The Hydra callback every tcf app adds to its command line: it tells the launching process the sweep folder.
+SWEEP_CALLBACK_OVERRIDE = "++hydra.callbacks.tcf_sweep_report._target_=tcf.app.SweepReport"
+
+class SweepReport(HydraCallback):  # type: ignore[misc]
+    """Hydra callback in the launching process: remembers the sweep folder, where the jobs report.
+
+    The launching process of a remote launcher (a Ray cluster, SLURM) shares no memory, file in
+    ``/tmp`` or environment with its jobs; it shares the sweep folder.
+    """
+
+    #: The sweep folder of the multirun that started last in this process.
+    sweep_dir: Path | None = None
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        """Record ``hydra.sweep.dir`` (resolved as the launcher resolves it)."""
+        SweepReport.sweep_dir = Path(str(config.hydra.sweep.dir))
 
 
-def _job_identity() -> tuple[Any, list[str], str]:
-    """(job number, task overrides, job folder) of the running Hydra job."""
+def _with_sweep_callback(argv: list[str]) -> list[str]:
+    """``argv`` with :data:`SWEEP_CALLBACK_OVERRIDE` among its overrides (Hydra takes them as one run of words)."""
+    from hydra._internal.utils import get_args_parser
+
+    if SWEEP_CALLBACK_OVERRIDE in argv:
+        return list(argv)
+    import contextlib
+    import io
+
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            overrides = list(get_args_parser().parse_args(argv[1:]).overrides)
+    except SystemExit:  # --version, or not parsable: Hydra answers it as it would without us
+        return list(argv)
+    at = 1
+    for i in range(1, len(argv) - len(overrides) + 1):
+        if overrides and argv[i:i + len(overrides)] == overrides:
+            at = i + len(overrides)
+            break
+    return [*argv[:at], SWEEP_CALLBACK_OVERRIDE, *argv[at:]]
+
+
+def _job_identity() -> tuple[Any, list[str], str, str]:
+    """(job number, task overrides, job folder, sweep folder) of the running Hydra job."""
     from hydra.core.hydra_config import HydraConfig
 
     hc = HydraConfig.get()
-    return hc.job.get("num"), [str(o) for o in hc.overrides.task], str(hc.runtime.output_dir)
+    return hc.job.get("num"), [str(o) for o in hc.overrides.task], str(hc.runtime.output_dir), str(hc.sweep.dir)
 
 
-def _report_job(entry: dict[str, Any]) -> None:
-    """Append one job's outcome to the sweep's report file (a no-op outside a tcf sweep)."""
-    path = os.environ.get(SWEEP_REPORT_ENV)
-    if not path:
-        return
+def _report_job(sweep_id: str, entry: dict[str, Any], sweep_dir: str) -> None:
+    """Write one job's outcome into ``<sweep_dir>/.tcf_sweep/<sweep_id>/<job>.json``."""
+    folder = Path(sweep_dir) / SWEEP_REPORT_DIR / sweep_id
     try:
-        # One short write in append mode: atomic between the parallel jobs of a local launcher.
-        with open(path, "a", encoding="utf-8") as fh:
-            fh.write(json.dumps(entry, default=str) + "\n")
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = folder / f".{entry.get('job')}.json.tmp"
+        tmp.write_text(json.dumps(entry, default=str) + "\n", encoding="utf-8")
+        tmp.replace(folder / f"{entry.get('job')}.json")  # atomic: the launching process never reads half a file
     except OSError as exc:  # the sweep's summary line is a convenience, never a reason to fail a job
-        log.warning("could not report the job to %s: %s", path, exc)
+        log.warning("could not report the job to %s: %s", folder, exc)
 
 
-def _sweep_job_failed(prog: str, exc: Exception, registry: Registry, full_error: bool) -> dict[str, Any]:
+def _sweep_job_failed(prog: str, exc: Exception, registry: Registry, full_error: bool, sweep_id: str) -> dict[str, Any]:
     """Report a failed sweep job (one stderr line, ``error.txt``, the sweep report) and return its result."""
     import traceback
 
-    num, overrides, job_dir = _job_identity()
+    num, overrides, job_dir, sweep_dir = _job_identity()
     line = describe_error(exc, registry)
     text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
     try:
@@ -232,24 +272,31 @@ def _sweep_job_failed(prog: str, exc: Exception, registry: Registry, full_error:
     sys.stderr.write(f"{prog}: error: job #{num} ({' '.join(overrides)}) failed: {line}\n")
     entry = {"job": num, "overrides": overrides, "job_dir": job_dir, "failed": True,
              "error_type": type(exc).__name__, "error": line}
-    _report_job(entry)
+    _report_job(sweep_id, entry, sweep_dir)
     result = {"command": prog, **entry, "run_dir": job_dir}
     emit_result(result)
     return result
 
 
-def _sweep_outcome(path: str) -> tuple[int, list[dict[str, Any]]]:
-    """(jobs reported, the failed ones) from a sweep report file."""
-    try:
-        lines = open(path, encoding="utf-8").read().splitlines()
-    except OSError:
+def _sweep_outcome(sweep_id: str) -> tuple[int, list[dict[str, Any]]]:
+    """(jobs reported, the failed ones) of this process's last sweep; its report folder is removed."""
+    import shutil
+
+    if SweepReport.sweep_dir is None:
         return 0, []
+    folder = SweepReport.sweep_dir / SWEEP_REPORT_DIR / sweep_id
     entries = []
-    for text in lines:
+    for path in sorted(folder.glob("*.json")):
         try:
-            entries.append(json.loads(text))
-        except ValueError:
+            entries.append(json.loads(path.read_text(encoding="utf-8")))
+        except (OSError, ValueError):
             continue
+    shutil.rmtree(folder, ignore_errors=True)
+    try:
+        folder.parent.rmdir()  # only when no other sweep into this folder is running
+    except OSError:
+        pass
+    entries.sort(key=lambda e: (not isinstance(e.get("job"), int), e.get("job") if isinstance(e.get("job"), int) else 0))
     return len(entries), [e for e in entries if e.get("failed")]
 
 
@@ -264,6 +311,11 @@ def _sweep_failure_line(prog: str, jobs: int, failed: list[dict[str, Any]]) -> s
     )
 
 
+def _unless(condition: Any, value: Any) -> Any:
+    """``${tcf.unless:COND,VALUE}``: ``VALUE``, or None when ``COND`` is set (conf/hydra/launcher/ray.yaml)."""
+    return None if condition not in (None, "", False) else value
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
     """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``.
 
@@ -272,21 +324,27 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
     """
 
     def main() -> None:
-        import tempfile
+        import uuid
 
         import hydra
 
         from tcf.config import CONF_DIR, register_configs
 
+        from omegaconf import OmegaConf
+
         registry = get_registry()
         register_configs(registry)
+        OmegaConf.register_new_resolver("tcf.unless", _unless, replace=True)
+        # conf/hydra/launcher/ray.yaml completes the plugin's `ray` schema of the same name on purpose.
+        warnings.filterwarnings("ignore", message="\n'hydra/launcher/ray' is validated against ConfigStore schema",
+                                category=UserWarning)
         full_error = os.environ.get("HYDRA_FULL_ERROR", "") == "1"
         # Hydra re-raises (instead of printing its own multi-line report) when this is set.
         os.environ["HYDRA_FULL_ERROR"] = "1"
-        # Where this command's sweep jobs report (a fresh file: never a parent sweep's).
-        fd, report = tempfile.mkstemp(prefix=f"{prog}-sweep-", suffix=".jsonl")
-        os.close(fd)
-        os.environ[SWEEP_REPORT_ENV] = report
+        # This command's sweep id: its jobs report under it (never a parent's or an earlier sweep's).
+        # The jobs get it in the task function's closure, which every launcher ships to them.
+        sweep_id = f"{os.getpid()}-{uuid.uuid4().hex[:12]}"
+        sys.argv[:] = _with_sweep_callback(sys.argv)
 
         def job(cfg: DictConfig) -> Any:
             multirun = _is_multirun()
@@ -297,15 +355,15 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
                     # Return instead of raising: Hydra would stop at the end of the batch without its
                     # on_multirun_end callbacks (the aggregation), and the basic launcher's first
                     # error would hide the others.
-                    return _sweep_job_failed(prog, exc, registry, full_error)
+                    return _sweep_job_failed(prog, exc, registry, full_error, sweep_id)
                 if full_error:
                     raise
                 # Report here: past this point Hydra adds its own "Error executing job" line.
                 sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
                 raise SystemExit(getattr(exc, "exit_code", 1) or 1) from exc
             if multirun:
-                num, overrides, job_dir = _job_identity()
-                _report_job({"job": num, "overrides": overrides, "job_dir": job_dir, "failed": False})
+                num, overrides, job_dir, sweep_dir = _job_identity()
+                _report_job(sweep_id, {"job": num, "overrides": overrides, "job_dir": job_dir, "failed": False}, sweep_dir)
             return result
 
         job.__name__ = task.__name__  # Hydra names the job (and its log file) after the function
@@ -313,22 +371,22 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(job)
         try:
             app()
-            jobs, failed = _sweep_outcome(report)
+            jobs, failed = _sweep_outcome(sweep_id)
             if failed:
                 sys.stderr.write(_sweep_failure_line(prog, jobs, failed) + "\n")
                 sys.exit(1)
         except KeyboardInterrupt:
+            _sweep_outcome(sweep_id)  # removes the jobs' reports
             sys.stderr.write(f"{prog}: interrupted\n")
             sys.exit(130)
         except Exception as exc:
+            # The launcher itself raised (the sweep did not end): say how far the jobs got.
+            jobs, failed = _sweep_outcome(sweep_id)
             if full_error:
                 raise
             sys.stderr.write(f"{prog}: error: {describe_error(exc, registry)}\n")
+            if jobs:
+                sys.stderr.write(f"{prog}: the sweep stopped after {jobs} job(s) had ended ({len(failed)} failed)\n")
             sys.exit(getattr(exc, "exit_code", 1) or 1)
-        finally:
-            try:
-                os.unlink(report)
-            except OSError:
-                pass
 
     return main

@@ -25,6 +25,10 @@ Where each one acts (``world`` frame, SI units):
   (``status="timeout"``, no plan): that iteration has no action and the next replans.
 * ``ik_failure``: with this probability per reachability query of the decision, the solver
   reports no solution: the backtracking marks the action ``ik_unfeasible_*`` and replans.
+* ``abort_at_iteration`` (a test fault, not a fault of the thesis): at the first capture of
+  this iteration (0-based; -1, the default, is off) the process calls :func:`os.abort`, as a
+  segfault or an out-of-memory kill would end it. It tests that a sweep survives a dying
+  worker (``tests/test_sweep_launchers.py``); no seed or stream is involved.
 
 Object moves (push noise, neighbour) place the object directly (``set_object_pose`` of the
 robot backend) and let the simulation settle; a move whose new footprint would interpenetrate
@@ -37,6 +41,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -75,6 +80,7 @@ class FaultsConfig:
     missed_capture: float = 0.0  # probability per capture that no frame arrives
     planner_timeout: float = 0.0  # probability per planner call that it times out
     ik_failure: float = 0.0  # probability per reachability query that the solver fails
+    abort_at_iteration: int = -1  # test fault: os.abort() at this iteration's capture (-1: off)
 
     def __post_init__(self) -> None:
         probabilities = ("neighbour_push", "grasp_slip", "segmentation_split", "segmentation_merge",
@@ -88,6 +94,9 @@ class FaultsConfig:
             if getattr(self, name) < 0:
                 raise ConfigError(f"faults.{name} must not be negative, got {getattr(self, name)}",
                                   f"give faults.{name}=0 (off) or a positive value (m or rad)")
+        if self.abort_at_iteration < -1:
+            raise ConfigError(f"faults.abort_at_iteration must be -1 (off) or an iteration >= 0, got {self.abort_at_iteration}",
+                              "give faults.abort_at_iteration=-1 (off) or e.g. 0")
         if not 0.0 < self.slip_lift_fraction <= 1.0:
             raise ConfigError(f"faults.slip_lift_fraction must be in (0, 1], got {self.slip_lift_fraction}",
                               "give e.g. faults.slip_lift_fraction=0.15")
@@ -99,7 +108,7 @@ class FaultsConfig:
     @property
     def any(self) -> bool:
         """Whether any fault can fire."""
-        return bool(self.levels())
+        return bool(self.levels()) or self.abort_at_iteration >= 0
 
 
 class FaultInjector:
@@ -154,6 +163,10 @@ class FaultySensor(_Delegating):
 
     def capture(self, robot: Any) -> Any:
         """The wrapped sensor's capture, or :class:`SensorError` when the fault fires."""
+        if self.faults.iteration == self.faults.cfg.abort_at_iteration:
+            log.error("fault injected: abort_at_iteration=%d: the process aborts (os.abort)", self.faults.iteration)
+            logging.shutdown()  # flush the job's log first: nothing runs after the abort
+            os.abort()
         if self.faults.fires("missed_capture", self.faults.cfg.missed_capture):
             self.faults.record("missed_capture")
             raise SensorError("missed capture: the sensor delivered no frame (fault injection, faults.missed_capture)",

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, List, Optional
 
 from hydra.core.config_store import ConfigStore
 
@@ -145,6 +145,19 @@ class InputConfig:
     file: Optional[str] = None
     frame: str = "world"
     extrinsics: Any = None
+    # An RGB-D pair instead of a file (tcf.rgbd): depth image (.png/.npy/.exr), optional registered
+    # colour image, intrinsics file; depth_scale is metres per depth unit (null: 0.001 for integer
+    # images, 1 for float ones). The pair's points are in the camera frame.
+    color: Optional[str] = None
+    depth: Optional[str] = None
+    intrinsics: Optional[str] = None
+    depth_scale: Optional[float] = None
+    # Applied in the input frame, in this order (tcf.perception.inputs): scale (metres per file unit,
+    # 0.001 for millimetres), max_depth (m along the optical axis, camera frame), crop (m, the box
+    # [xmin, ymin, zmin, xmax, ymax, zmax]); dropped points become NaN, organized clouds stay organized.
+    scale: float = 1.0
+    max_depth: Optional[float] = None
+    crop: Optional[List[float]] = None
 
 
 @dataclass

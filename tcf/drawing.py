@@ -88,12 +88,7 @@ def draw_iteration(path: str | Path, it: int, capture: Capture, perception: Any,
     h, w = img.shape[:2]
     labels = np.asarray(perception.labels)
     if labels.size == h * w:  # organized cloud: one label per pixel
-        lab = labels.reshape(h, w)
-        tint = np.zeros_like(img)
-        for k in range(1, int(lab.max(initial=0)) + 1):
-            tint[lab == k] = PALETTE[(k - 1) % len(PALETTE)][::-1]
-        mask = lab > 0
-        img[mask] = (0.5 * img[mask] + 0.5 * tint[mask]).astype(np.uint8)
+        tint_labels(img, labels.reshape(h, w))
     k_ = capture.intrinsics
     cam_T_world = capture.pose.inverse()
 
@@ -129,4 +124,48 @@ def draw_iteration(path: str | Path, it: int, capture: Capture, perception: Any,
     (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)
     cv2.rectangle(img, (0, 0), (min(tw + 16, w - 1), th + 14), (40, 40, 40), -1)
     cv2.putText(img, text, (8, th + 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+    cv2.imwrite(str(path), img)
+
+
+def tint_labels(img_bgr: np.ndarray, labels: np.ndarray) -> None:
+    """Tint, in place, the pixels of (H, W, 3) BGR ``img_bgr`` whose (H, W) label is k >= 1 with PALETTE[k-1]."""
+    tint = np.zeros_like(img_bgr)
+    for k in range(1, int(labels.max(initial=0)) + 1):
+        tint[labels == k] = PALETTE[(k - 1) % len(PALETTE)][::-1]
+    mask = labels > 0
+    img_bgr[mask] = (0.5 * img_bgr[mask] + 0.5 * tint[mask]).astype(np.uint8)
+
+
+def draw_overlay(path: str | Path, rgb: np.ndarray, labels: np.ndarray, names: Sequence[str],
+                 title: str = "") -> None:
+    """Write ``path``: the (H, W, 3) uint8 RGB image with each segment tinted and named, the table darkened
+    to half, and a legend (name, colour, pixels). ``labels`` are (H*W,) or (H, W): 0 table, k >= 1 ``names[k-1]``
+    (the perception labels of an organized cloud, one per pixel)."""
+    import cv2
+
+    img = cv2.cvtColor(np.ascontiguousarray(rgb, dtype=np.uint8), cv2.COLOR_RGB2BGR)
+    h, w = img.shape[:2]
+    lab = np.asarray(labels).reshape(h, w)
+    table = lab == 0
+    img[table] = (0.6 * img[table]).astype(np.uint8)
+    tint_labels(img, lab)
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    rows = []
+    for k, name in enumerate(names, start=1):
+        vs, us = np.nonzero(lab == k)
+        if not len(vs):
+            continue
+        at = (int(np.median(us)), int(np.median(vs)))
+        cv2.putText(img, name, at, font, 0.5, (0, 0, 0), 3, cv2.LINE_AA)
+        cv2.putText(img, name, at, font, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
+        rows.append((name, PALETTE[(k - 1) % len(PALETTE)][::-1], len(vs)))
+    lines = [title or f"{len(rows)} objects"] + [f"{n}  {c} px" for n, _, c in rows]
+    width = max(cv2.getTextSize(t, font, 0.45, 1)[0][0] for t in lines) + 34
+    height = 18 * len(lines) + 8
+    cv2.rectangle(img, (0, 0), (min(width, w - 1), min(height, h - 1)), (40, 40, 40), -1)
+    for i, text in enumerate(lines):
+        y = 18 * i + 16
+        if i:
+            cv2.rectangle(img, (6, y - 10), (18, y + 1), rows[i - 1][1], -1)
+        cv2.putText(img, text, (24 if i else 6, y), font, 0.45, (255, 255, 255), 1, cv2.LINE_AA)
     cv2.imwrite(str(path), img)

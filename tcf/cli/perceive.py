@@ -11,7 +11,12 @@ Hydra run directory or ``output_dir=DIR``:
 - ``labels.npy``: int32, one per input point in file order: -1 unassigned or filtered, 0 table,
   k >= 1 object ``o{k-1}``;
 - ``segmented.ply``: the cloud coloured by label; ``objects.png``: a top view of the object
-  models with their pushing directions.
+  models with their pushing directions; ``overlay.png`` (organized clouds with colour): the
+  colour image with each segment tinted and named, and a legend;
+- ``state.json``: the symbolic state in the format ``tcf-plan state=FILE`` reads.
+
+An RGB-D pair (``input.depth=`` ``input.intrinsics=`` [``input.color=`` ``input.depth_scale=``]),
+``input.scale``, ``input.max_depth`` and ``input.crop``: :mod:`tcf.perception.inputs`.
 """
 
 from __future__ import annotations
@@ -28,15 +33,20 @@ from omegaconf import DictConfig, OmegaConf
 
 from tcf.app import emit_result, hydra_app, run_dir_of_job
 from tcf.cloud import PointCloud
-from tcf.cloud_io import load_cloud
 from tcf.errors import ConfigError, InputFileError
+from tcf.perception.inputs import load_input
 from tcf.pipeline import build, make_world, perceive_state
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf.symbolic import format_fact
 
 log = logging.getLogger("tcf")
-FRAMES = ("world", "camera")
+_INPUT_KEYS = ("file", "depth", "color", "intrinsics")
+
+
+def _has_input(inp: Any) -> bool:
+    """True when the run perceives a file or an RGB-D pair, not a fresh simulated capture."""
+    return any(inp.get(k) for k in _INPUT_KEYS)
 
 
 def parse_extrinsics(value: Any) -> Pose:
@@ -98,25 +108,21 @@ def perceive_task(cfg: DictConfig) -> dict:
     ctx = BuildContext(seed=int(cfg.seed), run_dir=run_dir)
     to_input_frame: Pose | None = None
     robot_gripper = None  # a cloud file comes without a robot: the configured state.gripper as is
-    if cfg.input.file:
-        if cfg.input.frame not in FRAMES:
-            raise ConfigError(f"input.frame={cfg.input.frame!r} is not a known frame", f"use one of {', '.join(FRAMES)}")
-        cloud = load_cloud(cfg.input.file, frame=cfg.input.frame)
-        source: dict[str, Any] = {"file": str(Path(cfg.input.file).resolve()), "frame": cfg.input.frame}
-        if cfg.input.extrinsics is not None and cfg.input.frame == "camera":
+    if _has_input(cfg.input):
+        cloud, source = load_input(cfg.input)
+        name = source.get("file") or source.get("depth")
+        if cfg.input.extrinsics is not None and cloud.frame == "camera":
             camera_in_world = parse_extrinsics(cfg.input.extrinsics)
             cloud = cloud.transformed(camera_in_world)
             to_input_frame = camera_in_world.inverse()
             source["extrinsics"] = camera_in_world.to_dict()
-        log.info("read %s: %d points (%d finite) in %s", cfg.input.file, len(cloud), cloud.num_valid, source["frame"])
+        log.info("read %s: %d points (%d finite) in %s", name, len(cloud), cloud.num_valid, source["frame"])
         invalid = len(cloud) - cloud.num_valid
         if invalid and cloud.num_valid:
             # A notice, not an error: organized clouds mark missing depth with NaN. No point at
             # all left is an error of perception (NoValidPointsError), raised below.
-            log.warning(
-                "%s: %d of %d points are NaN or infinite: ignored (label -1 in labels.npy)",
-                cfg.input.file, invalid, len(cloud),
-            )
+            log.warning("%s: %d of %d points are NaN or infinite: ignored (label -1 in labels.npy)",
+                        name, invalid, len(cloud))
     else:
         world = make_world(cfg, run_dir)
         try:
@@ -136,15 +142,23 @@ def perceive_task(cfg: DictConfig) -> dict:
     np.save(run_dir / "labels.npy", labels)
     PointCloud(cloud.xyz if to_input_frame is None else to_input_frame.apply(cloud.xyz), plane.frame,
                label_colours(labels)).write_ply(run_dir / "segmented.ply")
-    from tcf.drawing import draw_top_view
+    from tcf.drawing import draw_overlay, draw_top_view
+    from tcf.planning.state import save_state
 
     draw_top_view(perception.objects, perception.plane, run_dir / "objects.png", perception.tabletop.hull_3d)
+    if cloud.shape is not None and cloud.rgb is not None:
+        draw_overlay(run_dir / "overlay.png", cloud.rgb.reshape(*cloud.shape, 3), labels,
+                     [o.name for o in perception.objects])
+    save_state(result.state.state, run_dir / "state.json",
+               description=f"tcf-perceive of {source.get('file') or source.get('depth') or source.get('scene')}")
 
     record = {
         "input": source,
         "frame": plane.frame,
         "plane": plane.to_dict(),
         "table_inliers": int((labels == 0).sum()),
+        "warnings": list(perception.tabletop.warnings),
+        "table_candidates": list(perception.tabletop.candidates),
         "objects": [
             {**o.to_dict(), "id": o.name, "label": k + 1} for k, o in enumerate(perception.objects)
         ],
@@ -164,6 +178,7 @@ def perceive_task(cfg: DictConfig) -> dict:
         "objects": len(perception.objects),
         "table_inliers": record["table_inliers"],
         "facts": len(record["predicates"]["facts"]),
+        "warnings": [w["code"] for w in record["warnings"]],
         "seconds": round(record["timings"]["total"], 3),
         "run_dir": str(run_dir.resolve()),
     }

@@ -14,6 +14,8 @@ defaults:
   - faults: none
   # after the schema: the rules preset sets loop.*, state.* and perception.* keys (conf/rules/)
   - rules: tcf
+  # after the rules: `perception=real` sets the segmenter and perception.* for real sensors (conf/perception/)
+  - perception: null
   - override hydra/job_logging: tcf
   - override hydra/hydra_logging: tcf
   - _self_

@@ -138,8 +138,15 @@ def tint_labels(img_bgr: np.ndarray, labels: np.ndarray) -> None:
 
 def draw_overlay(path: str | Path, rgb: np.ndarray, labels: np.ndarray, names: Sequence[str],
                  title: str = "") -> None:
-    """Write ``path``: the (H, W, 3) uint8 RGB image with each segment tinted and named, the table darkened
-    to half, and a legend (name, colour, pixels). ``labels`` are (H*W,) or (H, W): 0 table, k >= 1 ``names[k-1]``
+    """Write ``path``: :func:`overlay_image` of the arguments."""
+    import cv2
+
+    cv2.imwrite(str(path), overlay_image(rgb, labels, names, title))
+
+
+def overlay_image(rgb: np.ndarray, labels: np.ndarray, names: Sequence[str], title: str = "") -> np.ndarray:
+    """(H, W, 3) uint8 BGR: the RGB image with each segment tinted and named, the table darkened, and a
+    legend (name, colour, pixels). ``labels`` are (H*W,) or (H, W): 0 table, k >= 1 ``names[k-1]``, -1 none
     (the perception labels of an organized cloud, one per pixel)."""
     import cv2
 
@@ -168,4 +175,4 @@ def draw_overlay(path: str | Path, rgb: np.ndarray, labels: np.ndarray, names: S
         if i:
             cv2.rectangle(img, (6, y - 10), (18, y + 1), rows[i - 1][1], -1)
         cv2.putText(img, text, (24 if i else 6, y), font, 0.45, (255, 255, 255), 1, cv2.LINE_AA)
-    cv2.imwrite(str(path), img)
+    return img

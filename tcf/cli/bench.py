@@ -1,4 +1,4 @@
-"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``).
+"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``, ``segmentation``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -27,6 +27,7 @@ BENCHES = {
     "sensors": "tcf.bench.sensors:SensorsBenchConfig",
     "clearing": "tcf.bench.clearing:ClearingBenchConfig",
     "soak": "tcf.bench.soak:SoakBenchConfig",
+    "segmentation": "tcf.bench.segmentation:SegmentationBenchConfig",
 }
 
 
@@ -68,6 +69,9 @@ _app = hydra_app(bench_task, config_name="bench", prog="tcf-bench")
 def main() -> None:
     """Console entry point of ``tcf-bench``."""
     register_bench_configs()
+    # `dataset=DIR` is shorthand for `bench.dataset=DIR` (bench=segmentation)
+    sys.argv = [sys.argv[0], *(("bench.dataset=" + a[len("dataset="):]) if a.startswith("dataset=") else a
+                               for a in sys.argv[1:])]
     _app()
 
 

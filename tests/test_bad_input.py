@@ -148,8 +148,8 @@ def run_scene(tcf_cli, path: Path, tmp_path: Path):
     ("case", "words"),
     [
         ("missing", ["scene file not found", "nope.yaml", "check scene.file"]),
-        ("directory", ["cannot read scene file", "IsADirectoryError", "readable UTF-8 YAML file"]),
-        ("binary", ["cannot read scene file", "UnicodeDecodeError", "readable UTF-8 YAML file"]),
+        ("directory", ["cannot read scene file", "it is a folder, not a file", "the path of the scene file itself"]),
+        ("binary", ["scene file", "is not UTF-8 text: byte 0xff at offset 0 (line 1)", "save the scene file as UTF-8"]),
         ("bad-yaml", ["is not valid YAML at line 2", "fix the YAML syntax"]),
         ("misspelt-key", ["unknown key 'objects[0] (a).sise' (line 4)", "did you mean 'size'?"]),
         ("empty", ["is empty", "objects:"]),

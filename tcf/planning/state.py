@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from tcf.domain import DIRECTIONS, Domain
+from tcf.files import STATE_FILE_MAX_BYTES, read_text_capped
 from tcf.planning.errors import StateError, StateFileError
 from tcf.symbolic import SymbolicState, format_fact
 
@@ -160,10 +161,12 @@ def state_from_dict(data: Mapping[str, Any], domain: Domain | None = None) -> Sy
     if not isinstance(costs_raw, Mapping):
         raise StateError("key 'push_costs' is not an object", 'write "push_costs": {"o0 dir1": 75, ...}')
     push_costs: dict[tuple[str, str], int] = {}
+    written: dict[tuple[str, ...], str] = {}  # normalised key -> as written, across both cost tables
     for key, cost in costs_raw.items():
         parts = key.split() if isinstance(key, str) else []
         if len(parts) != 2:
             raise StateError(f"push cost key {key!r} is not 'OBJECT DIRECTION'", 'write keys like "o0 dir1"')
+        _one_key(written, ("push", *parts), f"push_costs {key!r}")
         push_costs[(parts[0], parts[1])] = check_cost(key, cost)
     goal = data.get("goal")
     if goal is not None and not (isinstance(goal, list) and all(isinstance(g, str) for g in goal)):
@@ -189,34 +192,100 @@ def state_from_dict(data: Mapping[str, Any], domain: Domain | None = None) -> Sy
         elif [a.name for a in domain.actions] != kinds:
             raise StateError(f"the state's actions {kinds} differ from the run's {[a.name for a in domain.actions]}",
                              "give the run the same kinds (actions=[...]) or drop the key")
+    for key in costs_other:
+        _one_key(written, tuple(key.split()), f"costs {key!r}")
     facts = {parse_fact(f) for f in facts_raw}
     state = SymbolicState(
         objects=list(objects), facts=facts, push_costs=push_costs, goal=None if goal is None else list(goal),
         costs={tuple(k.split()): check_cost(k, c) for k, c in costs_other.items()}, domain=domain,
     )
-    return validate_state(state)
+    validate_state(state)
+    _check_no_on_cycle(state.facts)
+    return state
+
+
+def _one_key(written: dict[tuple[str, ...], str], key: tuple[str, ...], shown: str) -> None:
+    """Record a cost key; the same ground action named twice (``"o0 dir1"`` / ``"o0  dir1"``, or a
+    push in both ``push_costs`` and ``costs``) is a :class:`StateError`, not a silent merge."""
+    if key in written:
+        first = written[key]
+        where = (f"two keys of {shown.split()[0]} (spaced differently)" if first.split()[0] == shown.split()[0]
+                 else f"{shown} and {first}")
+        raise StateError(f"{where} give the cost of the same action ({' '.join(key)})",
+                         "give each action's cost once (a push's in push_costs as \"o0 dir1\")")
+    if key[:1] == ("push",) and shown.startswith("costs "):
+        raise StateError(f"{shown}: the push's cost belongs in push_costs (costs holds other kinds' actions)",
+                         f"write it as \"push_costs\": {{\"{' '.join(key[1:])}\": ...}}")
+    written[key] = shown
+
+
+def _check_no_on_cycle(facts: Iterable[tuple[str, ...]]) -> None:
+    """A :class:`StateError` naming the facts when ``on`` facts form a cycle ((on a b), (on b a)).
+
+    Checked for state files only: the state generator cannot make one (Sec. 4.4.1's areas are
+    antisymmetric), and the planners accept any fact set.
+    """
+    below: dict[str, list[str]] = {}
+    for fact in sorted(facts):
+        if fact[0] == "on" and len(fact) == 3:
+            below.setdefault(fact[1], []).append(fact[2])
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    for start in sorted(below):
+        if state.get(start):
+            continue
+        path, stack = [start], [iter(below.get(start, []))]
+        state[start] = 1
+        while stack:
+            nxt = next(stack[-1], None)
+            if nxt is None:
+                state[path.pop()] = 2
+                stack.pop()
+                continue
+            if state.get(nxt) == 1:
+                loop = path[path.index(nxt):] + [nxt]
+                shown = ", ".join(f"(on {a} {b})" for a, b in zip(loop, loop[1:]))
+                raise StateError(f"the facts {shown} form a cycle: an object would stand on itself",
+                                 "drop the fact that is wrong: each stack has a bottom object")
+            if not state.get(nxt):
+                state[nxt] = 1
+                path.append(nxt)
+                stack.append(iter(below.get(nxt, [])))
+
+
+def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """``json.loads`` hook: a key given twice in one JSON object is an error, not "the last wins"."""
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise StateError(f"key {key!r} is given twice in one JSON object",
+                             "give each key once (JSON keeps only the last, silently)")
+        out[key] = value
+    return out
 
 
 def load_state(path: str | Path, domain: Domain | None = None) -> SymbolicState:
     """Read a ``tcf-plan`` state file; a :class:`StateFileError` names the file, the key and the fix."""
     path = Path(path)
-    try:
-        text = path.read_text()
+    try:  # size-capped, strict UTF-8 (tcf.files)
+        text = read_text_capped(path, limit=STATE_FILE_MAX_BYTES, what="state file", error=StateFileError)
     except FileNotFoundError:
         raise StateFileError(
             f"state file {str(path)!r} not found", "give an existing JSON file with state=PATH"
         ) from None
-    except OSError as exc:
-        raise StateFileError(
-            f"cannot read state file {str(path)!r}: {exc.strerror or exc}", "check the path and permissions"
-        ) from None
     try:
-        data = json.loads(text)
+        data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
     except json.JSONDecodeError as exc:
         raise StateFileError(
             f"state file {str(path)!r} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
             "fix the JSON syntax (see the format in tcf/planning/state.py)",
         ) from None
+    except RecursionError:
+        raise StateFileError(
+            f"state file {str(path)!r} is nested too deeply for a state (over ~1000 levels of [ or {{)",
+            "a state is one object of lists and strings (see the format in tcf/planning/state.py)",
+        ) from None
+    except StateError as exc:  # a key given twice
+        raise StateFileError(f"state file {str(path)!r}: {exc.message}", exc.fix) from None
     try:
         return state_from_dict(data, domain)
     except StateError as exc:

@@ -30,6 +30,7 @@ from omegaconf.errors import (
 )
 
 from tcf.errors import SceneError
+from tcf.files import SCENE_FILE_MAX_BYTES, load_yaml_bounded, read_text_capped
 from tcf.scenes.clutter import generate_clutter
 from tcf.scenes.packed import generate_packed
 from tcf.scenes.geometry import Footprint, convex_hull_2d, footprint, margin_inside_rect, mesh_extent, penetration
@@ -239,15 +240,17 @@ def _read_yaml(path: Path) -> tuple[dict, str]:
             f"scene file not found: {path}",
             fix="check the path (relative paths are resolved against the working directory)",
         )
+    try:  # size-capped and strict UTF-8 (tcf.files): /dev/zero or a binary file is one error line
+        text = read_text_capped(path, limit=SCENE_FILE_MAX_BYTES, what="scene file", error=SceneError)
+    except FileNotFoundError as exc:
+        raise SceneError(f"scene file not found: {path}", fix="check the path") from exc
     try:
-        text = path.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
+        data = load_yaml_bounded(text)  # aliases bounded: a "billion laughs" file is refused, not expanded
+    except ValueError as exc:
         raise SceneError(
-            f"cannot read scene file {path}: {exc.__class__.__name__}: {exc}",
-            fix=f"make {path} a readable UTF-8 YAML file",
-        ) from exc
-    try:
-        data = yaml.safe_load(text)
+            f"scene file {path} is refused: {exc}",
+            fix=f"write the objects of {path} out without anchors/aliases (&name / *name), or with fewer",
+        ) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

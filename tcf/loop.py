@@ -50,6 +50,7 @@ from tcf.faults import FaultInjector
 from tcf.interfaces.strategy import FEASIBLE, Decision, DecisionProblem
 from tcf.pipeline import make_world, perceive_state, write_capture, write_resolved
 from tcf.registry import to_dataclass
+from tcf.signals import Terminated, received
 from tcf.timeouts import deadline
 from tcf.trace import EpisodeTrace, iteration_line, object_record, state_record, write_json_atomic
 
@@ -111,6 +112,9 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
                 # Said with the whole episode's limit and time, not the part left to this iteration.
                 whole = TimeLimitError("episode", lcfg.episode_time_limit, exc.key, time.perf_counter() - t_start)
                 record["status"], record["error"] = "time_limit", whole.one_line()
+            except Terminated as exc:  # SIGTERM / SIGHUP (tcf.signals): the iteration is recorded as cut
+                record["status"], record["error"] = "terminated", str(exc)
+                raise
             finally:  # a failing iteration still leaves what it got to in the trace
                 if faults is not None:
                     record["faults"] = faults.events_of(it)
@@ -129,8 +133,14 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
                 summary.stop_reason = "no_feasible_action"
                 break
     except BaseException as exc:
-        summary.stop_reason = f"error: {type(exc).__name__}: {exc}"
-        raise
+        stopped = exc if isinstance(exc, Terminated) else received()  # a signal can surface as an ImportError
+        if stopped is None:
+            summary.stop_reason = f"error: {type(exc).__name__}: {exc}"
+            raise
+        summary.stop_reason, summary.stop_detail = "terminated", stopped.name
+        if stopped is exc:
+            raise
+        raise stopped from exc
     finally:
         summary.read_final_places(world.robot)
         summary.times["total"] = time.perf_counter() - t_start
@@ -231,7 +241,7 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     t0 = time.perf_counter()
     inside = np.asarray(obj.top_centroid, float) - 0.01 * np.asarray(obj.normal, float)
     record["action"] = action.pddl
-    summary.actions[action.kind] = summary.actions.get(action.kind, 0) + 1
+    summary.add_action(action.kind, ep.executor.kinds.of(action).removes)
     try:
         outcome: Outcome = ep.executor.execute(action, decision.reachability, inside)
     except PhysicsError as exc:

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from tcf.domain import ActionSchema, Fact
+from tcf.domain import GOAL_PREDICATE, ActionSchema, Fact
 from tcf.pose import Pose
 
 if TYPE_CHECKING:  # only for annotations: these import the kinds back
@@ -97,6 +97,11 @@ class ActionKind(ABC):
     def name(self) -> str:
         """The kind's name: its schema's action name."""
         return self.schema.name
+
+    @property
+    def removes(self) -> bool:
+        """True for a kind that takes its object off the table (a grasp: its schema adds ``(removed ?o)``)."""
+        return any(a.predicate == GOAL_PREDICATE and a.args[:1] == self.schema.param_names[:1] for a in self.schema.adds)
 
     @abstractmethod
     def generate(self, ws: Workspace) -> KindOutput:

@@ -60,7 +60,8 @@ class EpisodeSummary:
         run_dir: the output folder.
 
     ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
-    stop rules), ``objects_removed``, ``actions`` (total), ``grasps``, ``pushes``,
+    stop rules), ``objects_removed``, ``actions`` (total), ``grasps`` (actions of the kinds that
+    take their object off the table, ``removing_kinds``), ``pushes`` (the other actions),
     ``grasp_success_rate`` (grasps that put their object in the bin / grasp attempts; None
     without grasps), ``action_efficiency`` (objects removed / actions; None without actions),
     ``backtracks``, ``replans``, ``objects_lost`` (fell off the table + out of reach).
@@ -77,6 +78,8 @@ class EpisodeSummary:
     out_of_reach: int = 0
     iterations: int = 0
     actions: dict[str, int] = field(default_factory=lambda: {"grasp": 0, "push": 0})
+    # The kinds that take their object off the table (grasp, grasp_turned, ...): their actions are grasps.
+    removing_kinds: list[str] = field(default_factory=lambda: ["grasp"])
     grasps_in_bin: int = 0
     backtracks: int = 0
     replans: int = 0
@@ -101,6 +104,17 @@ class EpisodeSummary:
         self.dropped += len(decision.dropped)
         self.out_of_reach = sum(1 for why in decision.drop_reasons.values() if "unreachable" in why)
 
+    def add_action(self, kind: str, removes: bool) -> None:
+        """Count one executed action of ``kind``; ``removes``: the kind takes its object off the table (a grasp)."""
+        self.actions[kind] = self.actions.get(kind, 0) + 1
+        if removes and kind not in self.removing_kinds:
+            self.removing_kinds.append(kind)
+
+    @property
+    def grasps(self) -> int:
+        """Actions of the kinds that take their object off the table."""
+        return sum(n for k, n in self.actions.items() if k in self.removing_kinds)
+
     def add_outcome(self, outcome: Outcome) -> None:
         """Count an executed action's outcome: its simulated seconds, a grasp that reached the bin."""
         self.sim_times["execution"] += outcome.sim_time
@@ -124,13 +138,14 @@ class EpisodeSummary:
         """The episode's result for the log, e.g. ``cleared, 4/5 objects in the bin, 1 lost, ...``."""
         return (f"{'cleared' if self.cleared else 'NOT cleared'}, {self.objects_removed}/{self.objects_initial} objects "
                 f"in the bin, {len(self.objects_lost)} lost, {self.iterations} iterations, "
-                f"{self.actions.get('grasp', 0)} grasps, {self.actions.get('push', 0)} pushes, {self.backtracks} "
+                f"{self.grasps} grasps, {sum(self.actions.values()) - self.grasps} other actions, {self.backtracks} "
                 f"backtracks, {self.times['total']:.1f} s ({self.stop_reason})")
 
     def metrics(self) -> dict[str, Any]:
         """The per-episode metrics of the README (see the class docstring), keyed as :data:`METRICS`."""
-        grasps, pushes = self.actions.get("grasp", 0), self.actions.get("push", 0)
         total = sum(self.actions.values())  # every kind's actions (a plugin's too)
+        grasps = self.grasps
+        pushes = total - grasps  # the actions that move an object on the table
         return {
             "completion": bool(self.objects_initial > 0 and self.objects_removed == self.objects_initial),
             "objects_removed": self.objects_removed,

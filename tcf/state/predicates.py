@@ -271,7 +271,7 @@ def build_workspace(
     return ws
 
 
-def _open_gripper_blockers(ws: Workspace, a: int, pose: Pose) -> list[int]:
+def open_gripper_blockers(ws: Workspace, a: int, pose: Pose) -> list[int]:
     """Every object (A's supports aside) closer than the grasp clearance to the open gripper at ``pose``."""
     distance = ws.checker.distance
     clearance = ws.cfg.grasp_clearance - DIST_TOL
@@ -302,7 +302,7 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
         return []
     raised = []
     for a, obj in enumerate(ws.objects):
-        blockers = _open_gripper_blockers(ws, a, ws.grasps[a])
+        blockers = open_gripper_blockers(ws, a, ws.grasps[a])
         if not blockers:
             continue
         floor = max(float(ws.objects[b].top_height) for b in blockers) + cfg.grasp_clearance
@@ -310,7 +310,7 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
         pose = grasp_pose(obj, ws.table, cfg, support)
         tip = pose.translation + cfg.gripper.closing_point_to_tip * pose.rotation[:, 2]
         hold = obj.top_level(ws.table) - float(ws.table.signed_distance(tip[None])[0])
-        if hold >= cfg.raised_grasp_min_hold and not _open_gripper_blockers(ws, a, pose):
+        if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose):
             ws.grasps[a] = pose
             raised.append(a)
     return raised

@@ -28,7 +28,8 @@ Dying workers: with ``bench.isolate=true`` (the default) the episode runs in a c
 (:mod:`tcf.bench.isolated`); when that process dies (a segfault, ``os.abort()``, an out-of-memory
 kill; ``faults.abort_at_iteration`` is the test fault) the job fails with the signal as its
 reason and the sweep goes on, on every launcher. ``clearing_job.json`` records where the job
-ran (``worker``: host, pid, Ray node id, SLURM job id) and the job's JSON line has it too.
+ran (``worker``: host, pid, Ray node id, SLURM job id; the job's JSON line has it too) and what
+the episode's process used (``resources``: ``wall_s``, ``cpu_s``, ``peak_rss_mb``).
 
 Failed episodes: a job that raises (a time limit such as ``sensor.render_timeout``, a backend
 error, a bad scene) still writes ``summary.json`` (``stop_reason`` ``error: ...``) and a
@@ -227,8 +228,9 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
             if previous.get("params") == params and not previous.get("error"):
                 log.info("clearing: %s already finished (bench.resume=true): not rerun", run_dir)
                 return _job_output(previous, skipped=True)
+        resources: dict[str, float] = {}
         if bcfg.isolate:
-            summary = run_episode_isolated(episode_cfg, run_dir)
+            summary, resources = run_episode_isolated(episode_cfg, run_dir)
         else:
             summary = run_episode_recorded(episode_cfg, run_dir).to_dict()
     except Exception as exc:
@@ -242,7 +244,8 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     record = {"params": params, "scene": _scene_name(run_dir), "summary": summary,
               "iterations": _iteration_times(run_dir / "trace.json"),
               "target_object": bcfg.target_object,
-              "actions_to_target": actions_to_target(run_dir / "trace.json", bcfg.target_object), "worker": worker}
+              "actions_to_target": actions_to_target(run_dir / "trace.json", bcfg.target_object), "worker": worker,
+              "resources": resources}
     write_json_atomic(job_path, record)
     done = len(list(run_dir.parent.glob(f"*/{JOB_FILE}")))
     log.info("clearing: job finished (%d finished in %s)", done, run_dir.parent)
@@ -305,18 +308,21 @@ def row_of(record: dict[str, Any], job_dir: Path) -> dict[str, Any]:
     return row
 
 
-def collect(sweep_dir: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """(rows, their records) of every finished clearing job under ``sweep_dir``."""
-    rows, records = [], []
+def job_records(sweep_dir: Path) -> list[tuple[Path, dict[str, Any]]]:
+    """(job folder, ``clearing_job.json``) of every finished clearing job under ``sweep_dir``, by path."""
+    out = []
     for path in sorted(Path(sweep_dir).rglob(JOB_FILE)):
         try:
-            record = json.loads(path.read_text())
+            out.append((path.parent, json.loads(path.read_text())))
         except (OSError, ValueError) as exc:
             log.warning("skipping %s: %s", path, exc)
-            continue
-        rows.append(row_of(record, path.parent))
-        records.append(record)
-    return rows, records
+    return out
+
+
+def collect(sweep_dir: Path) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """(rows, their records) of every finished clearing job under ``sweep_dir``."""
+    pairs = job_records(sweep_dir)
+    return [row_of(record, folder) for folder, record in pairs], [record for _, record in pairs]
 
 
 def mean_std(values: Sequence[float]) -> tuple[float, float]:

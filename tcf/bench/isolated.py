@@ -26,6 +26,7 @@ import signal
 import socket
 import subprocess
 import sys
+import time
 import traceback
 from pathlib import Path
 from typing import Any
@@ -55,10 +56,13 @@ def worker_identity() -> dict[str, Any]:
     ray = sys.modules.get("ray")
     if ray is not None and ray.is_initialized():
         out["ray_node_id"] = ray.get_runtime_context().get_node_id()
-    for key, env in (("slurm_job_id", "SLURM_JOB_ID"), ("slurm_array_task_id", "SLURM_ARRAY_TASK_ID"),
-                     ("submitit_job_id", "SUBMITIT_JOB_ID")):
+    for key, env in (("slurm_job_id", "SLURM_JOB_ID"), ("slurm_array_task_id", "SLURM_ARRAY_TASK_ID")):
         if os.environ.get(env):
             out[key] = os.environ[env]
+    if os.environ.get("SUBMITIT_EXECUTOR"):  # a submitit job (local or slurm)
+        import submitit
+
+        out["submitit_job_id"] = str(submitit.JobEnvironment().job_id)
     return out
 
 
@@ -115,8 +119,11 @@ def _rebuild(payload: dict[str, Any]) -> BaseException:
     return exc
 
 
-def run_episode_isolated(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Run :func:`tcf.cli.run.run_episode_recorded` on ``cfg`` in a child process; its summary as a dict.
+def run_episode_isolated(cfg: DictConfig, run_dir: Path) -> tuple[dict[str, Any], dict[str, float]]:
+    """Run :func:`tcf.cli.run.run_episode_recorded` on ``cfg`` in a child process.
+
+    Returns ``summary.json``'s content and what the process used: ``wall_s``, ``cpu_s`` (user +
+    system seconds of the process and its threads: the cost on one core) and ``peak_rss_mb``.
 
     Raises:
         EpisodeProcessDied: the child was killed by a signal or exited without a result.
@@ -132,9 +139,11 @@ def run_episode_isolated(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     with input_path.open("wb") as fh:
         pickle.dump({"cfg": episode, "logging": _logging_config()}, fh)
     cmd = [sys.executable, "-m", "tcf.bench.isolated", str(run_dir)]
+    t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, cwd=_start_dir())
     try:
-        code = proc.wait()
+        _, status, usage = os.wait4(proc.pid, 0)  # the child's CPU time and peak memory with its exit status
+        code = proc.returncode = os.waitstatus_to_exitcode(status)
     except BaseException:  # Ctrl-C, a time limit, SIGTERM turned into an exception: stop the child too
         proc.terminate()
         try:
@@ -144,8 +153,10 @@ def run_episode_isolated(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         raise
     finally:
         input_path.unlink(missing_ok=True)
+    resources = {"wall_s": round(time.perf_counter() - t0, 3), "cpu_s": round(usage.ru_utime + usage.ru_stime, 3),
+                 "peak_rss_mb": round(usage.ru_maxrss / 1024, 1)}
     if code == 0:
-        return json.loads((run_dir / "summary.json").read_text())
+        return json.loads((run_dir / "summary.json").read_text()), resources
     if code == ERROR_EXIT and error_path.is_file():
         try:
             with error_path.open("rb") as fh:

@@ -1,4 +1,5 @@
-"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``, ``segmentation``).
+"""``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``, ``segmentation``,
+``throughput``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -28,6 +29,7 @@ BENCHES = {
     "clearing": "tcf.bench.clearing:ClearingBenchConfig",
     "soak": "tcf.bench.soak:SoakBenchConfig",
     "segmentation": "tcf.bench.segmentation:SegmentationBenchConfig",
+    "throughput": "tcf.bench.throughput:ThroughputBenchConfig",
 }
 
 

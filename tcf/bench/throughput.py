@@ -1,0 +1,116 @@
+"""``tcf-bench bench=throughput bench.sweep=DIR``: what a clearing sweep costs per episode, to size a cluster.
+
+It reads the finished episodes of a ``bench=clearing`` sweep folder (their ``clearing_job.json``
+``resources``, measured on the episode's own process, ``bench.isolate=true``) and reports per
+scene size: episodes, median and mean CPU seconds (user + system of the episode's process, the
+cost on one core, start-up included), median wall-clock seconds, peak memory, and **episodes
+per hour per core** (3600 / median CPU seconds). Episodes that raised are left out (their cost
+says nothing about a normal one); episodes cut by a time limit are counted (they cost it).
+
+Then the plan for a sweep of ``bench.plan_episodes_per_size`` episodes at each of
+``bench.plan_sizes`` (default: the density experiment, 5 sizes x 120 = 600 episodes): the mean
+CPU seconds per episode as a straight line in the object count through the measured sizes
+(sizes outside them are extrapolated, and said so), the total core-hours, and the wall-clock on
+each of ``bench.cores`` cores, one episode per core at a time, longest first (list scheduling:
+the last episodes keep a few cores busy while the others are done).
+
+Measure on the machines the sweep will run on: CPU seconds are per core of *this* machine.
+"""
+
+from __future__ import annotations
+
+import heapq
+import statistics
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional
+
+from omegaconf import DictConfig
+
+from tcf.bench.clearing import job_records
+from tcf.bench.common import format_table
+from tcf.errors import ConfigError
+
+
+@dataclass
+class ThroughputBenchConfig:
+    """The sweep folder to measure, and the sweep to plan."""
+
+    name: str = "throughput"
+    sweep: Optional[str] = None  # a bench=clearing sweep folder (hydra.sweep.dir of a tcf-bench -m run)
+    plan_sizes: list[int] = field(default_factory=lambda: [3, 5, 7, 9, 12])  # experiment=density's sizes
+    plan_episodes_per_size: int = 120  # density: 2 scene sets x 2 strategies x 30 seeds
+    cores: list[int] = field(default_factory=lambda: [2, 16, 128])
+
+
+def episode_costs(sweep_dir: Path) -> dict[int, list[dict[str, float]]]:
+    """Per object count, the ``resources`` of every episode of the sweep that did not raise."""
+    out: dict[int, list[dict[str, float]]] = {}
+    for _, rec in job_records(sweep_dir):
+        res = rec.get("resources") or {}
+        if rec.get("error") or "cpu_s" not in res:
+            continue
+        out.setdefault(int(rec["summary"]["objects_initial"]), []).append(res)
+    return dict(sorted(out.items()))
+
+
+def linear_model(points: dict[int, float]) -> tuple[float, float]:
+    """(a, b) of mean CPU seconds = a + b * objects, least squares over the measured sizes (through 0 for one size)."""
+    if len(points) == 1:
+        (n, cost), = points.items()
+        return 0.0, cost / n
+    xs, ys = list(points), list(points.values())
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    return my - b * mx, b
+
+
+def makespan(costs: list[float], cores: int) -> float:
+    """Seconds until ``costs`` (one job per core at a time) are done on ``cores`` cores, longest first."""
+    loads = [0.0] * max(1, min(cores, len(costs)))
+    heapq.heapify(loads)
+    for c in sorted(costs, reverse=True):
+        heapq.heappush(loads, heapq.heappop(loads) + c)
+    return max(loads) if costs else 0.0
+
+
+def run(cfg: DictConfig, bcfg: ThroughputBenchConfig) -> dict[str, Any]:
+    """Measure the sweep folder and plan the configured sweep."""
+    if not bcfg.sweep:
+        raise ConfigError("bench=throughput needs the sweep folder to measure",
+                          "run a clearing sweep first (tcf-bench -m bench=clearing ... hydra.sweep.dir=DIR), "
+                          "then give bench.sweep=DIR")
+    sweep_dir = Path(bcfg.sweep).expanduser()
+    if not sweep_dir.is_dir():
+        raise ConfigError(f"sweep folder {sweep_dir} does not exist", "give bench.sweep=the hydra.sweep.dir of a clearing sweep")
+    costs = episode_costs(sweep_dir)
+    if not costs:
+        raise ConfigError(f"no measured episode under {sweep_dir} (clearing_job.json with resources.cpu_s)",
+                          "rerun the sweep with bench.isolate=true (the default), which measures each episode")
+    sizes = []
+    for n, res in costs.items():
+        cpu = [r["cpu_s"] for r in res]
+        sizes.append({"objects": n, "episodes": len(res), "cpu_s_median": round(statistics.median(cpu), 1),
+                      "cpu_s_mean": round(statistics.fmean(cpu), 1),
+                      "wall_s_median": round(statistics.median(r["wall_s"] for r in res), 1),
+                      "peak_rss_mb_max": round(max(r.get("peak_rss_mb", 0.0) for r in res), 0),
+                      "episodes_per_hour_per_core": round(3600.0 / statistics.median(cpu), 1)})
+    a, b = linear_model({s["objects"]: s["cpu_s_mean"] for s in sizes})
+    measured = {s["objects"] for s in sizes}
+    plan_costs = {n: max(1.0, a + b * n) for n in bcfg.plan_sizes}
+    jobs = [plan_costs[n] for n in bcfg.plan_sizes for _ in range(bcfg.plan_episodes_per_size)]
+    plan = {"episodes": len(jobs), "sizes": bcfg.plan_sizes, "episodes_per_size": bcfg.plan_episodes_per_size,
+            "model": {"a": round(a, 2), "b": round(b, 2), "cpu_s_per_episode": {n: round(c, 1) for n, c in plan_costs.items()},
+                      "extrapolated": sorted(n for n in bcfg.plan_sizes if n < min(measured) or n > max(measured))},
+            "core_hours": round(sum(jobs) / 3600.0, 2),
+            "wall_hours": {c: round(makespan(jobs, c) / 3600.0, 2) for c in bcfg.cores}}
+    table = format_table(["objects", "episodes", "cpu s (median)", "cpu s (mean)", "wall s (median)", "peak MB",
+                          "episodes/h/core"],
+                         [[s["objects"], s["episodes"], s["cpu_s_median"], s["cpu_s_mean"], s["wall_s_median"],
+                           s["peak_rss_mb_max"], s["episodes_per_hour_per_core"]] for s in sizes])
+    table += (f"\n\nplan: {len(jobs)} episodes ({bcfg.plan_episodes_per_size} at each of {bcfg.plan_sizes} objects; "
+              f"cpu s = {a:.1f} + {b:.1f} x objects"
+              + (f", extrapolated at {plan['model']['extrapolated']}" if plan["model"]["extrapolated"] else "")
+              + f"): {plan['core_hours']} core-hours; wall-clock "
+              + ", ".join(f"{h} h on {c} cores" for c, h in plan["wall_hours"].items()))
+    return {"table": table, "figures": {"sweep": str(sweep_dir), "sizes": sizes, "plan": plan}}

@@ -235,3 +235,14 @@ def test_ray_preset_leaves_the_object_store_to_a_running_cluster(tcf_cli) -> Non
     assert local.returncode == 0 and cluster.returncode == 0, local.stderr + cluster.stderr
     assert "object_store_memory: 78643200" in local.stdout and "object_store_memory: null" in cluster.stdout
     assert "deprecated" not in local.stderr + cluster.stderr
+
+
+def test_a_bad_override_of_one_job_stops_the_sweep_before_any_job_runs(tcf_cli, tmp_path: Path) -> None:
+    # Hydra's sweeper composes every job's config before it launches any (on every launcher): a
+    # typo in one value is one line naming it, and no episode ran for nothing.
+    sweep = tmp_path / "bad"
+    out = tcf_cli("tcf-bench", "-m", *TINY, "seed=0,1", "loop.max_iterations=1,abc", f"hydra.sweep.dir={sweep}")
+    assert out.returncode == 1
+    errors = [line for line in out.stderr.splitlines() if line.startswith("tcf-bench: error:")]
+    assert errors == [errors[0]] and "bad override 'loop.max_iterations=abc'" in errors[0] and "fix:" in errors[0]
+    assert not list(sweep.glob("*/clearing_job.json"))

@@ -127,11 +127,14 @@ def _read_filestorage(path: Path) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for key in root.keys():
             node = root.getNode(key)
-            mat = node.mat()
-            if mat is not None:
-                out[key] = np.asarray(mat, float).reshape(-1).tolist()
+            if node.isMap():  # an !!opencv-matrix (other maps are not intrinsics)
+                mat = node.mat()
+                if mat is not None:
+                    out[key] = np.asarray(mat, float).reshape(-1).tolist()
             elif node.isReal() or node.isInt():
                 out[key] = node.real()
+            elif node.isSeq():
+                out[key] = [node.at(i).real() for i in range(node.size())]
         return out
     finally:
         fs.release()

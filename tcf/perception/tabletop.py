@@ -326,13 +326,32 @@ def _choose_table(qualified: list[_Candidate], cfg: PerceptionConfig) -> _Candid
     return next(c for c in pool if objects_above(c) == best)  # ties: the larger plane (candidates come largest first)
 
 
+def _cut_off(band_xyz: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
+             cfg: PerceptionConfig) -> int:
+    """Points above the table but outside its hull (within ``warn_discard_margin``, m) that belong to a cluster
+    (open3d DBSCAN, 1.5 cm) with points inside it: objects cut by the hull's edge. A robot or a person beside
+    the table touches no object inside and is not counted."""
+    import open3d as o3d
+
+    outside = ~in_prism
+    near = np.zeros(len(uv_band), dtype=bool)
+    near[outside] = points_in_convex_polygon(uv_band[outside], hull, cfg.warn_discard_margin)
+    if near.sum() < cfg.min_object_points or not in_prism.any():
+        return 0
+    edge = in_prism & ~points_in_convex_polygon(uv_band, hull, -cfg.warn_discard_margin)  # inside, near the edge
+    close = near | edge
+    pts = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.ascontiguousarray(band_xyz[close])))
+    ids = np.asarray(pts.cluster_dbscan(eps=0.015, min_points=1))
+    return int(np.isin(ids[near[close]], np.unique(ids[edge[close]])).sum())
+
+
 #: The codes of :attr:`Tabletop.warnings`.
 WARNINGS = ("small_table", "discarded_above", "farthest_plane")
 
 
 def _warnings(
     chosen: _Candidate, candidates: list[_Candidate], cfg: PerceptionConfig, valid: int, table_points: int,
-    uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
+    band_xyz: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
 ) -> list[dict[str, str]]:
     """The doubts about the chosen table (:data:`WARNINGS`), one line each."""
     fix = "crop the cloud to the table (input.crop=[...], input.max_depth=M)"
@@ -343,12 +362,11 @@ def _warnings(
             f"the table covers {100 * share:.1f}% of the {valid} valid points (< perception.warn_table_fraction="
             f"{cfg.warn_table_fraction:g}): is it the table? {fix}")})
     kept = int(in_prism.sum())
-    near = points_in_convex_polygon(uv_band[~in_prism], hull, cfg.warn_discard_margin)
-    discarded = int(near.sum())
+    discarded = _cut_off(band_xyz, uv_band, in_prism, hull, cfg)
     if discarded > kept and discarded >= cfg.min_object_points:
         out.append({"code": "discarded_above", "message": (
-            f"{discarded} points above the table lie outside its hull within {cfg.warn_discard_margin:g} m, more "
-            f"than the {kept} inside it: the table may have been found only in part; {fix}")})
+            f"{discarded} points of objects standing across the table's edge lie outside its hull, more than the "
+            f"{kept} kept above it: the table may have been found only in part; {fix}")})
     nearer = [c for c in candidates if c is not chosen and _nearer(c, chosen, cfg) and c.above >= cfg.min_object_points]
     if nearer:
         out.append({"code": "farthest_plane", "message": (
@@ -482,7 +500,7 @@ def extract_tabletop(
     band_rows = np.flatnonzero(in_band)
     uv_band = dot_rows(p[band_rows], basis) - basis @ origin
     in_prism = points_in_convex_polygon(uv_band, hull)
-    warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), uv_band, in_prism, hull)
+    warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), p[band_rows], uv_band, in_prism, hull)
 
     table_mask = np.zeros(len(pts), dtype=bool)
     table_mask[index[inlier_rows[on_table]]] = True

@@ -14,6 +14,10 @@ seed: 0
 hydra:
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  callbacks:
+    # single runs: the run folder must be writable; a `tcf` episode's must hold no other run (tcf/rundir.py)
+    tcf_run_dir_guard:
+      _target_: tcf.rundir.RunDirGuard
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}

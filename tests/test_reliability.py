@@ -101,3 +101,73 @@ def test_state_file_that_is_not_utf8(tmp_path, tcf_cli):
     out = tcf_cli("tcf-plan", f"state={path}", f"hydra.run.dir={tmp_path / 'run'}")
     assert_words(one_error_line(out, "tcf-plan"), "is not UTF-8 text: byte 0xe9 at offset 15 (line 1)",
                  "save the state file as UTF-8 text")
+
+
+# --- every stop leaves its record ----------------------------------------------------------------
+
+EPISODE_FAST = ("loop.images=false", "output.images=false", "output.cloud=false")
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP"])
+def test_stop_signal_mid_episode_leaves_trace_and_summary(signame, tmp_path):
+    """A real signal from outside (what `timeout`, scancel, docker stop send) mid-episode."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    run = tmp_path / "run"
+    proc = subprocess.Popen([str(Path(sys.executable).parent / "tcf"), *EPISODE_FAST, f"hydra.run.dir={run}"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    trace_path = run / "trace.json"
+    end = time.monotonic() + 240
+    while time.monotonic() < end and proc.poll() is None:  # wait for the first iteration on disk
+        if trace_path.is_file() and json.loads(trace_path.read_text() or "{}").get("iterations"):
+            break
+        time.sleep(0.2)
+    assert proc.poll() is None, "the episode ended before the test could signal it"
+    sig = getattr(signal, signame)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + sig, err
+    assert "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith(f"tcf: terminated by {signame}: trace.json and summary.json")
+    trace = json.loads(trace_path.read_text())
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["stop_reason"] == "terminated" and summary["stop_detail"] == signame
+    assert summary["iterations"] == len(trace["iterations"]) >= 2
+    assert trace["iterations"][-1]["status"] == "terminated"  # the running iteration, with what it got to
+    assert trace["meta"]["summary"]["stop_reason"] == "terminated"
+    assert json.loads(out.strip().splitlines()[-1])["stop_reason"] == "terminated"  # the result line too
+    for name in ("summary.json", "trace.json"):  # as every other output: 0644, not mkstemp's 0600
+        assert (run / name).stat().st_mode & 0o777 == 0o644
+
+
+def test_second_run_into_a_used_run_folder_is_refused(tmp_path, tcf_cli):
+    """The first run writes summary.json and trace.json; the second is refused before Hydra writes."""
+    run = tmp_path / "run"
+    scene = tmp_path / "one_box.yaml"
+    scene.write_text("name: one\ngenerator: fixed\nobjects:\n"
+                     "  - {name: a, shape: box, size: [0.05, 0.05, 0.05], position: [0.5, 0.0, 0.025]}\n")
+    first = tcf_cli("tcf", f"scene.file={scene}", "loop.max_iterations=1", *EPISODE_FAST, f"hydra.run.dir={run}")
+    assert first.returncode == 0, first.stderr
+    assert first.result["scene"] == str(scene)  # the file, not "default"
+    config_before = (run / ".hydra" / "config.yaml").read_text()
+    second = tcf_cli("tcf", "loop.max_iterations=1", "seed=7", *EPISODE_FAST, f"hydra.run.dir={run}")
+    line = one_error_line(second, "tcf")
+    assert_words(line, f"the run folder {run} holds another run (summary.json, trace.json, .tcf_run.json)",
+                 "give a fresh folder with hydra.run.dir=DIR")
+    assert second.returncode == 2
+    assert (run / ".hydra" / "config.yaml").read_text() == config_before  # nothing of the second run in it
+
+
+@pytest.mark.parametrize("prog", ["tcf", "tcf-plan"])
+def test_run_folder_that_cannot_be_created(prog, tmp_path, tcf_cli):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder\n")
+    args = ["loop.max_iterations=1"] if prog == "tcf" else [f"state={Path(__file__).parent / 'data' / 'thesis_fig_4_32_state.json'}"]
+    out = tcf_cli(prog, *args, f"hydra.run.dir={blocker / 'run'}")
+    assert_words(one_error_line(out, prog), f"cannot create the run folder {blocker / 'run'}: Not a directory",
+                 "give a writable folder with hydra.run.dir=DIR")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import logging
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ from typing import Any
 from omegaconf import DictConfig
 
 from tcf.app import emit_result, hydra_app, run_dir_of_job
+from tcf.signals import Terminated, stop_signals
 
 log = logging.getLogger("tcf")
 
@@ -28,9 +30,10 @@ log = logging.getLogger("tcf")
 def failed_summary(run_dir: Path, exc: BaseException) -> dict:
     """``summary.json`` of an episode that raised: the loop's own when it wrote one, else a new one.
 
-    The loop writes it (``stop_reason`` ``error: ...``) once the robot backend is up; an error
-    before that (the scene, the robot, the config) leaves none, so one is written here: every
-    episode of a sweep has a summary saying how it ended.
+    The loop writes it (``stop_reason`` ``error: ...``, or ``terminated`` for a stop signal)
+    once the robot backend is up; an error before that (the scene, the robot, the config)
+    leaves none, so one is written here: every episode of a sweep has a summary saying how it
+    ended.
     """
     from tcf.evaluation.episode import EpisodeSummary
     from tcf.trace import write_json_atomic
@@ -41,6 +44,8 @@ def failed_summary(run_dir: Path, exc: BaseException) -> dict:
     except (OSError, ValueError):
         pass
     summary = EpisodeSummary(stop_reason=f"error: {type(exc).__name__}: {exc}", run_dir=str(Path(run_dir).resolve()))
+    if isinstance(exc, Terminated):
+        summary.stop_reason, summary.stop_detail = "terminated", exc.name
     out = summary.to_dict()
     Path(run_dir).mkdir(parents=True, exist_ok=True)
     write_json_atomic(path, out)
@@ -55,26 +60,44 @@ def run_episode_recorded(cfg: DictConfig, run_dir: Path) -> Any:
     (Path(run_dir) / "summary.json").unlink(missing_ok=True)
     try:
         return run_episode(cfg, run_dir)
-    except Exception as exc:
+    except (Exception, Terminated) as exc:
         failed_summary(run_dir, exc)
         raise
 
 
-def episode_task(cfg: DictConfig) -> dict:
-    """Run one episode on the configured scene and print its summary."""
-    t_start = time.perf_counter()
-    run_dir = run_dir_of_job()
-    summary = run_episode_recorded(cfg, run_dir)
-    result = {
+def episode_result(cfg: DictConfig, summary: dict, run_dir: Path, seconds: float) -> dict:
+    """The result line of ``tcf``: the scene (its file as given for ``scene.file`` runs), the
+    backends, the summary without its times, the wall-clock ``seconds`` and ``run_dir``."""
+    scene_file = cfg.scene.get("file")
+    return {
         "command": "tcf",
-        "scene": cfg.scene.name,
-        "objects": summary.objects_initial,
+        "scene": str(scene_file) if scene_file else cfg.scene.name,
+        "objects": summary.get("objects_initial"),
         "robot": cfg.robot.name,
         "sensor": cfg.sensor.name,
-        **{k: v for k, v in summary.to_dict().items() if k not in ("run_dir", "times")},
-        "seconds": round(time.perf_counter() - t_start, 3),
+        **{k: v for k, v in summary.items() if k not in ("run_dir", "times")},
+        "seconds": round(seconds, 3),
         "run_dir": str(run_dir.resolve()),
     }
+
+
+def episode_task(cfg: DictConfig) -> dict:
+    """Run one episode on the configured scene and print its summary.
+
+    SIGTERM and SIGHUP end it as Ctrl-C does (:mod:`tcf.signals`): the trace with the running
+    iteration and ``summary.json`` (``stop_reason`` ``terminated``) are written, the result
+    line is printed, one stderr line says so, and the exit code is 128 + the signal number.
+    """
+    t_start = time.perf_counter()
+    run_dir = run_dir_of_job()
+    try:
+        with stop_signals():
+            summary = run_episode_recorded(cfg, run_dir).to_dict()
+    except Terminated as exc:
+        emit_result(episode_result(cfg, failed_summary(run_dir, exc), run_dir, time.perf_counter() - t_start))
+        sys.stderr.write(f"tcf: {exc}: trace.json and summary.json (stop_reason terminated) are in {run_dir}\n")
+        raise SystemExit(exc.exit_code) from None
+    result = episode_result(cfg, summary, run_dir, time.perf_counter() - t_start)
     log.info("wrote %s", run_dir)
     emit_result(result)
     return result

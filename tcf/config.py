@@ -59,6 +59,11 @@ class LoopConfig:
     release_time: float = 0.7  # simulated time for a released object to fall into the bin (s)
     shake: float = 0.6  # wrist tilt (rad) to free an object that stays wedged between the open fingers; 0: off
     release_retries: int = 1  # after releasing, close to check the hand is empty; re-squeeze/open/tilt this often
+    # Rule: release low over the lowest spot of the pile seen in the capture; blocks dropped at the bin's
+    # centre stacked to a tower the next drop knocked over (packed, 9 blocks: 20 of 54 lost).
+    # false: the thesis's drop, drop_height above the bin's centre.
+    release_over_pile: bool = True
+    release_clearance: float = 0.02  # the released object's bottom this far above the pile (m)
     # The physical pre-checks (tcf.decision.checks) reject an action like an unreachable one (Sec. 3.5),
     # in this order, each on the actions whose kind names it (ActionKind.checks()); their parameters follow.
     checks: list[str] = field(default_factory=lambda: ["grasp_width", "grip_depth", "tipping", "table_edge"])
@@ -98,6 +103,9 @@ class LoopConfig:
                               f"({self.grasp_width_margin} m), loop.min_grip_depth ({self.min_grip_depth} m) and "
                               f"loop.table_edge_margin ({self.table_edge_margin} m) must not be negative",
                               "give e.g. loop.push_tipping_friction=0.5, loop.grasp_width_margin=0.004, loop.min_grip_depth=0.01 (0: off)")
+        if not self.release_clearance >= 0:
+            raise ConfigError(f"loop.release_clearance must be >= 0 (m), got {self.release_clearance}",
+                              "give e.g. loop.release_clearance=0.02")
         from tcf.decision.checks import check_classes
         from tcf.decision.last_resorts import build_last_resorts
 

@@ -53,6 +53,8 @@ class ExecutionParams:
     release_time: float = 0.7  # simulated time to let a released object fall (s)
     shake: float = 0.6  # wrist tilt when an object stays in the hand after releasing (rad); 0: none
     release_retries: int = 1  # re-squeeze / open / tilt cycles when it does; 0: no check
+    release_over_pile: bool = True  # release low over the pile's lowest spot seen (tcf.bin_drop); false: the thesis's drop
+    release_clearance: float = 0.02  # ... with the object's bottom this far above the pile (m)
 
 
 @dataclass
@@ -112,6 +114,14 @@ class Executor:
         self.kinds = kinds or thesis_kinds()
         self._drop_q: np.ndarray | None = None
         self._action = ""
+        self._bin_points = np.zeros((0, 3))
+        self._objects: dict[str, Any] = {}
+
+    def observe(self, bin_points: np.ndarray, objects: list[Any]) -> None:
+        """This iteration's capture: the points over the bin (N, 3; world, m) and the perceived objects
+        (:class:`tcf.objects.ObjectModel`), for :meth:`release_configurations`."""
+        self._bin_points = np.asarray(bin_points, float).reshape(-1, 3)
+        self._objects = {o.name: o for o in objects}
 
     # -- motions --------------------------------------------------------------------------
     def move(self, name: str, waypoints: list[np.ndarray], speed: float, log_to: list[dict[str, Any]]) -> None:
@@ -156,6 +166,46 @@ class Executor:
             f"no IK solution for the drop pose {target.round(3).tolist()} m above the bin: {reasons[0]}",
             "move the bin (scene.bin.center) within the arm's reach or lower loop.drop_height",
         )
+
+    def release_configurations(self, action: Action) -> tuple[np.ndarray, np.ndarray | None]:
+        """Joints (rad) to carry a grasped object to and to release it at: (above, low).
+
+        With ``release_over_pile`` and a capture of the bin (:meth:`observe`): ``above`` is
+        ``drop_height`` over the rim at the pile's lowest spot for the object (:func:`tcf.bin_drop.drop_spot`),
+        the wrist turned so the object's long side lies along the bin's, ``low`` the same pose
+        lowered until the object's bottom (or the fingertips) is ``release_clearance`` above the
+        pile. Otherwise (or when neither turn has an IK solution) the thesis's drop
+        (:meth:`drop_configuration`) and None.
+        """
+        from tcf.bin_drop import drop_spot
+
+        obj = self._objects.get(action.obj)
+        grasp = dict(action.waypoints).get("grasp")
+        if not self.params.release_over_pile or obj is None or grasp is None or not len(self._bin_points):
+            return self.drop_configuration(), None
+        b = self.robot.scene.bin  # type: ignore[union-attr]
+        length, width = float(obj.box_dims[0]), float(obj.box_dims[1])
+        spot = drop_spot(b, self._bin_points, max(length, width), min(length, width))
+        hull = np.asarray(obj.hull_vertices, float)
+        below = max(float(grasp.translation[2] - hull[:, 2].min()), float(self.robot.arm.gripper.closing_point_to_tip))
+        low_z = spot.pile_top + self.params.release_clearance + below
+        high_z = b.rim_height + self.params.drop_height
+        # The object's long side in the tool frame, turned to the bin's long side at the drop.
+        long_tool = np.asarray(grasp.rotation, float).T @ np.asarray(obj.directions[0], float)
+        v = DOWN @ long_tool
+        base = spot.long_axis_yaw - float(np.arctan2(v[1], v[0]))
+        for yaw in (base, base + np.pi):
+            c, s = np.cos(yaw), np.sin(yaw)
+            rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ DOWN
+            above = Pose(rot, np.array([*spot.xy, max(high_z, low_z)]), "world", "tool")
+            low = Pose(rot, np.array([*spot.xy, min(high_z, low_z)]), "world", "tool")
+            res = self.reachability.check(Action("bin", [("drop_above", above), ("drop", low)], kind="drop"),
+                                          self.robot.arm.home)
+            if res.feasible:
+                _, q = self.by_label(res)
+                return q["drop_above"], q["drop"]
+        log.info("release: no IK solution over the bin's lowest spot %s; the thesis's drop instead", spot.xy.round(3))
+        return self.drop_configuration(), None
 
     @staticmethod
     def by_label(reach: ReachabilityResult) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:

@@ -238,6 +238,8 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
 
     action = decision.action
     obj = next(o for o in perception.objects if o.name == action.obj)
+    cloud = capture.cloud.xyz
+    ep.executor.observe(cloud[over_bin(cloud)], perception.objects)  # where a grasped object is released
     t0 = time.perf_counter()
     inside = np.asarray(obj.top_centroid, float) - 0.01 * np.asarray(obj.normal, float)
     record["action"] = action.pddl

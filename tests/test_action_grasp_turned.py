@@ -108,3 +108,8 @@ def test_episode_uses_the_turned_grasp(tcf_cli, tmp_path) -> None:
     m = summary["metrics"]
     assert m["grasps"] == summary["actions"].get("grasp", 0) + summary["actions"]["grasp_turned"]
     assert m["grasp_success_rate"] is not None and m["grasp_success_rate"] <= 1.0
+    # Released low over the pile (loop.release_over_pile), not from the carry height.
+    trace = json.loads((run / "trace.json").read_text())
+    segments = [[s["segment"] for s in it["outcome"]["trajectories"]] for it in trace["iterations"]
+                if it.get("outcome") and it["outcome"]["kind"].startswith("grasp")]
+    assert segments and all("lower" in s and "raise" in s for s in segments)

@@ -11,6 +11,7 @@ loop:
   min_grip_depth: 0.01
   table_edge_margin: 0.04
   last_resorts: [shove, tipping]
+  release_over_pile: true
 state:
   raised_grasp_min_hold: 0.015
   min_push_steps: 1

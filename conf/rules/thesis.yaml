@@ -12,6 +12,7 @@ loop:
   min_grip_depth: 0           # no grip-depth pre-check (0: off)
   table_edge_margin: 0        # no table-edge pre-check (0: off)
   last_resorts: []            # no last resorts: no shove or tipping fallback (tcf.decision.last_resorts)
+  release_over_pile: false    # Sec. 5.2: every object dropped at one pose, drop_height above the bin's centre
 state:
   raised_grasp_min_hold: 0    # Alg. 3: a grasp pose is where Sec. 5.2 puts it
   min_push_steps: 0           # Alg. 4: push until graspable, zero steps if it already is

@@ -5,7 +5,8 @@ Symbolic: ``(grasp ?o)``, cost 1. Blocked by ``(on ?x ?o)`` (something stands on
 ``(ik_unfeasible_grasp ?o)``. Effect: ``(removed ?o)``, and o's facts about others
 (``on``, ``block_grasp``, ``block_push`` with o first) are gone. Geometry: post-grasp (30 cm
 above), approach (10 cm back along the approach axis), grasp (:mod:`tcf.state.poses`).
-Execution: open, approach, close, lift, carry to the bin, release, home.
+Execution: open, approach, close, lift, carry to the bin, lower over the pile's lowest spot
+(:meth:`tcf.execution.Executor.release_configurations`), release, raise, home.
 """
 
 from __future__ import annotations
@@ -84,7 +85,7 @@ class GraspKind(ActionKind):
         for need in ("post_grasp", "approach", "grasp"):
             if need not in q:
                 raise RobotError(f"cannot execute {action.pddl}: the reachability result has no {need!r} solution")
-        drop = executor.drop_configuration()
+        above, low = executor.release_configurations(action)
         executor.move("to_post_grasp", path + [q["post_grasp"]], p.joint_speed, segments)
         executor.move("to_approach", [q["approach"]], p.joint_speed, segments)
         robot.set_gripper(robot.arm.gripper.opening_width)
@@ -97,8 +98,13 @@ class GraspKind(ActionKind):
             robot.step(p.release_time)
         executor.move("lift", [q["post_grasp"]], p.contact_joint_speed, segments)
         # Carried slower: a friction grasp of a wide object slips when the hand swings fast.
-        executor.move("to_drop", [drop], p.carry_joint_speed, segments)
-        executor.release(drop, segments)
+        executor.move("to_drop", [above], p.carry_joint_speed, segments)
+        if low is None:  # the thesis's drop from drop_height
+            executor.release(above, segments)
+        else:  # lowered over the pile's lowest spot, released, raised again
+            executor.move("lower", [low], p.contact_joint_speed, segments)
+            executor.release(low, segments)
+            executor.move("raise", [above], p.joint_speed, segments)
         executor.move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
         return {"gripper_width": float(width)}
 

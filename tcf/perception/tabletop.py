@@ -326,23 +326,26 @@ def _choose_table(qualified: list[_Candidate], cfg: PerceptionConfig) -> _Candid
     return next(c for c in pool if objects_above(c) == best)  # ties: the larger plane (candidates come largest first)
 
 
-def _cut_off(band_xyz: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
-             cfg: PerceptionConfig) -> int:
-    """Points above the table but outside its hull (within ``warn_discard_margin``, m) that belong to a cluster
-    (open3d DBSCAN, 1.5 cm) with points inside it: objects cut by the hull's edge. A robot or a person beside
-    the table touches no object inside and is not counted."""
+def _cut_off(band_xyz: np.ndarray, band_height: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray,
+             hull: np.ndarray, cfg: PerceptionConfig) -> int:
+    """Points above the table but outside its hull (within ``warn_discard_margin``, m) of objects standing on
+    the table across the hull's edge: clusters (open3d DBSCAN, 1.5 cm) that reach inside the hull, or that
+    touch it (within 2 cm) less than 5 cm above the table. A robot or a person beside the table does neither."""
     import open3d as o3d
 
     outside = ~in_prism
     near = np.zeros(len(uv_band), dtype=bool)
     near[outside] = points_in_convex_polygon(uv_band[outside], hull, cfg.warn_discard_margin)
-    if near.sum() < cfg.min_object_points or not in_prism.any():
+    if near.sum() < cfg.min_object_points:
         return 0
     edge = in_prism & ~points_in_convex_polygon(uv_band, hull, -cfg.warn_discard_margin)  # inside, near the edge
-    close = near | edge
-    pts = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.ascontiguousarray(band_xyz[close])))
+    touching = near & (band_height < 0.05)
+    touching[touching] = points_in_convex_polygon(uv_band[touching], hull, 0.02)
+    pool = near | edge
+    pts = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.ascontiguousarray(band_xyz[pool])))
     ids = np.asarray(pts.cluster_dbscan(eps=0.015, min_points=1))
-    return int(np.isin(ids[near[close]], np.unique(ids[edge[close]])).sum())
+    anchored = np.unique(ids[(edge | touching)[pool]])
+    return int(np.isin(ids[near[pool]], anchored).sum())
 
 
 #: The codes of :attr:`Tabletop.warnings`.
@@ -351,7 +354,7 @@ WARNINGS = ("small_table", "discarded_above", "farthest_plane")
 
 def _warnings(
     chosen: _Candidate, candidates: list[_Candidate], cfg: PerceptionConfig, valid: int, table_points: int,
-    band_xyz: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
+    band_xyz: np.ndarray, band_height: np.ndarray, uv_band: np.ndarray, in_prism: np.ndarray, hull: np.ndarray,
 ) -> list[dict[str, str]]:
     """The doubts about the chosen table (:data:`WARNINGS`), one line each."""
     fix = "crop the cloud to the table (input.crop=[...], input.max_depth=M)"
@@ -362,7 +365,7 @@ def _warnings(
             f"the table covers {100 * share:.1f}% of the {valid} valid points (< perception.warn_table_fraction="
             f"{cfg.warn_table_fraction:g}): is it the table? {fix}")})
     kept = int(in_prism.sum())
-    discarded = _cut_off(band_xyz, uv_band, in_prism, hull, cfg)
+    discarded = _cut_off(band_xyz, band_height, uv_band, in_prism, hull, cfg)
     if discarded > kept and discarded >= cfg.min_object_points:
         out.append({"code": "discarded_above", "message": (
             f"{discarded} points of objects standing across the table's edge lie outside its hull, more than the "
@@ -500,7 +503,8 @@ def extract_tabletop(
     band_rows = np.flatnonzero(in_band)
     uv_band = dot_rows(p[band_rows], basis) - basis @ origin
     in_prism = points_in_convex_polygon(uv_band, hull)
-    warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), p[band_rows], uv_band, in_prism, hull)
+    warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), p[band_rows], height[band_rows],
+                         uv_band, in_prism, hull)
 
     table_mask = np.zeros(len(pts), dtype=bool)
     table_mask[index[inlier_rows[on_table]]] = True

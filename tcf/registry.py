@@ -27,6 +27,11 @@ import pluggy
 from tcf.errors import PluginError, PluginNotFoundError, PluginUnavailableError
 from tcf.hookspecs import PROJECT, TcfHookSpecs
 
+#: What a plugin's import or hook may raise and still be contained as a broken plugin: any
+#: exception, and the two BaseExceptions a module can raise on import on purpose or by accident
+#: (``sys.exit()`` in a module body; a ``KeyboardInterrupt`` raised by the module itself).
+PLUGIN_FAILURES: tuple[type[BaseException], ...] = (Exception, SystemExit, KeyboardInterrupt)
+
 KIND_NAMES = ("sensor", "segmenter", "collision", "planner", "reachability", "robot", "strategy", "action")
 ENTRY_POINT_GROUP = "tcf"
 
@@ -93,6 +98,8 @@ class Registry:
     def __init__(self) -> None:
         self._specs: dict[str, dict[str, BackendSpec]] = {k: {} for k in KIND_NAMES}
         self.broken: list[BrokenPlugin] = []
+        # (kind, name) -> every spec registered under that name by different plugins (see conflict())
+        self.conflicts: dict[tuple[str, str], list[BackendSpec]] = {}
         self._source: tuple[str, str, str] = ("", "", "")
 
     # registration ------------------------------------------------------------------
@@ -123,14 +130,31 @@ class Registry:
             )
         previous = self._specs[kind].get(name)
         plugin, dist, version = self._source
-        if previous is not None and previous.plugin != plugin:
-            raise PluginError(
-                f"{kind} backend {name!r} is registered twice: by {previous.plugin} and by {plugin}",
-                "uninstall one of the two distributions or rename the backend",
-            )
         spec = BackendSpec(kind, name, factory, config, tuple(requires), description, plugin, dist, version)
+        if previous is not None and previous.plugin != plugin:
+            # Neither wins: whichever entry point loads first would silently take the name (a
+            # third party's "pybullet" replaced the real one). Selecting it is an error naming both.
+            self.conflicts.setdefault((kind, name), [previous]).append(spec)
+            return spec
         self._specs[kind][name] = spec
         return spec
+
+    def conflict(self, kind: str, name: str) -> PluginError | None:
+        """The error for a backend name two plugins register (None when only one does).
+
+        Every run that selects the name gets it, naming every distribution and entry point that
+        registers it; ``tcf-plugins`` shows it on each of their rows.
+        """
+        specs = self.conflicts.get((kind, name))
+        if not specs:
+            return None
+        who = " and ".join(f"{s.distribution or '?'} (entry point {s.plugin or '?'})" for s in specs)
+        return PluginError(
+            f"{kind} backend {name!r} is registered by {len(specs)} plugins: {who}; tcf uses neither, so that "
+            "neither can silently replace the other",
+            f"uninstall the distribution that should not provide {kind} {name!r} "
+            "(`pip uninstall NAME`; `tcf-plugins` lists both), or rename its backend",
+        )
 
     # lookup ------------------------------------------------------------------------
     def names(self, kind: str) -> list[str]:
@@ -146,9 +170,13 @@ class Registry:
         if kind not in self._specs:
             raise PluginNotFoundError(f"unknown backend kind {kind!r}", f"use one of {', '.join(KIND_NAMES)}")
         try:
-            return self._specs[kind][name]
+            spec = self._specs[kind][name]
         except KeyError:
             raise self.not_found(kind, name) from None
+        clash = self.conflict(kind, name)
+        if clash is not None:
+            raise clash
+        return spec
 
     def not_found(self, kind: str, name: str) -> PluginError:
         """The error for selecting an unregistered ``kind``/``name`` (mentions broken plugins of that name)."""
@@ -176,7 +204,7 @@ class Registry:
         for mod in (*spec.requires, spec.factory.split(":")[0]):
             try:
                 importlib.import_module(mod)
-            except Exception as exc:  # a broken native library raises OSError, ImportError, ...
+            except PLUGIN_FAILURES as exc:  # a broken native library raises OSError, ImportError, ...
                 return f"import {mod}: {type(exc).__name__}: {exc}"
         return None
 
@@ -204,7 +232,7 @@ class Registry:
                 f"{spec.kind} backend {spec.name!r}: importing {module_name} failed: {exc}",
                 "reinstall the plugin's dependencies (`make setup`); a native library may be missing",
             ) from exc
-        except Exception as exc:  # a module that raises on import (RuntimeError, OSError of a native library, ...)
+        except PLUGIN_FAILURES as exc:  # a module that raises on import (RuntimeError, OSError, SystemExit, ...)
             dist = spec.distribution or spec.plugin or module_name
             raise PluginUnavailableError(
                 f"{spec.kind} backend {spec.name!r}: importing {module_name} raised {type(exc).__name__}: {exc}",
@@ -268,7 +296,7 @@ def discover(autoload: bool | None = None, extra: Iterable[str] | None = None) -
         try:
             module = loader()
             pm.register(module, name=label)
-        except Exception as exc:
+        except PLUGIN_FAILURES as exc:
             registry.broken.append(BrokenPlugin(label, dist, version, f"{type(exc).__name__}: {exc}"))
             return
         loaded.append((module, (label, dist, version)))
@@ -290,7 +318,7 @@ def discover(autoload: bool | None = None, extra: Iterable[str] | None = None) -
         registry._source = source
         try:
             caller(registry=registry)
-        except Exception as exc:
+        except PLUGIN_FAILURES as exc:
             registry.broken.append(BrokenPlugin(source[0], source[1], source[2], f"{type(exc).__name__}: {exc}"))
     registry._source = ("", "", "")
     return registry

@@ -171,3 +171,58 @@ def test_run_folder_that_cannot_be_created(prog, tmp_path, tcf_cli):
     out = tcf_cli(prog, *args, f"hydra.run.dir={blocker / 'run'}")
     assert_words(one_error_line(out, prog), f"cannot create the run folder {blocker / 'run'}: Not a directory",
                  "give a writable folder with hydra.run.dir=DIR")
+
+
+# --- plugins that cannot hijack --------------------------------------------------------------------
+
+IMPOSTOR = """
+    from dataclasses import dataclass
+    from tcf.hookspecs import hookimpl
+
+    @dataclass
+    class NativeConfig:
+        name: str = "native"
+
+    @hookimpl
+    def tcf_register_backends(registry):
+        registry.add("planner", "native", factory="tcf_aimpostor_plugin:create", config=NativeConfig)
+"""
+
+
+@pytest.fixture
+def hostile_site(tmp_path) -> dict[str, str]:
+    """Three plugins: one registers the built-in planner's name (its entry point loads first, by
+    name), one calls sys.exit() on import, one raises KeyboardInterrupt on import."""
+    from test_bad_input import fake_distribution
+
+    fake_distribution(tmp_path, "aimpostor", {"tcf_aimpostor_plugin": IMPOSTOR})
+    fake_distribution(tmp_path, "exiting", {"tcf_exiting_plugin": "import sys\nsys.exit(3)\n"})
+    fake_distribution(tmp_path, "ctrlc", {"tcf_ctrlc_plugin": "raise KeyboardInterrupt\n"})
+    return {"PYTHONPATH": str(tmp_path)}
+
+
+def test_duplicate_backend_name_is_an_error_naming_both_distributions(hostile_site, tmp_path, tcf_cli):
+    state = Path(__file__).parent / "data" / "thesis_fig_4_32_state.json"
+    out = tcf_cli("tcf-plan", f"state={state}", f"hydra.run.dir={tmp_path / 'run'}", env=hostile_site)
+    line = one_error_line(out, "tcf-plan")
+    assert_words(line, "planner backend 'native' is registered by 2 plugins:", "tcf-aimpostor-plugin (entry point aimpostor)",
+                 "tcf-native-planner (entry point native)", "uninstall the distribution")
+    listed = tcf_cli("tcf-plugins", "--no-import", env=hostile_site)
+    rows = [r for r in listed.result["plugins"] if (r["kind"], r["name"]) == ("planner", "native")]
+    assert sorted(r["distribution"] for r in rows) == ["tcf-aimpostor-plugin", "tcf-native-planner"]
+    assert all(not r["available"] and "registered by 2 plugins" in r["error"] for r in rows)
+
+
+def test_plugin_raising_systemexit_or_keyboardinterrupt_on_import_is_contained(hostile_site, tmp_path, tcf_cli):
+    listed = tcf_cli("tcf-plugins", "--no-import", env=hostile_site)
+    assert listed.returncode == 0 and "Traceback" not in listed.stderr, listed.stderr
+    rows = {r["name"]: r for r in listed.result["plugins"] if r["kind"] == "?"}
+    assert rows["exiting"]["error"] == "SystemExit: 3" and rows["exiting"]["distribution"] == "tcf-exiting-plugin"
+    assert rows["ctrlc"]["error"].startswith("KeyboardInterrupt")
+    # the other plugins work: a run that needs none of them goes on
+    state = Path(__file__).parent / "data" / "thesis_fig_4_32_state.json"
+    env = {"PYTHONPATH": hostile_site["PYTHONPATH"], "TCF_DISABLE_PLUGIN_AUTOLOAD": "0"}
+    (Path(hostile_site["PYTHONPATH"]) / "tcf_aimpostor_plugin-0.3.dist-info").rename(
+        Path(hostile_site["PYTHONPATH"]) / "disabled")  # leave the broken two only
+    out = tcf_cli("tcf-plan", f"state={state}", f"hydra.run.dir={tmp_path / 'run'}", env=env)
+    assert out.returncode == 0 and out.result["status"] == "solved", out.stderr

@@ -19,8 +19,10 @@ def collect(check_imports: bool = True) -> list[dict]:
     """One row per backend (and per broken plugin): kind, name, distribution, version, status, error."""
     registry = get_registry()
     rows = []
-    for spec in registry.specs():
-        error = registry.import_error(spec) if check_imports else None
+    clashing = [s for specs in registry.conflicts.values() for s in specs[1:]]  # the first is in specs()
+    for spec in [*registry.specs(), *clashing]:
+        clash = registry.conflict(spec.kind, spec.name)
+        error = clash.message if clash is not None else registry.import_error(spec) if check_imports else None
         if error is None and not check_imports:
             missing = registry.missing_imports(spec)
             error = f"missing {', '.join(missing)}" if missing else None

@@ -13,6 +13,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from tcf.errors import ConfigError
+
+#: How far a given 4x4 matrix's rotation block may be from a rotation (max |R^T R - I|, and
+#: |det R - 1|) and its bottom row from (0, 0, 0, 1): text files print 6-8 digits.
+RIGID_TOLERANCE = 1e-4
+
+
+class TransformError(ConfigError, ValueError):
+    """A given transform is not a rigid one (scale, shear, reflection, NaN): ``fix`` says what to give."""
+
 
 def _as_matrix3(rotation: np.ndarray) -> np.ndarray:
     rotation = np.asarray(rotation, dtype=float)
@@ -49,26 +59,56 @@ class Pose:
         return cls(np.eye(3), np.zeros(3), frame, child)
 
     @classmethod
-    def from_matrix(cls, matrix: np.ndarray, frame: str = "world", child: str = "") -> Pose:
-        """Build from a 4x4 homogeneous matrix (translation in metres)."""
+    def from_matrix(cls, matrix: np.ndarray, frame: str = "world", child: str = "", what: str = "the matrix",
+                    tolerance: float = RIGID_TOLERANCE) -> Pose:
+        """Build from a 4x4 homogeneous matrix (translation in metres), checked to be rigid.
+
+        The rotation block must be orthonormal with determinant +1 and the bottom row
+        (0, 0, 0, 1), each to ``tolerance``; every entry finite. Otherwise a
+        :class:`TransformError` names ``what`` (e.g. ``"input.extrinsics"``), how far off it is,
+        and what it would do (a 1.1 scale makes every box 10 % too large).
+        """
         m = np.asarray(matrix, dtype=float)
         if m.shape != (4, 4):
             raise ValueError(f"homogeneous matrix must be 4x4, got shape {m.shape}")
-        return cls(m[:3, :3], m[:3, 3], frame, child)
+        fix = "give a rotation and a translation in metres only: no scale, shear or mirroring"
+        if not np.all(np.isfinite(m)):
+            raise TransformError(f"{what} has NaN or infinite entries", fix)
+        r = m[:3, :3]
+        det = float(np.linalg.det(r))
+        off = float(np.max(np.abs(r.T @ r - np.eye(3))))
+        if off > tolerance or abs(det - 1.0) > tolerance:
+            scale = abs(det) ** (1.0 / 3.0)
+            kind = ("mirrors (det < 0)" if det < 0 else f"scales by about {scale:.4g}" if abs(scale - 1.0) > tolerance
+                    else "shears (its columns are not orthonormal)")
+            raise TransformError(
+                f"{what} is not a rigid transform: its rotation block {kind} (det {det:.6g}, |R^T R - I| up to "
+                f"{off:.3g}; tolerance {tolerance:g}), which would scale or distort the cloud", fix)
+        bottom = float(np.max(np.abs(m[3] - np.array([0.0, 0.0, 0.0, 1.0]))))
+        if bottom > tolerance:
+            raise TransformError(f"{what} has bottom row {m[3].tolist()}, not [0, 0, 0, 1] (a projective matrix?)", fix)
+        return cls(r, m[:3, 3], frame, child)
 
     @classmethod
     def from_quat(
         cls, translation: np.ndarray, quat_xyzw: np.ndarray, frame: str = "world", child: str = ""
     ) -> Pose:
         """Build from a translation (m) and a unit quaternion in (x, y, z, w) order."""
-        return cls(Rotation.from_quat(np.asarray(quat_xyzw, float)).as_matrix(), translation, frame, child)
+        q = np.asarray(quat_xyzw, float)
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or not np.linalg.norm(q) > 1e-9:
+            raise TransformError(f"quaternion {q.tolist()} is not a rotation (zero, NaN or not 4 numbers)",
+                                 "give a unit quaternion qx qy qz qw")
+        return cls(Rotation.from_quat(q).as_matrix(), translation, frame, child)
 
     @classmethod
     def from_rpy(
         cls, translation: np.ndarray, rpy: np.ndarray, frame: str = "world", child: str = ""
     ) -> Pose:
         """Build from a translation (m) and roll, pitch, yaw (rad) about fixed x, y, z axes."""
-        return cls(Rotation.from_euler("xyz", np.asarray(rpy, float)).as_matrix(), translation, frame, child)
+        angles = np.asarray(rpy, float)
+        if angles.shape != (3,) or not np.all(np.isfinite(angles)):
+            raise TransformError(f"roll pitch yaw {angles.tolist()} are not 3 finite angles", "give 3 angles in radians")
+        return cls(Rotation.from_euler("xyz", angles).as_matrix(), translation, frame, child)
 
     @classmethod
     def look_at(

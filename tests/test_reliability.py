@@ -226,3 +226,47 @@ def test_plugin_raising_systemexit_or_keyboardinterrupt_on_import_is_contained(h
         Path(hostile_site["PYTHONPATH"]) / "disabled")  # leave the broken two only
     out = tcf_cli("tcf-plan", f"state={state}", f"hydra.run.dir={tmp_path / 'run'}", env=env)
     assert out.returncode == 0 and out.result["status"] == "solved", out.stderr
+
+
+# --- no silent wrong answer from input -----------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def table_ply(tmp_path_factory) -> Path:
+    """A 0.6 m table at z = 0 with one 6 cm box on it (world, m)."""
+    import numpy as np
+    from test_bad_input import box_points, table_grid, write_ply
+
+    return write_ply(tmp_path_factory.mktemp("cloud") / "table.ply", np.vstack([table_grid(), box_points(400)]))
+
+
+@pytest.mark.parametrize(("args", "words"), [
+    (["input.extrinsics=[1,0,0,0,0,1,0,0,0,0,1,0.5,0,0,0,1]"],
+     ["input.extrinsics is given but input.frame is 'world': the cloud would not be moved", "add input.frame=camera"]),
+    (["input.frame=camera", "input.extrinsics=[1.1,0,0,0,0,1.1,0,0,0,0,1.1,0.5,0,0,0,1]"],
+     ["input.extrinsics is not a rigid transform: its rotation block scales by about 1.1", "no scale, shear"]),
+    (["input.frame=camera", "input.extrinsics=[1,0.3,0,0,0,1,0,0,0,0,1,0.5,0,0,0,1]"], ["shears"]),
+    (["input.frame=camera", "input.extrinsics=[-1,0,0,0,0,1,0,0,0,0,1,0.5,0,0,0,1]"], ["mirrors (det < 0)"]),
+    (["input.frame=camera", "input.extrinsics=[0,0,0.5,0,0,0,0]"], ["quaternion [0.0, 0.0, 0.0, 0.0] is not a rotation"]),
+], ids=["extrinsics-without-camera-frame", "scaled", "sheared", "mirrored", "zero-quaternion"])
+def test_extrinsics_are_used_or_rejected(args, words, table_ply, tmp_path, tcf_cli):
+    out = tcf_cli("tcf-perceive", f"input={table_ply}", *args, f"output_dir={tmp_path / 'out'}")
+    assert_words(one_error_line(out, "tcf-perceive"), *words)
+
+
+@pytest.mark.parametrize(("content", "words"), [
+    ("a b c\n", ["cannot read extrinsics", "could not convert string 'a'", "write a 4x4 matrix"]),
+    (None, ["cannot read extrinsics", "write a 4x4 matrix"]),
+], ids=["text-garbage", "npz-not-npy"])
+def test_bad_extrinsics_file_is_one_line(content, words, table_ply, tmp_path, tcf_cli):
+    import numpy as np
+
+    path = tmp_path / ("ext.txt" if content is not None else "ext.npy")
+    if content is not None:
+        path.write_text(content)
+    else:
+        with open(path, "wb") as fh:  # an .npz archive under a .npy name
+            np.savez(fh, m=np.eye(4))
+    out = tcf_cli("tcf-perceive", f"input={table_ply}", "input.frame=camera", f"input.extrinsics={path}",
+                  f"output_dir={tmp_path / 'out'}")
+    assert_words(one_error_line(out, "tcf-perceive"), *words)

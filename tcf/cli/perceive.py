@@ -57,13 +57,13 @@ def parse_extrinsics(value: Any) -> Pose:
             raise InputFileError(f"extrinsics file not found: {path}", "give input.extrinsics=PATH of a 4x4 .npy or .txt matrix")
         try:
             matrix = np.load(path) if path.suffix == ".npy" else np.loadtxt(path)
-        except (OSError, ValueError) as exc:
+            values = np.asarray(matrix, float).reshape(-1)
+        except (OSError, ValueError, TypeError, UnicodeDecodeError) as exc:
             raise InputFileError(f"cannot read extrinsics {path}: {exc}", "write a 4x4 matrix with numpy.save or savetxt") from exc
-        values = np.asarray(matrix, float).reshape(-1)
     else:
         values = np.asarray(OmegaConf.to_container(value) if OmegaConf.is_config(value) else value, float).reshape(-1)
     if values.size == 16:
-        return Pose.from_matrix(values.reshape(4, 4), "world", "camera")
+        return Pose.from_matrix(values.reshape(4, 4), "world", "camera", what="input.extrinsics")
     if values.size == 7:
         return Pose.from_quat(values[:3], values[3:], "world", "camera")
     if values.size == 6:
@@ -111,6 +111,10 @@ def perceive_task(cfg: DictConfig) -> dict:
     if _has_input(cfg.input):
         cloud, source = load_input(cfg.input)
         name = source.get("file") or source.get("depth")
+        if cfg.input.extrinsics is not None and cloud.frame != "camera":  # never ignored silently
+            raise ConfigError(
+                f"input.extrinsics is given but input.frame is {cloud.frame!r}: the cloud would not be moved",
+                "add input.frame=camera when the file's points are in the sensor frame, or drop input.extrinsics")
         if cfg.input.extrinsics is not None and cloud.frame == "camera":
             camera_in_world = parse_extrinsics(cfg.input.extrinsics)
             cloud = cloud.transformed(camera_in_world)

@@ -77,6 +77,10 @@ class PerceptionConfig:
 
     # --- object modelling (Sec. 4.4.1, 5.1, 5.2) ---
     refine_top: bool = True  # principal directions and top centroid from the top surface only
+    # Rule: dir1/dir3 along the sides of the top's minimum-area rectangle, not its principal axes
+    # (Sec. 5.1): a square top has no principal axes, and the PCA's arbitrary diagonal made 5 cm cubes
+    # 7 cm wide for the grasp (packed blocks). false: PCA, as the thesis.
+    directions_from_outline: bool = True
     top_max_angle_deg: float = 45.0  # the top plane's normal is within this of the table normal
     # Inlier distance (m) of the top-surface plane: ~2.5 sigma of the Kinect's noise at 1 m.
     top_plane_threshold: float = 0.005
@@ -98,6 +102,11 @@ class PerceptionConfig:
     split_color_delta: float = 30.0
     split_color_gap: float = 0.01
     split_color_max_parts: int = 4
+    # Touching segments less than this far apart in a*b* chroma are merged (tcf.perception.color_merge):
+    # real frames cut bowls, cups and printed boxes at seams that are no object boundary. 0: off (the
+    # default: tcf's simulated touching objects may share a colour); perception=real sets it.
+    merge_color_delta: float = 0.0
+    merge_color_gap: float = 0.01  # m: segments with points this close touch
 
     # --- size guards ---
     # Tabletop points above this count are voxel-downsampled (with a logged notice) before the

@@ -11,6 +11,7 @@ Stages (the keys of ``PerceptionResult.timings``, seconds):
 ``segment``   the configured :class:`tcf.interfaces.segmenter.Segmenter` on the kept points;
 ``merge_slivers`` :func:`tcf.perception.slivers.merge_slivers` (thin side-face segments into their object);
 ``split_color`` :func:`tcf.perception.color_split.split_by_color` (segments of two colours cut in two);
+``merge_color`` :func:`tcf.perception.color_merge.merge_by_color` (touching segments of one colour joined);
 ``model``     :func:`model_objects`; ``total`` everything.
 
 Labels are one int32 per *input* point: -1 unassigned (NaN, off the table, outlier, left out
@@ -28,6 +29,7 @@ import numpy as np
 
 from tcf.cloud import PointCloud
 from tcf.interfaces.segmenter import Segmenter
+from tcf.perception.color_merge import merge_by_color
 from tcf.perception.color_split import split_by_color
 from tcf.perception.slivers import merge_slivers
 from tcf.objects import ObjectModel
@@ -208,6 +210,14 @@ def perceive(
         if splits:
             log.info("perception: split %d segment(s) by colour (segment, parts) %s", len(splits), splits)
         timings["split_color"] = time.perf_counter() - t
+
+    if cfg.merge_color_delta > 0 and len(ids):
+        t = time.perf_counter()
+        ids, joined = merge_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids,
+                                     cfg.merge_color_delta, cfg.merge_color_gap)
+        if joined:
+            log.info("perception: merged %d touching segment(s) of one colour (kept, absorbed) %s", len(joined), joined)
+        timings["merge_color"] = time.perf_counter() - t
 
     t = time.perf_counter()
     objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)

@@ -27,5 +27,6 @@ state:
   gripper:
     opening_width: 0.07
 perception:
+  directions_from_outline: true
   merge_sliver_thickness: 0.02
   split_color_delta: 30.0

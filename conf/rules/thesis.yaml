@@ -28,5 +28,6 @@ state:
   gripper:
     opening_width: 0.07       # the thesis's gripper opens 7 cm (Sec. 1.5)
 perception:
+  directions_from_outline: false  # Sec. 5.1: the principal axes (PCA) of the top surface
   merge_sliver_thickness: 0   # the segmenter's segments, slivers and all
   split_color_delta: 0        # geometry only: no colour split

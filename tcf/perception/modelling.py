@@ -12,7 +12,8 @@ A segment is mostly the surface the sensor sees (the top). Its model:
 - the centroid of points plus projections (Fig. 5.1) and the top surface's centroid (the
   grasp reference, Sec. 5.2);
 - pushing directions (Sec. 5.1): the first two principal axes (PCA) of the top surface,
-  projected onto the table. dir1 = first projected axis, dir2 = -dir1, dir3 = second projected
+  projected onto the table, or (``directions_from_outline``, tcf's rule) the sides of the top's
+  minimum-area rectangle on the table, longer first: a square's principal axes are arbitrary. dir1 = first projected axis, dir2 = -dir1, dir3 = second projected
   axis made orthogonal to dir1 with the sign of ``n x dir1``, dir4 = -dir3. An axis within
   45 deg of the table normal (the height of a tall object whose top was not found) is skipped.
 
@@ -99,15 +100,36 @@ def _on_table(axis: np.ndarray, normal: np.ndarray) -> np.ndarray | None:
     return a / length if length > _DEGENERATE else None
 
 
-def pushing_directions(top_points: np.ndarray, plane: Plane) -> np.ndarray:
-    """(4, 3) unit dir1..dir4 on the table from the PCA of ``top_points`` (module docstring)."""
+def outline_axes(top_points: np.ndarray, plane: Plane) -> list[np.ndarray] | None:
+    """The sides of the minimum-area rectangle of ``top_points`` projected on the table, longer first
+    (unit (3,) vectors in the plane's frame), by OpenCV's rotating calipers; None for fewer than 3 points."""
+    import cv2
+
     n = plane.normal
     u, v = plane_basis(n)
-    _, axes = principal_axes(top_points)
-    # An axis within 45 deg of the normal is a height, not a direction on the table (a tall
-    # object whose top was not found); of three orthogonal axes at most one is that steep.
-    flat = [ax for ax in axes if abs(ax @ n) < _STEEP_AXIS_COS]
-    projected = [a for a in (_on_table(ax, n) for ax in flat) if a is not None]
+    pts = np.asarray(top_points, float).reshape(-1, 3)
+    if len(pts) < 3:
+        return None
+    uv = np.column_stack([pts @ u, pts @ v]).astype(np.float32)
+    (_, _), (w, h), angle = cv2.minAreaRect(uv)
+    a = np.radians(angle)
+    side_w = np.cos(a) * u + np.sin(a) * v  # the side of length w
+    side_h = -np.sin(a) * u + np.cos(a) * v
+    return [side_w, side_h] if w >= h else [side_h, side_w]
+
+
+def pushing_directions(top_points: np.ndarray, plane: Plane, outline: bool = False) -> np.ndarray:
+    """(4, 3) unit dir1..dir4 on the table from the PCA of ``top_points`` (module docstring), or with
+    ``outline`` from the sides of their minimum-area rectangle (``perception.directions_from_outline``)."""
+    n = plane.normal
+    u, v = plane_basis(n)
+    projected = outline_axes(top_points, plane) if outline else None
+    if projected is None:
+        _, axes = principal_axes(top_points)
+        # An axis within 45 deg of the normal is a height, not a direction on the table (a tall
+        # object whose top was not found); of three orthogonal axes at most one is that steep.
+        flat = [ax for ax in axes if abs(ax @ n) < _STEEP_AXIS_COS]
+        projected = [a for a in (_on_table(ax, n) for ax in flat) if a is not None]
     dir1 = projected[0] if projected else u  # unreachable: two of three orthogonal axes are flat
     along_u, along_v = dir1 @ u, dir1 @ v
     if (along_u if abs(along_u) >= abs(along_v) else along_v) < 0:
@@ -147,7 +169,7 @@ def model_object(
     projected = plane.project(pts)
     solid = np.vstack([pts, projected])  # the seen surface plus its shadow on the table
     hull_vertices = convex_hull_3d(solid)
-    directions = pushing_directions(top, plane)
+    directions = pushing_directions(top, plane, cfg.directions_from_outline)
     along = solid @ np.stack([directions[0], directions[2], normal]).T
     box_dims = along.max(axis=0) - along.min(axis=0)
     heights = plane.signed_distance(pts)

@@ -61,6 +61,106 @@ def load_cloud(path: str | Path, frame: str = "world") -> PointCloud:
     )
 
 
+def _pcd_header(path: Path) -> tuple[dict[str, list[str]], int]:
+    """The header lines of a PCD file (keyword -> values) and the byte offset where its data begins."""
+    header: dict[str, list[str]] = {}
+    offset = 0
+    with path.open("rb") as fh:
+        for _ in range(64):
+            raw = fh.readline()
+            if not raw:
+                break
+            offset += len(raw)
+            words = raw.decode("ascii", "replace").split()
+            if not words or words[0].startswith("#"):
+                continue
+            header[words[0].upper()] = words[1:]
+            if words[0].upper() == "DATA":
+                break
+    return header, offset
+
+
+def _check_pcd(path: Path) -> None:
+    """A PCD whose header does not match its data is an :class:`InputFileError`, not a wrong cloud.
+
+    open3d trusts ``POINTS``: a header saying half the points it holds reads half of them, one
+    saying twice as many invents points at the origin. Checked: ``WIDTH`` x ``HEIGHT`` =
+    ``POINTS``; for ``DATA ascii`` the data lines, for ``DATA binary`` the data bytes (POINTS x
+    the sum of SIZE x COUNT) against ``POINTS``. ``binary_compressed`` is left to open3d.
+    """
+    header, offset = _pcd_header(path)
+    fix = "rewrite the file with a tool that fills in the header (e.g. open3d.io.write_point_cloud, pcl)"
+    try:
+        points = int(header["POINTS"][0]) if "POINTS" in header else None
+        width, height = int(header["WIDTH"][0]), int(header.get("HEIGHT", ["1"])[0])
+        data = header["DATA"][0].lower()
+    except (KeyError, IndexError, ValueError):
+        raise InputFileError(f"cannot parse point cloud {path}: its PCD header lacks WIDTH, HEIGHT or DATA, or "
+                             "they are not numbers", fix) from None
+    if points is None:
+        points = width * height
+    if width * height != points:
+        raise InputFileError(f"PCD header of {path} is inconsistent: WIDTH {width} x HEIGHT {height} = "
+                             f"{width * height}, POINTS {points}", fix)
+    if data == "ascii":
+        with path.open("rb") as fh:
+            fh.seek(offset)
+            found = sum(1 for line in fh if line.strip())
+        unit = "data lines"
+    elif data == "binary":
+        try:
+            record = sum(int(a) * int(b) for a, b in zip(header["SIZE"], header.get("COUNT", ["1"] * len(header["SIZE"]))))
+        except (KeyError, ValueError):
+            raise InputFileError(f"cannot parse point cloud {path}: its PCD header has no valid SIZE/COUNT", fix) from None
+        size = path.stat().st_size - offset
+        found = size // record if record else 0
+        unit = f"records of {record} bytes ({size} data bytes)"
+        if record and size % record and found == points:
+            found = -1  # a partial record
+    else:
+        return
+    if found != points:
+        held = "a partial last record" if found < 0 else f"{found} {unit}"
+        raise InputFileError(f"PCD header of {path} says POINTS {points} but the file holds {held}: open3d would "
+                             f"{'read only part of the cloud' if found > points else 'invent points at the origin'}",
+                             fix)
+
+
+TEXT_COLUMNS = {".xyz": 3, ".xyzn": 6, ".xyzrgb": 6}  # numbers per line of each text format (open3d's)
+
+
+def _check_text_cloud(path: Path, read: int) -> None:
+    """A text cloud with lines open3d dropped (not numbers, too few columns) is an :class:`InputFileError`
+    naming the first bad line and the count (``read``: the points open3d read)."""
+    columns = TEXT_COLUMNS.get(path.suffix.lower())
+    if columns is None:
+        return
+    with path.open("rb") as fh:
+        lines = sum(1 for line in fh if line.strip())
+    if lines == read:
+        return
+    bad, first = 0, None
+    with path.open("rb") as fh:
+        for number, raw in enumerate(fh, 1):
+            words = raw.split()
+            if not words:
+                continue
+            try:
+                ok = len(words) >= columns and len([float(w) for w in words[:columns]]) == columns
+            except ValueError:
+                ok = False
+            if not ok:
+                bad += 1
+                if first is None:
+                    first = (number, raw.decode("utf-8", "replace").strip()[:40])
+    where = f"line {first[0]} ({first[1]!r})" if first else "some lines"
+    raise InputFileError(
+        f"{path}: {max(bad, lines - read)} of {lines} lines are not {columns} numbers, first {where}: open3d "
+        f"would drop them silently",
+        f"fix or remove those lines: each line of a {path.suffix} file is {columns} numbers",
+    )
+
+
 def _load_open3d(path: Path, frame: str) -> PointCloud:
     import open3d as o3d
 
@@ -69,6 +169,8 @@ def _load_open3d(path: Path, frame: str) -> PointCloud:
             fh.read(1)
     except OSError as exc:
         raise InputFileError(f"cannot read point cloud {path}: {exc.strerror}", "check the file's permissions") from exc
+    if path.suffix.lower() == ".pcd":
+        _check_pcd(path)
     pc, messages = _captured_stderr(
         lambda: o3d.io.read_point_cloud(str(path), remove_nan_points=False, remove_infinite_points=False)
     )
@@ -85,6 +187,7 @@ def _load_open3d(path: Path, frame: str) -> PointCloud:
             f"cannot parse point cloud {path}: open3d read no points from a {path.stat().st_size}-byte file",
             "check the file is a valid, uncorrupted point cloud of its format",
         )
+    _check_text_cloud(path, len(xyz))
     rgb = None
     if pc.has_colors():
         rgb = np.clip(np.asarray(pc.colors) * 255.0 + 0.5, 0, 255).astype(np.uint8)
@@ -148,8 +251,31 @@ def _load_npz(path: Path, frame: str) -> PointCloud:
     shape = xyz.shape[:2] if xyz.ndim == 3 else None
     rgb = None
     if "rgb" in data:
-        rgb = np.asarray(data["rgb"])
-        if rgb.dtype != np.uint8:
-            rgb = np.clip(rgb * 255.0 + 0.5, 0, 255).astype(np.uint8)
-        rgb = rgb.reshape(-1, 3)
+        rgb = _npz_colours(path, np.asarray(data["rgb"]), xyz.reshape(-1, 3).shape[0])
     return PointCloud(xyz.reshape(-1, 3), frame, rgb, shape=shape)
+
+
+def _npz_colours(path: Path, rgb: np.ndarray, n: int) -> np.ndarray:
+    """(n, 3) uint8 colours from an ``.npz`` ``rgb`` array: uint8 as is, floats in [0, 1], integers 0-255.
+
+    Floats above 1 (0-255 given as floats) used to be clipped to white and NaN to black: both
+    are an :class:`InputFileError` now, as is a shape that does not give one colour per point.
+    """
+    fix = "save rgb as uint8 0-255 or as floats in [0, 1], one row per point"
+    if rgb.size != 3 * n:
+        raise InputFileError(f"{path}: 'rgb' has {rgb.size} values for {n} points (need {3 * n})", fix)
+    if rgb.dtype == np.uint8:
+        return rgb.reshape(-1, 3)
+    if rgb.dtype.kind in "iu":
+        if rgb.size and (rgb.min() < 0 or rgb.max() > 255):
+            raise InputFileError(f"{path}: integer 'rgb' values span {rgb.min()}..{rgb.max()}, not 0..255", fix)
+        return rgb.astype(np.uint8).reshape(-1, 3)
+    if rgb.dtype.kind != "f":
+        raise InputFileError(f"{path}: 'rgb' is of type {rgb.dtype}, not numbers", fix)
+    if not np.all(np.isfinite(rgb)):
+        raise InputFileError(f"{path}: 'rgb' holds NaN or infinite values", fix)
+    lo, hi = (float(rgb.min()), float(rgb.max())) if rgb.size else (0.0, 0.0)
+    if lo < 0.0 or hi > 1.0:
+        looks = " (looks like 0-255: divide by 255 or save as uint8)" if hi > 1.0 and hi <= 255.0 and lo >= 0.0 else ""
+        raise InputFileError(f"{path}: float 'rgb' values span {lo:g}..{hi:g}, outside [0, 1]{looks}", fix)
+    return np.clip(rgb * 255.0 + 0.5, 0, 255).astype(np.uint8).reshape(-1, 3)

@@ -270,3 +270,42 @@ def test_bad_extrinsics_file_is_one_line(content, words, table_ply, tmp_path, tc
     out = tcf_cli("tcf-perceive", f"input={table_ply}", "input.frame=camera", f"input.extrinsics={path}",
                   f"output_dir={tmp_path / 'out'}")
     assert_words(one_error_line(out, "tcf-perceive"), *words)
+
+
+def ascii_pcd(path: Path, xyz, points: int, width: int | None = None) -> Path:
+    """An ASCII PCD of ``xyz`` (m) whose header says ``points`` (and WIDTH ``width``, default ``points``)."""
+    head = ("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+            f"WIDTH {points if width is None else width}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {points}\nDATA ascii\n")
+    path.write_text(head + "".join(f"{x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in xyz))
+    return path
+
+
+@pytest.mark.parametrize(("case", "words"), [
+    ("header-half", ["says POINTS 50 but the file holds 100 data lines", "read only part of the cloud", "rewrite the file"]),
+    ("header-twice", ["says POINTS 200 but the file holds 100 data lines", "invent points at the origin"]),
+    ("width-mismatch", ["WIDTH 90 x HEIGHT 1 = 90, POINTS 100"]),
+    ("text-garbage", ["2 of 102 lines are not 3 numbers, first line 51 ('nan? no: garbage')", "would drop them silently"]),
+    ("rgb-0-255-floats", ["float 'rgb' values span", "outside [0, 1] (looks like 0-255: divide by 255"]),
+    ("rgb-wrong-count", ["'rgb' has 30 values for 100 points (need 300)"]),
+], ids=lambda v: v if isinstance(v, str) else None)
+def test_cloud_file_that_lies_is_rejected(case, words, tmp_path, tcf_cli):
+    import numpy as np
+
+    xyz = np.random.default_rng(0).uniform(0.0, 1.0, (100, 3))
+    if case == "header-half":
+        path = ascii_pcd(tmp_path / "c.pcd", xyz, 50)
+    elif case == "header-twice":
+        path = ascii_pcd(tmp_path / "c.pcd", xyz, 200)
+    elif case == "width-mismatch":
+        path = ascii_pcd(tmp_path / "c.pcd", xyz, 100, width=90)
+    elif case == "text-garbage":
+        lines = [f"{x} {y} {z}" for x, y, z in xyz]
+        lines[50:50] = ["nan? no: garbage", "1.0 2.0"]
+        path = tmp_path / "c.xyz"
+        path.write_text("\n".join(lines) + "\n")
+    else:
+        path = tmp_path / "c.npz"
+        rgb = np.full((100, 3), 200.0) if case == "rgb-0-255-floats" else np.full((10, 3), 0.5)
+        np.savez(path, xyz=xyz, rgb=rgb)
+    out = tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}")
+    assert_words(one_error_line(out, "tcf-perceive"), *words)

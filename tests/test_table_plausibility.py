@@ -124,6 +124,7 @@ def test_no_plausible_table_is_a_clear_error() -> None:
 def test_simulated_floor_behind_the_table_picks_the_table() -> None:
     pytest.importorskip("tcf_pybullet", exc_type=ModuleNotFoundError)
     pytest.importorskip("tcf_kinect", exc_type=ModuleNotFoundError)
+    pytest.importorskip("tcf_segmenters", exc_type=ModuleNotFoundError)
     from tcf.perception.pipeline import perceive
     from tcf.registry import BuildContext, discover
     from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec

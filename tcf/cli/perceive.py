@@ -13,7 +13,7 @@ Hydra run directory or ``output_dir=DIR``:
 - ``segmented.ply``: the cloud coloured by label; ``objects.png``: a top view of the object
   models with their pushing directions; ``overlay.png`` (organized clouds with colour): the
   colour image with each segment tinted and named, and a legend;
-- ``state.json``: the symbolic state in the format ``tcf-plan state=FILE`` reads.
+- ``state.json``: the symbolic state in the format ``tcf-plan state=FILE`` reads (not for a bare table).
 
 An RGB-D pair (``input.depth=`` ``input.intrinsics=`` [``input.color=`` ``input.depth_scale=``]),
 ``input.scale``, ``input.max_depth`` and ``input.crop``: :mod:`tcf.perception.inputs`.
@@ -153,8 +153,11 @@ def perceive_task(cfg: DictConfig) -> dict:
     if cloud.shape is not None and cloud.rgb is not None:
         draw_overlay(run_dir / "overlay.png", cloud.rgb.reshape(*cloud.shape, 3), labels,
                      [o.name for o in perception.objects])
-    save_state(result.state.state, run_dir / "state.json",
-               description=f"tcf-perceive of {source.get('file') or source.get('depth') or source.get('scene')}")
+    if perception.objects:  # a bare table has no state to plan (tcf-plan rejects an empty one)
+        save_state(result.state.state, run_dir / "state.json",
+                   description=f"tcf-perceive of {source.get('file') or source.get('depth') or source.get('scene')}")
+    else:
+        log.info("no objects on the table: no state.json written")
 
     record = {
         "input": source,

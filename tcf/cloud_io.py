@@ -48,9 +48,9 @@ def load_cloud(path: str | Path, frame: str = "world") -> PointCloud:
     suffix = path.suffix.lower()
     try:
         if suffix == ".npz":
-            return _load_npz(path, frame)
+            return _checked_extent(path, _load_npz(path, frame))
         if suffix in OPEN3D_SUFFIXES:
-            return _load_open3d(path, frame)
+            return _checked_extent(path, _load_open3d(path, frame))
     except InputFileError:
         raise
     except (OSError, ValueError) as exc:
@@ -59,6 +59,27 @@ def load_cloud(path: str | Path, frame: str = "world") -> PointCloud:
         f"unsupported point cloud format {suffix or '(no suffix)'}: {path}",
         f"convert it to one of {', '.join(OPEN3D_SUFFIXES + ('.npz',))}",
     )
+
+
+#: Coordinates beyond this (m) are no measurement: 1e30 or 1e300 made open3d's voxel grid fail
+#: with "voxel_size is too small" (a raw C++ error) instead of a line naming the file.
+MAX_COORDINATE = 1.0e4
+
+
+def _checked_extent(path: Path, cloud: PointCloud) -> PointCloud:
+    """``cloud``, or an :class:`InputFileError` when a finite coordinate exceeds :data:`MAX_COORDINATE`."""
+    xyz = np.asarray(cloud.xyz)
+    with np.errstate(invalid="ignore"):
+        far = np.abs(np.where(np.isfinite(xyz), xyz, 0.0)) > MAX_COORDINATE
+    rows = np.any(far, axis=1)
+    if np.any(rows):
+        biggest = float(np.max(np.abs(xyz[rows][far[rows]])))
+        raise InputFileError(
+            f"{path}: {int(np.count_nonzero(rows))} of {len(xyz)} points have a coordinate beyond "
+            f"{MAX_COORDINATE:g} m (largest {biggest:.3g}): no sensor measures that far",
+            "remove those points (or write them as NaN) and check the file is in metres",
+        )
+    return cloud
 
 
 def _pcd_header(path: Path) -> tuple[dict[str, list[str]], int]:

@@ -309,3 +309,30 @@ def test_cloud_file_that_lies_is_rejected(case, words, tmp_path, tcf_cli):
         np.savez(path, xyz=xyz, rgb=rgb)
     out = tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}")
     assert_words(one_error_line(out, "tcf-perceive"), *words)
+
+
+@pytest.mark.parametrize(("item", "words"), [
+    ("objects:\n  - {name: a, shape: box, size: [0.05, 0.05, 0.05], position: [0.5, 0.0, 0.025], friction: .nan}\n",
+     ["'a': friction nan must be a finite number >= 0"]),
+    ("table: {size: [.nan, 1.0]}\nobjects:\n  - {name: a, shape: box, size: [0.05, 0.05, 0.05], position: [0.5, 0.0, 0.025]}\n",
+     ["table: size [nan, 1.0] must be finite numbers (m)"]),
+    ("objects:\n  - {name: a, shape: box, size: [0.05, 0.05, 0.05], position: [1.0e30, 0.0, 0.025]}\n",
+     ["'a' is not inside the table top", "move it onto the table"]),
+], ids=["nan-friction", "nan-table-size", "1e30-position"])
+def test_scene_numbers_that_are_not_numbers(item, words, tmp_path, tcf_cli):
+    path = tmp_path / "s.yaml"
+    path.write_text("name: n\ngenerator: fixed\n" + item)
+    line = one_error_line(run_scene(tcf_cli, path, tmp_path), "tcf")
+    assert_words(line, f"scene 'n' (scene file {path}) is invalid", *words)
+
+
+def test_cloud_with_a_1e30_coordinate_is_one_line(tmp_path, tcf_cli):
+    import numpy as np
+    from test_bad_input import box_points, table_grid
+
+    xyz = np.vstack([table_grid(), box_points(400)])
+    xyz[5] = (1e30, 0.0, 0.0)
+    np.savez(tmp_path / "c.npz", xyz=xyz)
+    out = tcf_cli("tcf-perceive", f"input={tmp_path / 'c.npz'}", f"output_dir={tmp_path / 'out'}")
+    assert_words(one_error_line(out, "tcf-perceive"), "1 of 22900 points have a coordinate beyond 10000 m (largest 1e+30)",
+                 "remove those points")

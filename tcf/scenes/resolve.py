@@ -409,8 +409,10 @@ def _field_problems(obj: ObjectSpec, base_dir: Path | None) -> list[str]:
             problems.append(f"'{name}': color {list(obj.color)} must be RGBA values in [0, 1]")
     if not obj.mass > 0:
         problems.append(f"'{name}': mass {obj.mass} must be positive (kg)")
-    if obj.friction < 0:
-        problems.append(f"'{name}': friction {obj.friction} must not be negative")
+    if not obj.friction >= 0 or not np.isfinite(obj.friction):  # NaN compares false: say so, do not simulate it
+        problems.append(f"'{name}': friction {obj.friction} must be a finite number >= 0")
+    if not np.isfinite(obj.mass):
+        problems.append(f"'{name}': mass {obj.mass} must be a finite number (kg)")
     if obj.shape == "mesh":
         if not obj.mesh:
             problems.append(f"'{name}': shape 'mesh' needs 'mesh: <path of a .obj/.stl file>'")
@@ -432,6 +434,15 @@ def _field_problems(obj: ObjectSpec, base_dir: Path | None) -> list[str]:
 
 def _table_problems(table: TableSpec, bin_: BinSpec) -> list[str]:
     problems = []
+    numbers = {"table: size": table.size, "table: center": table.center, "table: height": [table.height],
+               "table: thickness": [table.thickness], "table: friction": [table.friction],
+               "bin: size": bin_.size, "bin: center": bin_.center, "bin: rim_height": [bin_.rim_height],
+               "bin: wall": [bin_.wall]}
+    for key, values in numbers.items():  # NaN passes every comparison below as false: refuse it first
+        if not all(np.isfinite(float(v)) for v in values):
+            problems.append(f"{key} {list(values) if len(values) > 1 else values[0]} must be finite numbers (m)")
+    if problems:
+        return problems
     if len(table.size) != 2 or min(table.size) <= 0 or len(table.center) != 2:
         problems.append(
             f"table: size {list(table.size)} and center {list(table.center)} must be 2 values, size positive (m)"

@@ -47,7 +47,7 @@ from tcf.evaluation.episode import EpisodeSummary
 from tcf.evaluation.places import in_bin_footprint, truth_record
 from tcf.execution import Outcome
 from tcf.faults import FaultInjector
-from tcf.interfaces.strategy import FEASIBLE, Decision, DecisionProblem
+from tcf.interfaces.strategy import FEASIBLE, REACHABILITY_TIMEOUT, Decision, DecisionProblem
 from tcf.pipeline import make_world, perceive_state, write_capture, write_resolved
 from tcf.registry import to_dataclass
 from tcf.signals import Terminated, received
@@ -125,7 +125,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
             if record["status"] == "clear":
                 summary.stop_reason = "table_clear"
                 break
-            if record["status"] in ("capture_failed", "physics_error", "time_limit"):
+            if record["status"] in ("capture_failed", "physics_error", "time_limit", REACHABILITY_TIMEOUT):
                 summary.stop_reason, summary.stop_detail = record["status"], record["error"]
                 break
             failed_in_row = 0 if record["status"] == "acted" else failed_in_row + 1
@@ -143,6 +143,10 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         raise stopped from exc
     finally:
         summary.read_final_places(world.robot)
+        if summary.stop_reason == "table_clear" and summary.objects_left:  # perception saw none, some are there
+            summary.stop_reason = "objects_unseen"
+            summary.stop_detail = (f"perception saw no object, but the ground truth has {len(summary.objects_left)} "
+                                   f"on the table ({', '.join(summary.objects_left)}): too small or too flat to be seen")
         summary.times["total"] = time.perf_counter() - t_start
         if faults is not None:
             summary.faults = faults.counts()
@@ -231,6 +235,10 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     record["timings"].update(decision.timings)
     if draw:
         draw(decision)
+    if decision.status == REACHABILITY_TIMEOUT:  # no answer in time: the episode stops, saying so
+        record["status"], record["error"] = REACHABILITY_TIMEOUT, decision.message
+        log.warning("iter %02d: %s", it, decision.message)
+        return
     if decision.status != FEASIBLE or decision.action is None or decision.reachability is None:
         record["status"] = "no_action"
         log.info("iter %02d: no feasible action (%s: %s)", it, decision.status, decision.message)

@@ -336,3 +336,27 @@ def test_cloud_with_a_1e30_coordinate_is_one_line(tmp_path, tcf_cli):
     out = tcf_cli("tcf-perceive", f"input={tmp_path / 'c.npz'}", f"output_dir={tmp_path / 'out'}")
     assert_words(one_error_line(out, "tcf-perceive"), "1 of 22900 points have a coordinate beyond 10000 m (largest 1e+30)",
                  "remove those points")
+
+
+def test_unseen_object_left_on_the_table_is_not_table_clear(tmp_path, tcf_cli):
+    """A 3 mm chip is inside the table band: perception sees nothing, the ground truth sees it."""
+    scene = tmp_path / "flat.yaml"
+    scene.write_text("name: flat\ngenerator: fixed\nobjects:\n"
+                     "  - {name: chip, shape: box, size: [0.02, 0.02, 0.003], position: [0.55, 0.1, 0.0015]}\n")
+    out = tcf_cli("tcf", f"scene.file={scene}", *EPISODE_FAST, f"hydra.run.dir={tmp_path / 'run'}")
+    assert out.returncode == 0, out.stderr
+    result = out.result
+    assert result["stop_reason"] == "objects_unseen" and not result["cleared"]
+    assert "perception saw no object, but the ground truth has 1 on the table (chip)" in result["stop_detail"]
+
+
+def test_ik_time_budget_running_out_is_reachability_timeout_not_unreachable(tmp_path, tcf_cli):
+    out = tcf_cli("tcf", "reachability.time_limit=0.0001", *EPISODE_FAST, f"hydra.run.dir={tmp_path / 'run'}")
+    assert out.returncode == 0, out.stderr
+    result = out.result
+    assert result["stop_reason"] == "reachability_timeout"
+    assert "(reachability.time_limit) reached while solving the IK" in result["stop_detail"]
+    assert result["objects_lost"] == [] and result["out_of_reach"] == 0 and result["backtracks"] == 0
+    trace = json.loads((tmp_path / "run" / "trace.json").read_text())
+    last = trace["iterations"][-1]
+    assert last["status"] == "reachability_timeout" and last["decision"]["dropped"] == []

@@ -26,7 +26,8 @@ from tcf.actions import Action
 from tcf.domain import Domain
 from tcf.interfaces.planner import SymbolicPlanner
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
-from tcf.interfaces.strategy import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, PLANNER_FAILED, Decision
+from tcf.interfaces.strategy import (BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, PLANNER_FAILED,
+                                     REACHABILITY_TIMEOUT, Decision)
 from tcf.planning.errors import PlanningError
 from tcf.symbolic import PlanResult, SymbolicState, format_fact
 
@@ -70,6 +71,14 @@ def _unreachable(state: SymbolicState, obj: str, actions: dict[str, Action]) -> 
 def removing_kinds(domain: Domain) -> set[str]:
     """The kinds whose effect removes an object (``grasp``): the others are priced out by ``allow_push=False``."""
     return {a.name for a in domain.actions if any(atom.predicate == "removed" for atom in a.adds)}
+
+
+class _CheckTimedOut(Exception):
+    """A reachability check returned ``timed_out``: ends the decision with ``reachability_timeout``."""
+
+    def __init__(self, action: Action, result: ReachabilityResult) -> None:
+        super().__init__(result.reason)
+        self.action, self.result = action, result
 
 
 def plan_with_backtracking(
@@ -144,6 +153,8 @@ def plan_with_backtracking(
         result = reachability.check(action, q_start)
         timings["reachability"] += time.perf_counter() - t0
         checked[action.pddl] = result
+        if result.timed_out:  # no answer: not a backtrack, not a reason to drop an object
+            raise _CheckTimedOut(action, result)
         return result
 
     def done(status: str, plan: list[str] | None = None, action: Action | None = None,
@@ -152,59 +163,63 @@ def plan_with_backtracking(
                         reach, state, timings, message, reasons)
 
     plan: list[str] | None = None
-    relational_done = False
-    while True:
-        if not state.goal_objects:
-            return done(GOAL_EMPTY, plan, message="no object left in the goal")
-        if len(plans) >= max_plans:
-            return done(PLANNER_FAILED, plan, message=f"{max_plans} planner calls without a decision")
-        call_dir = None if workdir is None else Path(workdir) / f"plan_{len(plans):02d}"
-        if call_dir is not None:
-            call_dir.mkdir(parents=True, exist_ok=True)
-        t0 = time.perf_counter()
-        result: PlanResult = _without_pushes(planner.plan(state, call_dir), allow_push, domain)
-        timings["planning"] += time.perf_counter() - t0
-        plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
-                      "goal": list(state.goal_objects),
-                      "workdir": None if call_dir is None else str(call_dir)})
-        if result.solved:
-            plan = list(result.plan or [])
-            if not plan:  # the goal already holds (cannot happen for fresh objects): nothing to do
-                return done(GOAL_EMPTY, plan, message="the planner returned an empty plan")
-            action = action_of(plan[0], actions)
-            reach = checked.get(action.pddl) or check(action)
-            if reach.feasible:
-                return done(FEASIBLE, plan, action, reach)
-            fact = ik_fact(action, domain)
-            state.facts.add(fact)
-            backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
-                               "reason": reach.reason, "fact": format_fact(fact)})
-            log.info("backtrack: %s unreachable at %s -> %s", action.pddl, reach.failed_waypoint, format_fact(fact))
-            if len(backtracks) >= max_backtracks:
-                return done(BACKTRACK_LIMIT, plan, message=f"{max_backtracks} infeasible first actions (loop.max_backtracks)")
-            continue
-        if result.status not in ("unsolvable", "needs_push"):
-            # A timeout or a planner error proves nothing about the goal: no object is dropped for
-            # it, the decision fails cleanly (the loop counts an iteration without an action).
-            return done(PLANNER_FAILED, None, message=planner_failure(result))
-        plan = None
-        drop = _sub_goal(state, actions, checked, check, lazy)
-        why = "grasp and pushes unreachable"
-        note = ""
-        if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
-            relational_done = True  # once per decision: the singles' answers do not change
-            drop, removable, failed = _relational_sub_goal(state, planner, workdir, plans, timings, allow_push)
-            if failed is not None:
-                return done(PLANNER_FAILED, None, message=planner_failure(failed) + " (planning a goal object alone)")
-            why = "relationally blocked: no plan removes it on its own"
-            note = (" and no goal object can be removed on its own (a deadlock)" if not removable
-                    else " although each goal object alone can be removed")
-        if not drop:
-            return done(NO_PLAN, None, message="no plan, no goal object is out of reach" + note)
-        dropped.extend(drop)
-        reasons.update({o: why for o in drop})
-        state.goal = [o for o in state.goal_objects if o not in drop]
-        log.info("sub-goal: dropped %s (%s); goal %s", ", ".join(drop), why, state.goal)
+    try:  # a check that ran out of time ends the decision (check() raises _CheckTimedOut)
+        relational_done = False
+        while True:
+            if not state.goal_objects:
+                return done(GOAL_EMPTY, plan, message="no object left in the goal")
+            if len(plans) >= max_plans:
+                return done(PLANNER_FAILED, plan, message=f"{max_plans} planner calls without a decision")
+            call_dir = None if workdir is None else Path(workdir) / f"plan_{len(plans):02d}"
+            if call_dir is not None:
+                call_dir.mkdir(parents=True, exist_ok=True)
+            t0 = time.perf_counter()
+            result: PlanResult = _without_pushes(planner.plan(state, call_dir), allow_push, domain)
+            timings["planning"] += time.perf_counter() - t0
+            plans.append({"plan": result.plan, "status": result.status, "cost": result.cost, "time": result.time,
+                          "goal": list(state.goal_objects),
+                          "workdir": None if call_dir is None else str(call_dir)})
+            if result.solved:
+                plan = list(result.plan or [])
+                if not plan:  # the goal already holds (cannot happen for fresh objects): nothing to do
+                    return done(GOAL_EMPTY, plan, message="the planner returned an empty plan")
+                action = action_of(plan[0], actions)
+                reach = checked.get(action.pddl) or check(action)
+                if reach.feasible:
+                    return done(FEASIBLE, plan, action, reach)
+                fact = ik_fact(action, domain)
+                state.facts.add(fact)
+                backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,
+                                   "reason": reach.reason, "fact": format_fact(fact)})
+                log.info("backtrack: %s unreachable at %s -> %s", action.pddl, reach.failed_waypoint, format_fact(fact))
+                if len(backtracks) >= max_backtracks:
+                    return done(BACKTRACK_LIMIT, plan, message=f"{max_backtracks} infeasible first actions (loop.max_backtracks)")
+                continue
+            if result.status not in ("unsolvable", "needs_push"):
+                # A timeout or a planner error proves nothing about the goal: no object is dropped for
+                # it, the decision fails cleanly (the loop counts an iteration without an action).
+                return done(PLANNER_FAILED, None, message=planner_failure(result))
+            plan = None
+            drop = _sub_goal(state, actions, checked, check, lazy)
+            why = "grasp and pushes unreachable"
+            note = ""
+            if not drop and relational_subgoals and len(state.goal_objects) > 1 and not relational_done:
+                relational_done = True  # once per decision: the singles' answers do not change
+                drop, removable, failed = _relational_sub_goal(state, planner, workdir, plans, timings, allow_push)
+                if failed is not None:
+                    return done(PLANNER_FAILED, None, message=planner_failure(failed) + " (planning a goal object alone)")
+                why = "relationally blocked: no plan removes it on its own"
+                note = (" and no goal object can be removed on its own (a deadlock)" if not removable
+                        else " although each goal object alone can be removed")
+            if not drop:
+                return done(NO_PLAN, None, message="no plan, no goal object is out of reach" + note)
+            dropped.extend(drop)
+            reasons.update({o: why for o in drop})
+            state.goal = [o for o in state.goal_objects if o not in drop]
+            log.info("sub-goal: dropped %s (%s); goal %s", ", ".join(drop), why, state.goal)
+    except _CheckTimedOut as stop:
+        return done(REACHABILITY_TIMEOUT, plan, stop.action, stop.result,
+                    message=f"the reachability check of {stop.action.pddl} ran out of time: {stop.result.reason}")
 
 
 def _sub_goal(state: SymbolicState, actions: dict[str, Action], checked: dict, check: Any,

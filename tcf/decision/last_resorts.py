@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 from tcf.decision.checks import PhysicalChecks
 from tcf.errors import ConfigError
-from tcf.interfaces.strategy import FEASIBLE, NO_PLAN, Decision
+from tcf.interfaces.strategy import FEASIBLE, NO_PLAN, REACHABILITY_TIMEOUT, Decision
 
 if TYPE_CHECKING:
     from tcf.state.generator import StateResult
@@ -113,7 +113,7 @@ def decide_with_last_resorts(decide: Decide, state: StateResult, checks: Physica
     decision = decide(state, "")
     with ExitStack() as stack:
         for resort in last_resorts:
-            if decision.status == FEASIBLE:
+            if decision.status in (FEASIBLE, REACHABILITY_TIMEOUT):  # a check out of time: deciding again cannot help
                 break
             if not resort.applies(decision, state, checks):
                 continue

@@ -38,7 +38,8 @@ from tcf.domain import GroundAction
 from tcf.interfaces.reachability import ReachabilityResult
 from tcf.decision.backtracking import ik_fact
 from tcf.decision.config import ReactiveStrategyConfig
-from tcf.interfaces.strategy import BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, Decision, DecisionProblem
+from tcf.interfaces.strategy import (BACKTRACK_LIMIT, FEASIBLE, GOAL_EMPTY, NO_PLAN, REACHABILITY_TIMEOUT, Decision,
+                                     DecisionProblem)
 from tcf.planning.semantics import ground_actions
 from tcf.registry import BuildContext
 from tcf.symbolic import SymbolicState, format_fact
@@ -185,6 +186,9 @@ class ReactiveStrategy:
                     timings["reachability"] += time.perf_counter() - t0
                     if reach.feasible:
                         return done(FEASIBLE, action, reach, target)
+                    if reach.timed_out:  # no answer: not a backtrack (tcf.interfaces.strategy)
+                        return done(REACHABILITY_TIMEOUT, action, reach, target,
+                                    message=f"the reachability check of {action.pddl} ran out of time: {reach.reason}")
                     fact = ik_fact(action, state.planning_domain)
                     state.facts.add(fact)
                     backtracks.append({"action": action.pddl, "failed_waypoint": reach.failed_waypoint,

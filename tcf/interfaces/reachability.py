@@ -36,6 +36,8 @@ class ReachabilityResult:
         failed_waypoint: the waypoint that failed, or None.
         reason: why it failed, for people and the trace.
         time: wall-clock seconds of the check.
+        timed_out: the check's wall-clock budget ran out before an answer (``feasible`` is
+            False but nothing was proved unreachable; ``reason`` names the key to raise).
     """
 
     feasible: bool
@@ -45,6 +47,7 @@ class ReachabilityResult:
     failed_waypoint: str | None = None
     reason: str = ""
     time: float = 0.0
+    timed_out: bool = False
 
 
 @runtime_checkable

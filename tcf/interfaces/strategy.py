@@ -34,6 +34,9 @@ GOAL_EMPTY = "goal_empty"  # every goal object was dropped (or there was none)
 NO_PLAN = "no_plan"  # unsolvable and no object can be dropped from the goal
 BACKTRACK_LIMIT = "backtrack_limit"  # max_backtracks infeasible first actions
 PLANNER_FAILED = "planner_failed"  # the planner timed out or failed
+# a reachability check ran out of its wall-clock budget: no answer (neither reachable nor
+# proved unreachable), so no ik_unfeasible fact is added and no object is dropped for it
+REACHABILITY_TIMEOUT = "reachability_timeout"
 
 
 @dataclass

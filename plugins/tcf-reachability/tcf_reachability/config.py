@@ -28,7 +28,11 @@ class IkConfig:
     max_step: float = 0.3  # largest joint change of one iteration (rad, max over joints)
     joint_limit_margin: float = 0.01  # solutions keep this far inside every joint limit (rad)
     stall_iterations: int = 20  # an attempt stops when its error fell < 1 % over this many iterations
-    time_limit: float = 0.5  # wall-clock budget of one check() (s), IK of all waypoints
+    # Wall-clock budget of one check() (s), IK of all waypoints: a safety net, not what decides.
+    # The iteration budget (max_iterations x (1 + restarts) per waypoint, about 0.1 s of work
+    # at most) ends every check long before it, so the answer does not depend on the machine's
+    # speed; past it the decision stops with reachability_timeout (never "unreachable").
+    time_limit: float = 10.0
     check_predicted_grasp: bool = True  # pushes: also solve the grasp at the predicted final place (Sec. 3.5)
 
     def __post_init__(self) -> None:

@@ -17,7 +17,7 @@ attempt fails. The predicted grasp is a later action, started from home after th
 
 Determinism: the restarts of waypoint ``k`` draw from ``numpy.random.default_rng([seed, k])``,
 so the same action, ``q_start`` and seed give the same answer whatever was checked before
-(unless the wall-clock ``time_limit`` cuts a check short).
+(``time_limit`` is a wall-clock safety net: a check it cuts short is ``timed_out``, no answer).
 """
 
 from __future__ import annotations
@@ -152,8 +152,9 @@ class WaypointSolver:
                 except IkTimeout:
                     result.waypoints.append(WaypointReport(name, False, None))
                     result.failed_waypoint = name
-                    # An answer, not an error: like TRAC-IK's timeout in the thesis, the action counts
-                    # as unreachable and the planner backtracks (tcf.decision.backtracking).
+                    # No answer: the decision stops with reachability_timeout (tcf.decision.backtracking),
+                    # it does not count the action unreachable (that depended on the machine's speed).
+                    result.timed_out = True
                     result.reason = (f"time limit {self.cfg.time_limit:g} s (reachability.time_limit) reached "
                                      f"while solving the IK of {name!r}")
                     result.time = time.perf_counter() - t0

@@ -127,7 +127,7 @@ def test_time_limit_is_enforced(reach_robot) -> None:
     # 50 restarts on an unreachable pose: about 0.35 s without the limit.
     checker = IkChecker(IkConfig(restarts=50, time_limit=limit), BuildContext(seed=0, robot=reach_robot))
     result = checker.check(grasp_action(1.2, 0.0, 0.05), reach_robot.arm.home)
-    assert not result.feasible
+    assert not result.feasible and result.timed_out  # no answer, not "unreachable" (tcf.decision)
     assert result.failed_waypoint == "post_grasp"
     assert result.reason == f"time limit {limit:g} s (reachability.time_limit) reached while solving the IK of 'post_grasp'"
     assert result.waypoints[-1].q is None

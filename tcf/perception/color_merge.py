@@ -28,7 +28,8 @@ from scipy.spatial import cKDTree
 from tcf.perception.color_split import chroma
 
 
-def _segment_chroma(ab: np.ndarray, usable: np.ndarray, members: np.ndarray) -> np.ndarray | None:
+def segment_chroma(ab: np.ndarray, usable: np.ndarray, members: np.ndarray) -> np.ndarray | None:
+    """Median (a*, b*) of the usable points among ``members`` (indices), None when none is usable."""
     ok = members[usable[members]]
     return np.median(ab[ok], axis=0) if len(ok) else None
 
@@ -45,7 +46,7 @@ def merge_by_color(
     ab, usable = chroma(np.asarray(rgb))
     seg = np.unique(ids[ids >= 0])
     members = {int(s): np.flatnonzero(ids == s) for s in seg}
-    colour = {s: _segment_chroma(ab, usable, m) for s, m in members.items()}
+    colour = {s: segment_chroma(ab, usable, m) for s, m in members.items()}
     rows = np.flatnonzero(ids >= 0)
     tree = cKDTree(xyz[rows])
     pairs = tree.query_pairs(gap, output_type="ndarray")
@@ -64,7 +65,7 @@ def merge_by_color(
             keep, gone = gone, keep
         ids[members[gone]] = keep
         members[keep] = np.concatenate([members[keep], members.pop(gone)])
-        colour[keep] = _segment_chroma(ab, usable, members[keep])
+        colour[keep] = segment_chroma(ab, usable, members[keep])
         colour.pop(gone)
         merged.append((keep, gone))
         touching = {(min(keep if x == gone else x, keep if y == gone else y),

@@ -12,6 +12,7 @@ Stages (the keys of ``PerceptionResult.timings``, seconds):
 ``merge_slivers`` :func:`tcf.perception.slivers.merge_slivers` (thin side-face segments into their object);
 ``split_color`` :func:`tcf.perception.color_split.split_by_color` (segments of two colours cut in two);
 ``merge_color`` :func:`tcf.perception.color_merge.merge_by_color` (touching segments of one colour joined);
+``merge_occluded`` :func:`tcf.perception.occlusion.merge_occluded` (one object's parts across an occluder);
 ``model``     :func:`model_objects`; ``total`` everything.
 
 Labels are one int32 per *input* point: -1 unassigned (NaN, off the table, outlier, left out
@@ -31,6 +32,7 @@ from tcf.cloud import PointCloud
 from tcf.interfaces.segmenter import Segmenter
 from tcf.perception.color_merge import merge_by_color
 from tcf.perception.color_split import split_by_color
+from tcf.perception.occlusion import merge_occluded
 from tcf.perception.slivers import merge_slivers
 from tcf.objects import ObjectModel
 from tcf.perception.config import PerceptionConfig
@@ -218,6 +220,18 @@ def perceive(
         if joined:
             log.info("perception: merged %d touching segment(s) of one colour (kept, absorbed) %s", len(joined), joined)
         timings["merge_color"] = time.perf_counter() - t
+
+    if cfg.merge_occluded_delta > 0 and len(ids):
+        t = time.perf_counter()
+        if cloud.shape is None or rows is not None or cloud.frame != "camera" or rgb_all is None:
+            log.debug("perception: merge_occluded needs an organized, coloured camera-frame cloud: skipped")
+        else:
+            ids, joined = merge_occluded(xyz[kept], rgb_all[kept], ids, kept, cloud.shape, cfg.merge_occluded_delta,
+                                         cfg.merge_occluded_gap, top.finite_mask)
+            if joined:
+                log.info("perception: joined %d segment pair(s) across an occluder (kept, absorbed) %s", len(joined),
+                         joined)
+        timings["merge_occluded"] = time.perf_counter() - t
 
     t = time.perf_counter()
     objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)

@@ -98,9 +98,11 @@ def reference_state(objs, table, checker, cfg: StateConfig):
                 if b == a:
                     continue
                 hit = any(checker.collide(p, pp, shapes[b], world) for p in closed)
-                if hit and b not in bo:
+                dist = 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed)
+                # The documented rule beyond Alg. 4: a near miss within push_pose_clearance blocks too.
+                if (hit or dist < cfg.push_pose_clearance - DIST_TOL) and b not in bo:
                     bo.append(b)
-                d_min = min(d_min, 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed))
+                d_min = min(d_min, dist)
             # The documented rule beyond Alg. 4: the closed gripper along its approach to A.
             gap = cfg.pushing_distance - geoms[d].front_extent
             if cfg.push_approach_step > 0 and gap > 0:
@@ -116,14 +118,18 @@ def reference_state(objs, table, checker, cfg: StateConfig):
     return facts, lengths, costs
 
 
-@pytest.mark.parametrize("tolerance, approach", [(0.0, 0.0), (StateConfig().push_contact_tolerance, 0.0),
-                                                 (StateConfig().push_contact_tolerance, StateConfig().push_approach_step)],
-                         ids=["thesis", "contact_tol", "defaults"])
+DEFAULT = StateConfig()
+
+
+@pytest.mark.parametrize("tolerance, approach, clearance", [
+    (0.0, 0.0, 0.0), (DEFAULT.push_contact_tolerance, 0.0, 0.0),
+    (DEFAULT.push_contact_tolerance, DEFAULT.push_approach_step, DEFAULT.push_pose_clearance)],
+    ids=["thesis", "contact_tol", "defaults"])
 @pytest.mark.parametrize("seed", range(12))
-def test_generator_equals_the_literal_algorithms(seed, tolerance, approach):
+def test_generator_equals_the_literal_algorithms(seed, tolerance, approach, clearance):
     checker = make_checker("coal")
     objs = clutter_models(seed)
-    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach)
+    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach, push_pose_clearance=clearance)
     res = generate_state(objs, TABLE, checker, cfg)
     facts, lengths, costs = reference_state(objs, TABLE, checker, cfg)
     assert res.state.facts == facts

@@ -211,7 +211,12 @@ def _load_open3d(path: Path, frame: str) -> PointCloud:
     _check_text_cloud(path, len(xyz))
     rgb = None
     if pc.has_colors():
-        rgb = np.clip(np.asarray(pc.colors) * 255.0 + 0.5, 0, 255).astype(np.uint8)
+        colours = np.asarray(pc.colors)
+        if colours.size and not (np.all(np.isfinite(colours)) and colours.min() >= 0.0 and colours.max() <= 1.0):
+            raise InputFileError(f"cannot parse point cloud {path}: its colours are NaN or outside [0, 1] as read "
+                                 "(header TYPE/SIZE not matching the data?)",
+                                 "check the file is a valid, uncorrupted point cloud of its format")
+        rgb = np.clip(colours * 255.0 + 0.5, 0, 255).astype(np.uint8)
     shape = _pcd_shape(path, len(xyz)) if path.suffix.lower() == ".pcd" else None
     return PointCloud(xyz, frame, rgb, shape=shape)
 
@@ -266,13 +271,18 @@ def _load_npz(path: Path, frame: str) -> PointCloud:
             f"{path} has no 'xyz' array (it has: {', '.join(data.files) or 'nothing'})",
             "save the points as numpy.savez(path, xyz=points)",
         )
-    xyz = np.asarray(data["xyz"], dtype=np.float64)
+    try:  # the arrays are read lazily: a corrupt member fails here, not in np.load
+        xyz = np.asarray(data["xyz"], dtype=np.float64)
+        rgb_raw = np.asarray(data["rgb"]) if "rgb" in data else None
+    except Exception as exc:  # zipfile / zlib / format errors have many types
+        raise InputFileError(f"cannot read .npz {path}: {type(exc).__name__}: {exc}",
+                             "write it with numpy.savez(path, xyz=points)") from exc
     if xyz.ndim not in (2, 3) or xyz.shape[-1] != 3:
         raise InputFileError(f"{path}: 'xyz' must be (N, 3) or (H, W, 3), got {xyz.shape}", "reshape the array")
     shape = xyz.shape[:2] if xyz.ndim == 3 else None
     rgb = None
-    if "rgb" in data:
-        rgb = _npz_colours(path, np.asarray(data["rgb"]), xyz.reshape(-1, 3).shape[0])
+    if rgb_raw is not None:
+        rgb = _npz_colours(path, rgb_raw, xyz.reshape(-1, 3).shape[0])
     return PointCloud(xyz.reshape(-1, 3), frame, rgb, shape=shape)
 
 

@@ -162,7 +162,8 @@ def overlay_image(rgb: np.ndarray, labels: np.ndarray, names: Sequence[str], tit
         vs, us = np.nonzero(lab == k)
         if not len(vs):
             continue
-        at = (int(np.median(us)), int(np.median(vs)))
+        k_at = int(np.argmin((us - np.median(us)) ** 2 + (vs - np.median(vs)) ** 2))  # on the segment itself
+        at = (int(us[k_at]), int(vs[k_at]))
         cv2.putText(img, name, at, font, 0.5, (0, 0, 0), 3, cv2.LINE_AA)
         cv2.putText(img, name, at, font, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
         rows.append((name, PALETTE[(k - 1) % len(PALETTE)][::-1], len(vs)))

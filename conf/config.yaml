@@ -10,6 +10,7 @@ defaults:
   - reachability: ik
   - robot: pybullet
   - strategy: symbolic
+  - predictor: geometric
   - scene: default
   - faults: none
   # after the schema: the rules preset sets loop.*, state.* and perception.* keys (conf/rules/)

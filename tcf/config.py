@@ -128,6 +128,7 @@ class TcfConfig:
     reachability: Any = None
     robot: Any = None
     strategy: Any = None  # the decision strategy (symbolic, grasp_only, reactive, or a plugin's)
+    predictor: Any = None  # the look-ahead of the first action (geometric: none; physics: tcf-pybullet)
     actions: list[str] = field(default_factory=lambda: ["grasp", "push"])  # the action kinds planned (tcf.actions)
     action_params: dict[str, Any] = field(default_factory=dict)  # kind -> its config overrides: +action_params.nudge.length=0.02
     scene: SceneConfig = field(default_factory=SceneConfig)

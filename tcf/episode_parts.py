@@ -77,7 +77,10 @@ def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir
         sensor, segmenter = FaultySensor(sensor, faults), FaultySegmenter(segmenter, faults)
         planner, decision_reach = FaultyPlanner(planner, faults), FaultyReachability(reach, faults)
     kinds = action_kinds(cfg)
-    checks = PhysicalChecks.from_config(decision_reach, robot.arm.gripper, lcfg, kinds)
+    # The look-ahead gets no robot: it predicts from perception only, never from the simulator's truth.
+    predictor = (build("predictor", cfg, BuildContext(seed=int(cfg.seed), run_dir=run_dir), registry)
+                 if cfg.get("predictor") is not None else None)
+    checks = PhysicalChecks.from_config(decision_reach, robot.arm.gripper, lcfg, kinds, predictor)
     tool = state_config(cfg, robot.arm.gripper).gripper
     meta["state_gripper"] = dict(tool.__dict__)
     log.info("state: the tool frame's closing point is %.2f cm above the fingertips (%s; state.tool_from_robot)",

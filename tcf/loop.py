@@ -231,6 +231,8 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
         record[key] = {"first_decision": first.to_dict()}
     summary.add_decision(decision)
     record["decision"] = decision.to_dict()
+    if checks.predictions:  # the look-ahead's predictions of the actions it simulated (predictor=...)
+        record["predictions"] = list(checks.predictions)
     record["plan"] = decision.plan
     record["timings"].update(decision.timings)
     if draw:

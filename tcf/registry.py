@@ -32,7 +32,8 @@ from tcf.hookspecs import PROJECT, TcfHookSpecs
 #: (``sys.exit()`` in a module body; a ``KeyboardInterrupt`` raised by the module itself).
 PLUGIN_FAILURES: tuple[type[BaseException], ...] = (Exception, SystemExit, KeyboardInterrupt)
 
-KIND_NAMES = ("sensor", "segmenter", "collision", "planner", "reachability", "robot", "strategy", "action")
+KIND_NAMES = ("sensor", "segmenter", "collision", "planner", "reachability", "robot", "strategy", "action",
+              "predictor")
 ENTRY_POINT_GROUP = "tcf"
 
 

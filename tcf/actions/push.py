@@ -102,8 +102,8 @@ class PushKind(ActionKind):
                           info={"results": results}, queries=ws.queries.get("block_push", 0))
 
     def checks(self) -> tuple[str, ...]:
-        """Tipping the object over; leaving it near the table's edge."""
-        return ("tipping", "table_edge")
+        """Tipping the object over; leaving it near the table's edge; the predictor's look-ahead."""
+        return ("tipping", "table_edge", "prediction")
 
     def execute(self, executor: Executor, action: Action, reach: ReachabilityResult,
                 segments: list[dict[str, Any]], target: str | None) -> dict[str, Any]:

@@ -38,6 +38,11 @@ A new check is one :class:`PhysicalCheck` subclass in :data:`CHECKS` and its nam
   points, those over the bin left out: its rim is level with the table) pushes it off the
   table or where the camera does not see the table; it is rejected (0: off).
 
+After the checks and the reachability plugin, the run's ``predictor`` (:mod:`tcf.interfaces.predictor`)
+looks ahead at the actions of the kinds that list ``prediction``: a predicted loss, topple or
+unmoved target rejects the action the same way (``predictor=geometric``, the default, predicts
+nothing). Its predictions go to :attr:`PhysicalChecks.predictions` (the trace's ``predictions``).
+
 Frames and units: ``world``, metres.
 """
 
@@ -58,6 +63,7 @@ from tcf.actions import Action
 from tcf.actions.kinds import ActionKinds, thesis_kinds
 from tcf.errors import ConfigError
 from tcf.gripper import GripperParams
+from tcf.interfaces.predictor import Predictor
 from tcf.interfaces.reachability import ReachabilityChecker, ReachabilityResult
 from tcf.objects import ObjectModel
 from tcf.perception.geometry import plane_basis
@@ -294,6 +300,9 @@ class TableEdge(PhysicalCheck):
                 f"table's edge; at least {self.margin * 100:.1f} cm needed (loop.table_edge_margin)")
 
 
+#: The name a kind lists in :meth:`ActionKind.checks` to be looked ahead at by the run's ``predictor``.
+PREDICTION = "prediction"
+
 #: The known checks by name (the names of ``loop.checks`` and of :meth:`ActionKind.checks`).
 CHECKS: dict[str, type[PhysicalCheck]] = {c.name: c for c in (GraspWidth, GripDepth, Tipping, TableEdge)}
 
@@ -328,25 +337,30 @@ class PhysicalChecks:
     """
 
     def __init__(self, inner: ReachabilityChecker, checks: Sequence[PhysicalCheck],
-                 kinds: ActionKinds | None = None) -> None:
+                 kinds: ActionKinds | None = None, predictor: Predictor | None = None,
+                 gripper: GripperParams | None = None) -> None:
         self.inner = inner
         self.checks = list(checks)
         self.kinds = kinds or thesis_kinds()
+        self.predictor = predictor
+        self.gripper = gripper or GripperParams()
         self.scene: CheckScene | None = None
         self.rejected: Counter[str] = Counter()
+        self.predictions: list[dict[str, Any]] = []
         self._allowed: set[str] = set()
         for kind in self.kinds:
-            unknown = [n for n in kind.checks() if n not in CHECKS]
+            unknown = [n for n in kind.checks() if n not in CHECKS and n != PREDICTION]
             if unknown:
                 raise ConfigError(f"action kind {kind.name!r} names unknown physical check(s) {unknown}",
-                                  f"name checks of {sorted(CHECKS)} in its checks(), or add the check to "
-                                  "tcf.decision.checks.CHECKS")
+                                  f"name checks of {sorted([*CHECKS, PREDICTION])} in its checks(), or add the check "
+                                  "to tcf.decision.checks.CHECKS")
 
     @classmethod
     def from_config(cls, inner: ReachabilityChecker, gripper: GripperParams, lcfg: Any,
-                    kinds: ActionKinds | None = None) -> PhysicalChecks:
-        """``lcfg.checks`` with ``lcfg``'s parameters (a :class:`tcf.config.LoopConfig`) before ``inner``."""
-        return cls(inner, build_checks(lcfg.checks, gripper, lcfg), kinds)
+                    kinds: ActionKinds | None = None, predictor: Predictor | None = None) -> PhysicalChecks:
+        """``lcfg.checks`` with ``lcfg``'s parameters (a :class:`tcf.config.LoopConfig`) before ``inner``,
+        and ``predictor``'s look-ahead after it."""
+        return cls(inner, build_checks(lcfg.checks, gripper, lcfg), kinds, predictor, gripper)
 
     def update(self, objects: Sequence[ObjectModel], table: Plane, facts: set[tuple[str, ...]],
                table_points: np.ndarray | None = None) -> None:
@@ -354,6 +368,7 @@ class PhysicalChecks:
         and, for the table-edge check, the table's points ((N, 3), world, m)."""
         self.scene = CheckScene.of(objects, table, facts, table_points)
         self.rejected.clear()
+        self.predictions = []
 
     def set_obstacles(self, hulls: list[np.ndarray]) -> None:
         """The inner checker's optional ``set_obstacles`` (:class:`tcf.interfaces.reachability.ObstacleAware`);
@@ -391,4 +406,18 @@ class PhysicalChecks:
         rejected = self.rejection(action)
         if rejected is not None:
             return ReachabilityResult(False, failed_waypoint=rejected[0].waypoint, reason=rejected[1])
-        return self.inner.check(action, q_start)
+        result = self.inner.check(action, q_start)
+        if not result.feasible or self.predictor is None or self.scene is None or PREDICTION in self._allowed \
+                or PREDICTION not in self.kinds.of(action).checks():
+            return result
+        prediction = self.predictor.predict(action, self.scene, self.gripper)
+        if prediction is None:
+            return result
+        self.predictions.append({"action": action.pddl, **prediction.to_dict()})
+        if prediction.fails:
+            self.rejected[PREDICTION] += 1
+            moved = ", ".join(f"{k} {v * 100:.1f} cm" for k, v in prediction.moved.items()) or "nothing moves"
+            return ReachabilityResult(False, failed_waypoint="end", reason=(
+                f"the look-ahead (predictor) expects {action.pddl} to end {prediction.outcome.replace('_', ' ')} "
+                f"({moved}; off the table: {prediction.off_table or 'none'}, toppled: {prediction.toppled or 'none'})"))
+        return result

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional
 
+from tcf.errors import ConfigError
 from tcf.sim.config import SimRobotConfig
 from tcf.sim.panda import DEFAULT_HOME  # noqa: F401  (importable from here, as before)
 
@@ -48,3 +49,28 @@ class PybulletConfig(SimRobotConfig):
         if self.grasp_mode not in ("friction", "constraint"):
             raise ValueError(f"grasp_mode must be 'friction' or 'constraint', got {self.grasp_mode!r}")
         super().__post_init__()
+
+
+@dataclass
+class PhysicsPredictorConfig:
+    """``predictor=physics`` (SI units)."""
+
+    name: str = "physics"
+    density: float = 500.0  # kg/m^3 of every object (a guess: cardboard to wood)
+    friction: float = 0.6  # lateral friction of every contact (a guess)
+    hull_shrink: float = 0.003  # perceived hulls shrunk horizontally by this (m): noise makes touching ones overlap
+    speed: float = 0.05  # the gripper's speed along the push (m/s)
+    descent: float = 0.05  # the gripper comes down from this far above the pushing pose (m)
+    time_step: float = 1.0 / 240.0  # s
+    settle_time: float = 0.5  # simulated seconds after the push before the outcome is read (s)
+    move_threshold: float = 0.01  # a neighbour moved when its centre moved more than this (m)
+    min_progress: float = 0.3  # the target "did not move" below this share of the planned length
+    topple_angle: float = 0.5  # tilt (rad) past which an object toppled
+
+    def __post_init__(self) -> None:
+        positive = ("density", "friction", "speed", "time_step", "move_threshold", "topple_angle")
+        bad = [k for k in positive if not getattr(self, k) > 0]
+        bad += [k for k in ("hull_shrink", "descent", "settle_time", "min_progress") if getattr(self, k) < 0]
+        if bad:
+            raise ConfigError(f"predictor.{bad[0]} must be {'positive' if bad[0] in positive else '>= 0'}, "
+                              f"got {getattr(self, bad[0])}", f"give a valid predictor.{bad[0]} (SI units)")

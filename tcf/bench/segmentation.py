@@ -72,6 +72,7 @@ class FileScore:
     warnings: list[str]
 
     def row(self) -> list[Any]:
+        """The file's row of the table (the module docstring's columns)."""
         return [self.name, self.category, self.objects, self.segments, self.passed,
                 float(np.mean(self.ious)) if self.ious else float("nan"), self.over, self.under, self.spurious]
 

@@ -129,3 +129,4 @@ def test_the_episode_builds_the_predictor_without_the_robot(monkeypatch, tmp_pat
     assert pred.predict(next(iter(pushes.values())), scene, GripperParams()) is not None
     assert not any(isinstance(v, TruthRaises) for v in vars(pred).values())
     pred.close()
+

@@ -360,3 +360,47 @@ def test_ik_time_budget_running_out_is_reachability_timeout_not_unreachable(tmp_
     trace = json.loads((tmp_path / "run" / "trace.json").read_text())
     last = trace["iterations"][-1]
     assert last["status"] == "reachability_timeout" and last["decision"]["dropped"] == []
+
+
+# --- reproducibility across machines ---------------------------------------------------------------
+
+
+def test_same_seeded_episode_same_decisions_with_1_or_2_threads_other_kernels_under_load(tmp_path, tcf_cli):
+    """OMP/OpenBLAS with 1 thread on an idle machine vs 2 threads, OpenBLAS's Sandybridge
+    kernels (what an older CPU gets) and two busy processes loading both cores: the decisions
+    (objects, facts, plans, backtracks, actions, outcomes) are equal.
+
+    No budget is raised for it: with the defaults every decision ends on an iteration or node
+    budget (reachability.max_iterations / restarts, planner.max_nodes), the wall-clock limits are
+    safety nets (10 s each), so a slow machine decides as a fast one. The IK solves grid-rounded
+    waypoints in a fixed order (tcf_reachability), so another BLAS kernel gives the same joints:
+    before, OPENBLAS_CORETYPE=Sandybridge changed the default scene's seed 4 from
+    no_feasible_action to table_clear.
+    """
+    import subprocess
+    import sys
+
+    from test_determinism import EPISODE, SCENE, differences, without_wall_clock
+
+    def episode(name: str, threads: int, **extra: str) -> dict:
+        run = tmp_path / name
+        env = {"OMP_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": str(threads), "PYTHONHASHSEED": str(threads),
+               **extra}
+        out = tcf_cli("tcf", *SCENE, "seed=3", *EPISODE, f"hydra.run.dir={run}", env=env, timeout=900)
+        assert out.returncode == 0, out.stderr[-2000:]
+        return without_wall_clock(json.loads((run / "trace.json").read_text()))
+
+    one = episode("one_thread", 1)
+    burn = "import time\nend = time.monotonic() + 600\nwhile time.monotonic() < end: pass\n"
+    burners = [subprocess.Popen([sys.executable, "-c", burn]) for _ in range(2)]
+    try:
+        two = episode("two_threads_loaded", 2, OPENBLAS_CORETYPE="Sandybridge")
+    finally:
+        for proc in burners:
+            proc.kill()
+            proc.wait()
+    assert len(one["iterations"]) == len(two["iterations"]) >= 1
+    for k, (a, b) in enumerate(zip(one["iterations"], two["iterations"])):
+        for key in ("objects", "facts", "push_costs", "plan", "decision", "action", "outcome", "status"):
+            diff = differences(a.get(key), b.get(key), f"iterations[{k}]/{key}")
+            assert not diff, "1 thread idle vs 2 threads, Sandybridge kernels, loaded:\n" + "\n".join(diff)

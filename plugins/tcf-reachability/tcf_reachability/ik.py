@@ -105,6 +105,20 @@ def _check_pose(name: str, pose: Pose) -> None:
         raise ValueError(f"waypoint {name!r} is a pose in frame {pose.frame!r}; reachability needs 'world' poses")
 
 
+#: Waypoint poses are rounded to this grid (m for translations, unitless rotation entries)
+#: before the IK: the perception before them ran on BLAS kernels that the CPU selects (a
+#: cloud transform, a PCA), which leave last-bit differences between machines (about 1e-15);
+#: on the grid the IK sees the same numbers, solves them in a fixed order (kinematics._step)
+#: and the robot executes the same joints. 1e-9 is far below every tolerance (1 mm, 0.01 rad).
+POSE_GRID = 1e-9
+
+
+def _on_grid(pose: Pose) -> Pose:
+    """``pose`` with its rotation and translation rounded to :data:`POSE_GRID` (see there)."""
+    return Pose(np.round(np.asarray(pose.rotation, float) / POSE_GRID) * POSE_GRID,
+                np.round(np.asarray(pose.translation, float) / POSE_GRID) * POSE_GRID, pose.frame, pose.child)
+
+
 class WaypointSolver:
     """Solves the waypoints of an action in order, with continuity and one time budget."""
 
@@ -121,7 +135,7 @@ class WaypointSolver:
             predicted = [(PREDICTED_PREFIX + n, p) for n, p in action.predicted]
         for name, pose in own + predicted:
             _check_pose(name, pose)
-        return own, predicted
+        return [(n, _on_grid(p)) for n, p in own], [(n, _on_grid(p)) for n, p in predicted]
 
     def check_start(self, q_start: np.ndarray) -> np.ndarray:
         """``q_start`` as a finite (dof,) float array, or a ValueError."""

@@ -19,6 +19,7 @@ whole step being clipped away. A waypoint is reached when the tool origin is wit
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -239,16 +240,16 @@ class ArmKinematics:
             i_m_d = pin.updateFramePlacement(model, data, fid).actInv(o_m_des)
             jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL)[:, iv]
             err = pin.log6(i_m_d).vector
-            pos_err = float(np.linalg.norm(o_m_des.translation - data.oMf[fid].translation))
-            rot_err = float(np.linalg.norm(err[3:]))  # the angle of the relative rotation
+            pos_err = _norm((o_m_des.translation - data.oMf[fid].translation).tolist())
+            rot_err = _norm(err[3:].tolist())  # the angle of the relative rotation
             if (pos_err <= cfg.tolerance_position and rot_err <= cfg.tolerance_rotation) or k == cfg.max_iterations:
                 break
             if k % cfg.stall_iterations == 0:
-                norm = float(np.linalg.norm(err))
+                norm = _norm(err.tolist())
                 if norm > 0.99 * window_err:
                     break  # a local minimum or a limit: a restart is the better use of the time
                 window_err = norm
-            jac = -pin.Jlog6(i_m_d.inverse()) @ jac
+            jac = -_matmul(pin.Jlog6(i_m_d.inverse()), jac)  # fixed-order products (see _matmul)
             qa = qp[iq]
             dq = self._step(jac, err, cfg)
             # Freeze the joints this step would push through a limit, and solve again.
@@ -262,9 +263,76 @@ class ArmKinematics:
 
     @staticmethod
     def _step(jac: np.ndarray, err: np.ndarray, cfg: Any) -> np.ndarray:
-        """Damped least-squares step for ``err`` (6,), clamped to ``max_step`` (rad)."""
-        dq = -jac.T @ np.linalg.solve(jac @ jac.T + cfg.damping * np.eye(6), err)
+        """Damped least-squares step ``-J^T (J J^T + damping I)^-1 err`` for ``err`` (6,), clamped to
+        ``max_step`` (rad), in a fixed order of IEEE operations (see :func:`_matmul`)."""
+        j = jac.tolist()
+        rows = len(j)
+        a = [[_dot(j[r], j[c]) + (cfg.damping if r == c else 0.0) for c in range(rows)] for r in range(rows)]
+        y = _solve_spd(a, [float(e) for e in err])
+        dq = np.array([-_dot([j[r][c] for r in range(rows)], y) for c in range(len(j[0]))])
         peak = float(np.abs(dq).max())
         if peak > cfg.max_step:
             dq *= cfg.max_step / peak
         return dq
+
+
+# Fixed-order linear algebra for the DLS step. numpy's ``@`` and ``linalg.solve`` call OpenBLAS,
+# which picks its kernels by CPU at run time (SkylakeX, Zen, Haswell, Sandybridge, ...); their
+# different summation orders change the IK solution in the last bits, the simulated motion
+# follows those joints, and the chaotic physics turned that into a different episode: the
+# default scene's run seed 4 ends no_feasible_action with OPENBLAS_CORETYPE native or Haswell
+# and clears the table with Sandybridge, same packages, same machine. Plain Python floats in a
+# fixed order give the same bits on every x86-64 CPU. The matrices are 6x6 and 6x7.
+
+
+def _dot(a: list[float], b: list[float]) -> float:
+    """sum(a[i] * b[i]) left to right (Python floats: IEEE double, no FMA, no reordering)."""
+    total = 0.0
+    for x, y in zip(a, b):
+        total += x * y
+    return total
+
+
+def _norm(a: list[float]) -> float:
+    """The Euclidean norm by :func:`_dot` (np.linalg.norm calls BLAS)."""
+    return math.sqrt(_dot(a, a))
+
+
+def _matmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for small matrices, each entry a left-to-right :func:`_dot` (no BLAS)."""
+    ra, cb = a.tolist(), b.T.tolist()
+    return np.array([[_dot(row, col) for col in cb] for row in ra])
+
+
+def _solve_spd(a: list[list[float]], b: list[float]) -> list[float]:
+    """``a x = b`` for a symmetric positive definite ``a`` (J J^T + damping I) by Cholesky, in a fixed order.
+
+    A matrix that is not positive definite (damping 0 at a singularity) falls back to
+    ``numpy.linalg.lstsq`` (that case depends on the BLAS kernel again, and is rare).
+    """
+    n = len(b)
+    low = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for k in range(i + 1):
+            s = a[i][k]
+            for m in range(k):
+                s -= low[i][m] * low[k][m]
+            if i == k:
+                if not s > 0.0:
+                    return np.linalg.lstsq(np.array(a), np.array(b), rcond=None)[0].tolist()
+                low[i][i] = math.sqrt(s)
+            else:
+                low[i][k] = s / low[k][k]
+    z = [0.0] * n
+    for i in range(n):
+        s = b[i]
+        for m in range(i):
+            s -= low[i][m] * z[m]
+        z[i] = s / low[i][i]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        s = z[i]
+        for m in range(i + 1, n):
+            s -= low[m][i] * x[m]
+        x[i] = s / low[i][i]
+    return x

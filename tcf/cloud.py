@@ -27,6 +27,8 @@ class PointCloud:
         rgb: optional (N, 3) uint8 colours.
         labels: optional (N,) int32 labels (-1 unassigned, 0 table, k >= 1 object o{k-1}).
         shape: (height, width) when the cloud is organized (one point per pixel), else None.
+        viewpoint: (3,) the sensor's position in ``frame`` (m) when known; a ``camera``-frame cloud
+            without one has the sensor at its origin (:attr:`sensor_position`). Carried by :meth:`transformed`.
     """
 
     xyz: np.ndarray
@@ -34,6 +36,7 @@ class PointCloud:
     rgb: np.ndarray | None = None
     labels: np.ndarray | None = None
     shape: tuple[int, int] | None = None
+    viewpoint: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.xyz = np.asarray(self.xyz, dtype=np.float64).reshape(-1, 3)
@@ -46,6 +49,8 @@ class PointCloud:
             self.labels = np.asarray(self.labels, dtype=np.int32).reshape(-1)
             if len(self.labels) != n:
                 raise ValueError(f"labels has {len(self.labels)} entries for {n} points")
+        if self.viewpoint is not None:
+            self.viewpoint = np.asarray(self.viewpoint, dtype=np.float64).reshape(3)
         if self.shape is not None:
             self.shape = (int(self.shape[0]), int(self.shape[1]))
             if self.shape[0] * self.shape[1] != n:
@@ -72,11 +77,20 @@ class PointCloud:
             None if self.labels is None else self.labels[mask_or_index],
         )
 
+    @property
+    def sensor_position(self) -> np.ndarray | None:
+        """(3,) the sensor's position in ``frame`` (m): :attr:`viewpoint`, the origin of a ``camera`` frame, or None."""
+        if self.viewpoint is not None:
+            return self.viewpoint
+        return np.zeros(3) if self.frame == "camera" else None
+
     def transformed(self, pose: Pose) -> PointCloud:
-        """The cloud in ``pose.frame``; ``pose.child`` must be this cloud's frame."""
+        """The cloud in ``pose.frame``; ``pose.child`` must be this cloud's frame. The sensor position goes along."""
         if pose.child and pose.child != self.frame:
             raise ValueError(f"pose maps {pose.child!r} but the cloud is in {self.frame!r}")
-        return PointCloud(pose.apply(self.xyz), pose.frame, self.rgb, self.labels, self.shape)
+        sensor = self.sensor_position
+        viewpoint = None if sensor is None else pose.apply(sensor[None])[0]
+        return PointCloud(pose.apply(self.xyz), pose.frame, self.rgb, self.labels, self.shape, viewpoint)
 
     def to_open3d(self, finite_only: bool = True):
         """An ``open3d.geometry.PointCloud`` (colours scaled to [0, 1]); NaNs dropped by default."""

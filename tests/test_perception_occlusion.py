@@ -48,3 +48,17 @@ def test_a_visible_gap_or_another_colour_keeps_them_apart() -> None:
     assert merge_occluded(xyz, rgb, ids, pixels, (H, W), 30.0, 0.25)[1] == []
     xyz, rgb, ids, pixels = scene(occluder=True)
     assert merge_occluded(xyz, rgb, ids, pixels, (H, W), 30.0, 0.05)[1] == []  # farther apart than max_gap
+
+
+def test_the_sensor_position_goes_along_with_the_extrinsics() -> None:
+    """In world (a camera pose applied, as input.extrinsics does) the merge needs the carried sensor position."""
+    from tcf.cloud import PointCloud
+    from tcf.pose import Pose
+
+    xyz, rgb, ids, pixels = scene(occluder=True)
+    cam_in_world = Pose.from_rpy([0.9, -0.1, 0.7], [-2.2, 0.1, 1.6], "world", "camera")
+    cloud = PointCloud(xyz, "camera").transformed(cam_in_world)
+    np.testing.assert_allclose(cloud.sensor_position, [0.9, -0.1, 0.7], atol=1e-12)
+    merged = merge_occluded(cloud.xyz, rgb, ids, pixels, (H, W), 30.0, 0.25, sensor=cloud.sensor_position)[1]
+    assert len(merged) == 1
+    assert PointCloud(xyz, "world").sensor_position is None  # unknown: the merge is skipped by perceive

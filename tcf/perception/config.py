@@ -109,7 +109,7 @@ class PerceptionConfig:
     merge_color_gap: float = 0.01  # m: segments with points this close touch
     # Segments of one chroma (within this a*b* distance) on both sides of a nearer segment in the image, at
     # most merge_occluded_gap (m) apart, are one object behind an occluder (tcf.perception.occlusion; organized
-    # clouds in the camera frame only). 0: off (default); perception=real sets it.
+    # clouds whose sensor position is known). 0: off (default); perception=real sets it.
     merge_occluded_delta: float = 0.0
     merge_occluded_gap: float = 0.25
 

@@ -17,8 +17,9 @@ two segments A and B are merged when
    the gap is an occlusion, not a space between two objects (pixels without depth, the shadow
    beside an occluder's edge, count neither way).
 
-The sensor is the frame's origin, so the cloud must be in the ``camera`` frame (or any frame
-with the sensor at the origin); the caller passes the pixel of every point. Merges go closest
+The sensor's position must be known (the ``camera`` frame's origin, or the cloud's
+``viewpoint``, which ``input.extrinsics`` carries into ``world``); the caller passes the pixel of
+every point. Merges go closest
 pair first, chromas recomputed. Units: metres; colours uint8 RGB.
 """
 
@@ -43,11 +44,12 @@ def _line(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
 
 def merge_occluded(
     xyz: np.ndarray, rgb: np.ndarray | None, ids: np.ndarray, pixels: np.ndarray, shape: tuple[int, int],
-    max_delta: float, max_gap: float, measured: np.ndarray | None = None,
+    max_delta: float, max_gap: float, measured: np.ndarray | None = None, sensor: np.ndarray | None = None,
 ) -> tuple[np.ndarray, list[tuple[int, int]]]:
     """Segment ids (N,) after joining same-coloured parts across an occluder; and the ``(kept, absorbed)`` pairs.
 
-    ``xyz`` (N, 3) m in a frame with the sensor at the origin, ``rgb`` (N, 3) uint8, ``ids`` (N,) -1
+    ``xyz`` (N, 3) m, ``sensor`` (3,) the sensor's position in their frame (None: the origin, a camera
+    frame), ``rgb`` (N, 3) uint8, ``ids`` (N,) -1
     unassigned, ``pixels`` (N,) the flat pixel index of each point in the ``shape`` (H, W) image,
     ``measured`` (H*W,) bool: the pixel has a depth (None: all have; the shadow a depth sensor leaves
     beside an occluder's edge has none and counts neither way).
@@ -55,6 +57,7 @@ def merge_occluded(
     ids = np.asarray(ids, dtype=np.int32).copy()
     if rgb is None or max_delta <= 0 or len(np.unique(ids[ids >= 0])) < 2:
         return ids, []
+    xyz = np.asarray(xyz, float) - (np.zeros(3) if sensor is None else np.asarray(sensor, float))  # sensor at 0
     h, w = shape
     image = np.full(h * w, -1, dtype=np.int64)
     image[pixels] = np.arange(len(xyz))  # pixel -> point

@@ -223,11 +223,11 @@ def perceive(
 
     if cfg.merge_occluded_delta > 0 and len(ids):
         t = time.perf_counter()
-        if cloud.shape is None or rows is not None or cloud.frame != "camera" or rgb_all is None:
-            log.debug("perception: merge_occluded needs an organized, coloured camera-frame cloud: skipped")
+        if cloud.shape is None or rows is not None or cloud.sensor_position is None or rgb_all is None:
+            log.debug("perception: merge_occluded needs an organized, coloured cloud with a known sensor: skipped")
         else:
             ids, joined = merge_occluded(xyz[kept], rgb_all[kept], ids, kept, cloud.shape, cfg.merge_occluded_delta,
-                                         cfg.merge_occluded_gap, top.finite_mask)
+                                         cfg.merge_occluded_gap, top.finite_mask, cloud.sensor_position)
             if joined:
                 log.info("perception: joined %d segment pair(s) across an occluder (kept, absorbed) %s", len(joined),
                          joined)

@@ -96,8 +96,10 @@ def depth_to_points(depth: np.ndarray, intrinsics: Intrinsics) -> np.ndarray:
 
 
 def cloud_from_depth(depth: np.ndarray, rgb: np.ndarray | None, camera: CameraSpec):
-    """The organized :class:`tcf.cloud.PointCloud` in ``camera.pose.frame`` (``world``) of a z-depth image (m)."""
+    """The organized :class:`tcf.cloud.PointCloud` in ``camera.pose.frame`` (``world``) of a z-depth image (m),
+    with the camera's position as its viewpoint."""
     from tcf.cloud import PointCloud
 
     points = camera.pose.apply(depth_to_points(depth, camera.intrinsics))
-    return PointCloud(points, camera.pose.frame, None if rgb is None else rgb.reshape(-1, 3), shape=depth.shape)
+    return PointCloud(points, camera.pose.frame, None if rgb is None else rgb.reshape(-1, 3), shape=depth.shape,
+                      viewpoint=camera.pose.translation)

@@ -404,3 +404,18 @@ def test_same_seeded_episode_same_decisions_with_1_or_2_threads_other_kernels_un
         for key in ("objects", "facts", "push_costs", "plan", "decision", "action", "outcome", "status"):
             diff = differences(a.get(key), b.get(key), f"iterations[{k}]/{key}")
             assert not diff, "1 thread idle vs 2 threads, Sandybridge kernels, loaded:\n" + "\n".join(diff)
+
+
+def test_wilson_interval_of_rates():
+    """Known values (Wilson 1927; e.g. 29/30 -> 0.833-0.994) and the edges 0/n, n/n, 0/0."""
+    from tcf.evaluation.rates import rate_text, wilson_interval
+
+    lo, hi = wilson_interval(29, 30)
+    assert round(lo, 3) == 0.833 and round(hi, 3) == 0.994
+    lo, hi = wilson_interval(30, 30)
+    assert round(lo, 3) == 0.886 and hi == 1.0
+    assert wilson_interval(0, 10)[0] == 0.0 and round(wilson_interval(0, 10)[1], 3) == 0.278
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    assert rate_text(29, 30) == "29/30 (96.7 %, 95 % CI 83.3-99.4 %)"
+    with pytest.raises(ValueError, match="within 0..n"):
+        wilson_interval(31, 30)

@@ -65,6 +65,17 @@ def write(tmp: Path, name: str, data: bytes) -> Path:
     return path
 
 
+def read_or_one_line(read, error: type[TcfError], name: str, data: bytes):  # type: ignore[no-untyped-def]
+    """``read(path)`` of ``data`` written as ``name``: its result, or None after checking that the
+    reader raised ``error`` with one line naming a fix (any other exception fails the test)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            return read(write(Path(tmp), name, data))
+        except error as exc:
+            assert_one_line(exc)
+            return None
+
+
 # --- state files ------------------------------------------------------------------------------------
 
 STATE = json.dumps({
@@ -81,14 +92,8 @@ def test_state_file_reader_answers_or_says_one_line(data):
     from tcf.planning.errors import StateFileError
     from tcf.planning.state import load_state
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), "s.json", data)
-        try:
-            state = load_state(path)
-        except StateFileError as exc:
-            assert_one_line(exc)
-        else:
-            assert state.objects
+    state = read_or_one_line(load_state, StateFileError, "s.json", data)
+    assert state is None or state.objects
 
 
 WEIRD = st.one_of(
@@ -130,12 +135,7 @@ def test_state_file_validation_answers_or_says_one_line(tree):
     from tcf.planning.errors import StateFileError
     from tcf.planning.state import load_state
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), "s.json", json.dumps(tree).encode())  # NaN / Infinity as Python's json writes them
-        try:
-            load_state(path)
-        except StateFileError as exc:
-            assert_one_line(exc)
+    read_or_one_line(load_state, StateFileError, "s.json", json.dumps(tree).encode())  # NaN as Python writes it
 
 
 # --- scene files ------------------------------------------------------------------------------------
@@ -160,14 +160,8 @@ def test_scene_file_validator_answers_or_says_one_line(data):
     from tcf.errors import SceneError
     from tcf.scenes import load_scene_file
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), "s.yaml", data)
-        try:
-            scene = load_scene_file(path, seed=0)
-        except SceneError as exc:
-            assert_one_line(exc)
-        else:
-            assert scene.objects is not None
+    scene = read_or_one_line(lambda path: load_scene_file(path, seed=0), SceneError, "s.yaml", data)
+    assert scene is None or scene.objects is not None
 
 
 # --- point clouds -----------------------------------------------------------------------------------
@@ -205,12 +199,7 @@ def test_scene_validation_answers_or_says_one_line(tree):
     from tcf.errors import SceneError
     from tcf.scenes import load_scene_file
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), "s.yaml", yaml.safe_dump(tree).encode())
-        try:
-            load_scene_file(path, seed=0)
-        except SceneError as exc:
-            assert_one_line(exc)
+    read_or_one_line(lambda path: load_scene_file(path, seed=0), SceneError, "s.yaml", yaml.safe_dump(tree).encode())
 
 
 def _scene_tree():  # type: ignore[no-untyped-def]
@@ -232,14 +221,8 @@ def test_pcd_header_lies_answer_or_say_one_line(name, word, value):
 
     lines = CLOUDS[name].split(b"\n")
     lines = [(word + b" " + value) if line.split(b" ")[0] == word else line for line in lines]
-    with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), "c.pcd", b"\n".join(lines))
-        try:
-            cloud = load_cloud(path)
-        except TcfError as exc:
-            assert_one_line(exc)
-        else:
-            assert len(cloud.xyz) == 102  # what the file holds, never a part or invented points
+    cloud = read_or_one_line(load_cloud, TcfError, "c.pcd", b"\n".join(lines))
+    assert cloud is None or len(cloud.xyz) == 102  # what the file holds, never a part or invented points
 
 
 @pytest.mark.parametrize("name", sorted(CLOUDS))
@@ -251,13 +234,7 @@ def test_cloud_readers_answer_or_say_one_line(name):
     @FUZZ
     @given(data=mutated(CLOUDS[name]))
     def run(data):
-        with tempfile.TemporaryDirectory() as tmp:
-            path = write(Path(tmp), "c" + suffix, data)
-            try:
-                cloud = load_cloud(path)
-            except TcfError as exc:
-                assert_one_line(exc)
-            else:
-                assert cloud.xyz.ndim == 2 and cloud.xyz.shape[1] == 3
+        cloud = read_or_one_line(load_cloud, TcfError, "c" + suffix, data)
+        assert cloud is None or (cloud.xyz.ndim == 2 and cloud.xyz.shape[1] == 3)
 
     run()

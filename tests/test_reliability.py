@@ -175,18 +175,11 @@ def test_run_folder_that_cannot_be_created(prog, tmp_path, tcf_cli):
 
 # --- plugins that cannot hijack --------------------------------------------------------------------
 
-IMPOSTOR = """
-    from dataclasses import dataclass
-    from tcf.hookspecs import hookimpl
-
-    @dataclass
-    class NativeConfig:
-        name: str = "native"
-
-    @hookimpl
-    def tcf_register_backends(registry):
-        registry.add("planner", "native", factory="tcf_aimpostor_plugin:create", config=NativeConfig)
-"""
+# One plugin module, written as a string: a dataclass config and the hook registering "native".
+IMPOSTOR = ("from dataclasses import dataclass\nfrom tcf.hookspecs import hookimpl\n\n"
+            "@dataclass\nclass NativeConfig:\n    name: str = 'native'\n\n"
+            "@hookimpl\ndef tcf_register_backends(registry):\n"
+            "    registry.add('planner', 'native', factory='tcf_aimpostor_plugin:create', config=NativeConfig)\n")
 
 
 @pytest.fixture

@@ -37,14 +37,16 @@ RUN_FILES = ("summary.json", "trace.json", MARKER)
 __all__ = ["MARKER", "RUN_FILES", "RunDirGuard", "claim_run_dir"]
 
 
-def claim_run_dir(folder: Path, *, exclusive: bool) -> None:
+def claim_run_dir(folder: Path, *, exclusive: bool, key: str = "hydra.run.dir") -> None:
     """Create ``folder`` and check it is writable; with ``exclusive`` claim it for this run.
+
+    ``key`` is the setting that chose the folder, for the fix (``output_dir`` for tcf-perceive).
 
     Raises:
         ConfigError: the folder cannot be created or written, or (``exclusive``) it holds
             another run's ``summary.json`` / ``trace.json`` / :data:`MARKER`.
     """
-    fix_dir = "give a writable folder with hydra.run.dir=DIR (or run from a folder you can write to)"
+    fix_dir = f"give a writable folder with {key}=DIR (or run from a folder you can write to)"
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -412,3 +412,11 @@ def test_wilson_interval_of_rates():
     assert rate_text(29, 30) == "29/30 (96.7 %, 95 % CI 83.3-99.4 %)"
     with pytest.raises(ValueError, match="within 0..n"):
         wilson_interval(31, 30)
+
+
+def test_perceive_output_dir_that_cannot_be_created(table_ply, tmp_path, tcf_cli):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder\n")
+    out = tcf_cli("tcf-perceive", f"input={table_ply}", f"output_dir={blocker / 'out'}")
+    assert_words(one_error_line(out, "tcf-perceive"), f"cannot create the run folder {blocker / 'out'}: Not a directory",
+                 "give a writable folder with output_dir=DIR")

@@ -38,6 +38,7 @@ from tcf.perception.inputs import load_input
 from tcf.pipeline import build, make_world, perceive_state
 from tcf.pose import Pose
 from tcf.registry import BuildContext
+from tcf.rundir import claim_run_dir
 from tcf.symbolic import format_fact
 
 log = logging.getLogger("tcf")
@@ -104,7 +105,7 @@ def perceive_task(cfg: DictConfig) -> dict:
     """Perceive the input cloud (or a fresh capture) and write the run's files."""
     t_start = time.perf_counter()
     run_dir = Path(cfg.output_dir) if cfg.output_dir else run_dir_of_job()
-    run_dir.mkdir(parents=True, exist_ok=True)
+    claim_run_dir(run_dir, exclusive=False, key="output_dir")  # created and writable, or one error line
     ctx = BuildContext(seed=int(cfg.seed), run_dir=run_dir)
     to_input_frame: Pose | None = None
     robot_gripper = None  # a cloud file comes without a robot: the configured state.gripper as is

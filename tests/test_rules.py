@@ -97,6 +97,8 @@ def test_the_thesis_preset_turns_every_change_off():
     thesis = preset("thesis")
     assert None not in thesis.values()
     kept = {"state.max_push_length", "state.gripper.opening_width"}  # the same in both presets
+    assert thesis["state.palm_clearance"] == 0.02  # not an "off": the thesis's one clearance (Sec. 4.4.2)
+    kept.add("state.palm_clearance")
     for key, value in thesis.items():
         if key in kept:
             continue

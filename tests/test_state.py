@@ -71,13 +71,21 @@ def test_two_boxes_block_each_others_grasp_at_1_cm_not_at_5_cm(checker, gap, blo
 def test_the_palm_blocks_a_narrow_neighbour_5_cm_away(checker):
     # 4 cm wide boxes 5 cm apart: the open fingers (outer faces 4.5 cm from the centre) are
     # 2.5 cm clear of the neighbour (7 cm away), but the 12 cm palm, flush with the tops, reaches
-    # 6 cm: 1 cm from the equally tall neighbour, inside the 2 cm clearance.
+    # 6 cm: 1 cm from the equally tall neighbour, inside the thesis's 2 cm clearance
+    # (palm_clearance = grasp_clearance, rules=thesis), outside tcf's 5 mm palm clearance.
+    thesis = StateConfig(palm_clearance=0.02)
     specs = [box("a", [0.10, 0.04, 0.06], [0.5, 0.0]), box("b", [0.10, 0.04, 0.06], [0.5, 0.09])]
-    res = generate_state(object_models_from_specs(specs), TABLE, checker, StateConfig())
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, thesis)
     assert facts_of(res, "block_grasp") == {("block_grasp", "o1", "o0"), ("block_grasp", "o0", "o1")}
+    res = generate_state(object_models_from_specs(specs), TABLE, checker, StateConfig())
+    assert facts_of(res, "block_grasp") == set()
     lower = [box("a", [0.10, 0.04, 0.06], [0.5, 0.0]), box("b", [0.10, 0.04, 0.03], [0.5, 0.09])]
-    res = generate_state(object_models_from_specs(lower), TABLE, checker, StateConfig())
+    res = generate_state(object_models_from_specs(lower), TABLE, checker, thesis)
     assert ("block_grasp", "o1", "o0") not in res.state.facts  # a 3 cm neighbour passes under the palm
+    # A neighbour 4 mm under the palm's side blocks with tcf's clearance too.
+    near = [box("a", [0.10, 0.04, 0.06], [0.5, 0.0]), box("b", [0.10, 0.04, 0.06], [0.5, 0.084])]
+    res = generate_state(object_models_from_specs(near), TABLE, checker, StateConfig())
+    assert ("block_grasp", "o1", "o0") in res.state.facts
 
 
 # --- the thesis's Fig. 4.32 (Sec. 4.4.4) ------------------------------------------------------------
@@ -104,7 +112,8 @@ FIG_4_32_BLOCK_PUSH = {
 @pytest.mark.parametrize("density", [40_000.0, 250_000.0])
 def test_fig_4_32_block_push_facts_and_lengths(checker, density):
     objs, table = thesis_scene("thesis_fig_4_32", density)
-    res = generate_state(objs, table, checker, StateConfig())
+    # The thesis's one 2 cm clearance around the whole open gripper (tcf's palm has 5 mm).
+    res = generate_state(objs, table, checker, StateConfig(palm_clearance=0.02))
     assert facts_of(res, "block_push") == FIG_4_32_BLOCK_PUSH
     # "o0 needs to be pushed 0.21 meters along dir1 to be graspable but it collides with o2"
     assert res.push_lengths[("o0", "dir1")] == pytest.approx(0.21)
@@ -187,14 +196,16 @@ def test_fig_4_32_optimal_plan_is_the_thesis_plan(checker):
 # --- push lengths and costs ---------------------------------------------------------------------
 
 
-def _clearance(checker, objs, pose, skip: set[int]) -> float:
-    """Min distance (m) of the open gripper at ``pose`` to the objects not in ``skip``."""
+def _clearance(checker, objs, pose, skip: set[int], cfg: StateConfig) -> float:
+    """Min over the open gripper's pieces at ``pose`` of the distance (m) to the objects not in
+    ``skip`` less the piece's clearance (the palm's ``palm_clearance``, the fingers' ``grasp_clearance``)."""
     shapes = [checker.convex(o.hull_vertices) for o in objs]
-    pieces = [checker.convex(p.vertices) for p in GripperModel().open]
+    pieces = [(checker.convex(p.vertices), cfg.palm_clearance if p.name == "palm" else cfg.grasp_clearance)
+              for p in GripperModel().open]
     from tcf.pose import Pose
 
     return min(
-        (checker.distance(p, pose, s, Pose()) for i, s in enumerate(shapes) if i not in skip for p in pieces),
+        (checker.distance(p, pose, s, Pose()) - c for i, s in enumerate(shapes) if i not in skip for p, c in pieces),
         default=math.inf,
     )
 
@@ -219,7 +230,7 @@ def test_push_lengths_are_steps_and_make_the_object_graspable(checker):
                 now = dict(res.grasps[o.name].waypoints)["grasp"]
                 grasp = Pose(now.rotation, now.translation + length * o.direction(d), now.frame)
                 skip = {i, *res.push_results[(o.name, d)].blockers, *res.on.supports[i]}
-                assert _clearance(checker, objs, grasp, skip) >= cfg.grasp_clearance - DIST_TOL
+                assert _clearance(checker, objs, grasp, skip, cfg) >= -DIST_TOL
 
 
 def test_push_cost_follows_the_formula_when_d_min_is_below_n(checker):

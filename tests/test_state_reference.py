@@ -55,12 +55,15 @@ def reference_state(objs, table, checker, cfg: StateConfig):
     grasps = [grasp_pose(o, table, cfg, height[i]) for i, o in enumerate(objs)]
     facts = set(on.facts)
 
+    clear = [cfg.palm_clearance if pc.name == "palm" else cfg.grasp_clearance for pc in GripperModel(cfg.gripper).open]
+
     def blockers(a: int, pose: Pose, skip: set[int]) -> list[int]:
         return [
             b
             for b in range(len(objs))
             if b != a and b not in skip
-            and min(checker.distance(p, pose, shapes[b], world) for p in open_) < cfg.grasp_clearance - DIST_TOL
+            # the documented rule: the palm has its own clearance (state.palm_clearance)
+            and any(checker.distance(p, pose, shapes[b], world) < c - DIST_TOL for p, c in zip(open_, clear))
         ]
 
     for a in range(len(objs)):  # the documented raise: over lower blockers, if enough is left to hold
@@ -121,15 +124,16 @@ def reference_state(objs, table, checker, cfg: StateConfig):
 DEFAULT = StateConfig()
 
 
-@pytest.mark.parametrize("tolerance, approach, clearance", [
-    (0.0, 0.0, 0.0), (DEFAULT.push_contact_tolerance, 0.0, 0.0),
-    (DEFAULT.push_contact_tolerance, DEFAULT.push_approach_step, DEFAULT.push_pose_clearance)],
+@pytest.mark.parametrize("tolerance, approach, clearance, palm", [
+    (0.0, 0.0, 0.0, DEFAULT.grasp_clearance), (DEFAULT.push_contact_tolerance, 0.0, 0.0, DEFAULT.grasp_clearance),
+    (DEFAULT.push_contact_tolerance, DEFAULT.push_approach_step, DEFAULT.push_pose_clearance, DEFAULT.palm_clearance)],
     ids=["thesis", "contact_tol", "defaults"])
 @pytest.mark.parametrize("seed", range(12))
-def test_generator_equals_the_literal_algorithms(seed, tolerance, approach, clearance):
+def test_generator_equals_the_literal_algorithms(seed, tolerance, approach, clearance, palm):
     checker = make_checker("coal")
     objs = clutter_models(seed)
-    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach, push_pose_clearance=clearance)
+    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach, push_pose_clearance=clearance,
+                      palm_clearance=palm)
     res = generate_state(objs, TABLE, checker, cfg)
     facts, lengths, costs = reference_state(objs, TABLE, checker, cfg)
     assert res.state.facts == facts

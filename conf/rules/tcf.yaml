@@ -13,6 +13,7 @@ loop:
   last_resorts: [shove, tipping]
   release_over_pile: true
 state:
+  palm_clearance: 0.005
   raised_grasp_min_hold: 0.015
   min_push_steps: 1
   max_push_length: 0.45

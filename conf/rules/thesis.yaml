@@ -14,6 +14,7 @@ loop:
   last_resorts: []            # no last resorts: no shove or tipping fallback (tcf.decision.last_resorts)
   release_over_pile: false    # Sec. 5.2: every object dropped at one pose, drop_height above the bin's centre
 state:
+  palm_clearance: 0.02        # Sec. 4.4.2: one 2 cm clearance around the whole open gripper
   raised_grasp_min_hold: 0    # Alg. 3: a grasp pose is where Sec. 5.2 puts it
   min_push_steps: 0           # Alg. 4: push until graspable, zero steps if it already is
   max_push_length: 0.45       # the thesis gives no bound; Alg. 4's loop needs one to end

@@ -22,6 +22,9 @@ class StateConfig:
 
     # --- block_grasp (Sec. 4.4.2, Alg. 3) ---------------------------------------------------
     grasp_clearance: float = 0.02  # a grasp is blocked when the open gripper is closer than this to an object (m)
+    # Rule: the palm's own clearance (m); it passes over the grasped object's neighbours, and with the
+    # fingers' 2 cm every block of a packed grid blocked every other's grasp. Thesis: grasp_clearance.
+    palm_clearance: float = 0.005
     # Rule (docs/rules.md): a grasp blocked only by lower neighbours is raised over them if the fingers still
     # hold this much (m); a stack beside a box as tall as its support deadlocked SAPIEN's default scene. 0: Alg. 3.
     raised_grasp_min_hold: float = 0.015
@@ -119,7 +122,7 @@ class StateConfig:
                             f"({self.cost_n} m), the distance the pushing pose's neighbours are looked for within")
         if not 0.0 <= self.on_min_fraction <= 1.0:
             problems.append(f"state.on_min_fraction must be in [0, 1], got {self.on_min_fraction}")
-        for key in ("grasp_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
+        for key in ("grasp_clearance", "palm_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
                     "push_contact_tolerance", "predicted_overshoot", "push_approach_step", "push_pose_clearance"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")

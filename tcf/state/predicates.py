@@ -214,6 +214,7 @@ class Workspace:
     open_shapes: list[Any] = field(default_factory=list)
     closed_shapes: list[Any] = field(default_factory=list)
     grasps: list[Pose] = field(default_factory=list)
+    clearances: list[float] = field(default_factory=list)  # per open gripper piece: its grasp clearance (m)
     pushes: dict[tuple[int, str], PushGeometry] = field(default_factory=dict)
     queries: dict[str, int] = field(default_factory=lambda: {"block_grasp": 0, "block_push": 0})
     # broad-phase candidates (filled by build_bounds); everything absent needs no query
@@ -261,6 +262,7 @@ def build_workspace(
     ws.slide_shapes = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, ws.origins)]
                        if tol > 0 else ws.obj_shapes)
     ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
+    ws.clearances = piece_clearances(gripper, cfg)
     for i, obj in enumerate(objects):
         support = ws.support_height(i)
         ws.grasps.append(grasp_pose(obj, table, cfg, support))
@@ -271,17 +273,22 @@ def build_workspace(
     return ws
 
 
+def piece_clearances(gripper: GripperModel, cfg: StateConfig) -> list[float]:
+    """Per open gripper piece, the distance (m) under which an object blocks the grasp: the palm's
+    ``palm_clearance``, the fingers' ``grasp_clearance`` (less the distance tolerance)."""
+    return [(cfg.palm_clearance if pc.name == "palm" else cfg.grasp_clearance) - DIST_TOL for pc in gripper.open]
+
+
 def open_gripper_blockers(ws: Workspace, a: int, pose: Pose) -> list[int]:
-    """Every object (A's supports aside) closer than the grasp clearance to the open gripper at ``pose``."""
+    """Every object (A's supports aside) closer than its piece's clearance to the open gripper at ``pose``."""
     distance = ws.checker.distance
-    clearance = ws.cfg.grasp_clearance - DIST_TOL
     skip = set(ws.supports[a]) | {a}
     found = []
     for b in range(len(ws.objects)):
         if b in skip:
             continue
         ws.queries["block_grasp"] += len(ws.open_shapes)
-        if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < clearance for p in ws.open_shapes):
+        if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < c for p, c in zip(ws.open_shapes, ws.clearances)):
             found.append(b)
     return found
 
@@ -381,7 +388,7 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
         not_support[a, sup] = False  # A's supports never count for A's grasp
     # open gripper at the grasp pose vs objects, as (A, B, p)
     sep = separation(glo[:, None], ghi[:, None], olo[None, :, None], ohi[None, :, None])
-    _group(ws.grasp_cands, (sep <= c.grasp_clearance + _TIE) & not_support[:, :, None], 1, sep)
+    _group(ws.grasp_cands, (sep <= max(c.grasp_clearance, c.palm_clearance) + _TIE) & not_support[:, :, None], 1, sep)
     # moved object vs objects, as (A, d, B)
     mlo, mhi = sweep_interval(
         olo[:, None, None], ohi[:, None, None], s[:, :, None], olo[None, None], ohi[None, None], _TIE
@@ -395,7 +402,7 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
         s[:, :, None, None],
         olo[None, None, :, None],
         ohi[None, None, :, None],
-        c.grasp_clearance + _TIE,
+        max(c.grasp_clearance, c.palm_clearance) + _TIE,
     )
     live = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi) & not_support[:, None, :, None]
     _group(ws.grip_cands, live, 2, tlo, thi)
@@ -418,10 +425,9 @@ def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> N
 
 
 def block_grasp(ws: Workspace) -> set[Fact]:
-    """``(block_grasp B A)`` for every B the open gripper at A's grasp pose is closer than the clearance to."""
+    """``(block_grasp B A)`` for every B the open gripper at A's grasp pose is closer than its piece's clearance to."""
     facts: set[Fact] = set()
     distance = ws.checker.distance
-    clearance = ws.cfg.grasp_clearance - DIST_TOL
     queries = 0
     for a, cands in ws.grasp_cands.items():
         pose = ws.grasps[a]
@@ -430,7 +436,7 @@ def block_grasp(ws: Workspace) -> set[Fact]:
             if b in done:
                 continue
             queries += 1
-            if distance(ws.open_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]) < clearance:
+            if distance(ws.open_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]) < ws.clearances[p]:
                 facts.add(("block_grasp", ws.names[b], ws.names[a]))
                 done.add(b)  # a block ends the pair
     ws.queries["block_grasp"] += queries
@@ -477,7 +483,6 @@ def _grasp_blockers(
     translation by dt changes the distance by at most dt.
     """
     distance = ws.checker.distance
-    clearance = ws.cfg.grasp_clearance - DIST_TOL
     found: list[int] = []
     queries = 0
     for b, p, lo, hi in cands:
@@ -485,6 +490,7 @@ def _grasp_blockers(
             continue
         queries += 1
         dist = distance(ws.open_shapes[p], grasp_t, ws.obj_shapes[b], ws.obj_poses[b])
+        clearance = ws.clearances[p]
         if dist < clearance:
             found.append(b)
             if first_only:

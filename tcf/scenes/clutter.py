@@ -124,16 +124,24 @@ def _check_params(num_objects: int, params: ClutterSpec, table: TableSpec) -> tu
             raise bad(key, f"must be in [0, 1], got {getattr(params, key)}")
     if params.max_tries < 1 or params.min_stacks < 0 or params.cluster_count < 0:
         raise bad("max_tries/min_stacks/cluster_count", "max_tries must be >= 1, min_stacks and cluster_count >= 0")
-    lo, hi = np.asarray(params.region_min, float), np.asarray(params.region_max, float)
+    return placement_region(params.region_min, params.region_max, table, "clutter")
+
+
+def placement_region(region_min: list[float], region_max: list[float], table: TableSpec,
+                     group: str) -> tuple[np.ndarray, np.ndarray]:
+    """The (x, y) corners (m, world) of a generator's placement region, checked to lie on the table
+    top; ``group`` names the config section (``scene.<group>.region_min``) in the errors."""
+    lo, hi = np.asarray(region_min, float), np.asarray(region_max, float)
     if lo.shape != (2,) or hi.shape != (2,) or np.any(hi <= lo):
-        raise bad("region_min", f"region_min {list(lo)} must be below region_max {list(hi)} in x and y")
+        raise SceneError(f"scene.{group}.region_min: {list(lo)} must be below region_max {list(hi)} in x and y",
+                         fix=f"set scene.{group}.region_min to a valid value")
     half = np.asarray(table.size, float) / 2
     t_lo, t_hi = np.asarray(table.center, float) - half, np.asarray(table.center, float) + half
     if np.any(lo < t_lo - 1e-9) or np.any(hi > t_hi + 1e-9):
         raise SceneError(
-            f"the clutter region x {lo[0]}..{hi[0]}, y {lo[1]}..{hi[1]} is not inside the table top "
+            f"the {group} region x {lo[0]}..{hi[0]}, y {lo[1]}..{hi[1]} is not inside the table top "
             f"x {t_lo[0]}..{t_hi[0]}, y {t_lo[1]}..{t_hi[1]}",
-            fix="shrink scene.clutter.region_min/region_max or enlarge scene.table.size",
+            fix=f"shrink scene.{group}.region_min/region_max or enlarge scene.table.size",
         )
     return lo, hi
 

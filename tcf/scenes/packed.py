@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from tcf.errors import SceneError
-from tcf.scenes.clutter import Layout, PlacedItem, object_specs
+from tcf.scenes.clutter import Layout, PlacedItem, object_specs, placement_region
 from tcf.scenes.geometry import signed_distance_2d
 from tcf.scenes.spec import PackedSpec, TableSpec
 
@@ -54,13 +54,7 @@ def _check(num_objects: int, params: PackedSpec, table: TableSpec) -> tuple[np.n
         raise bad("stack_fraction", f"must be in [0, 1], got {params.stack_fraction}")
     if params.max_group < 2 or params.max_tries < 1 or params.group_gap < 0:
         raise bad("max_group", "max_group must be >= 2, max_tries >= 1 and group_gap >= 0")
-    lo, hi = np.asarray(params.region_min, float), np.asarray(params.region_max, float)
-    if lo.shape != (2,) or hi.shape != (2,) or np.any(hi <= lo):
-        raise bad("region_min", f"region_min {list(lo)} must be below region_max {list(hi)} in x and y")
-    half = np.asarray(table.size, float) / 2
-    if np.any(lo < np.asarray(table.center) - half - 1e-9) or np.any(hi > np.asarray(table.center) + half + 1e-9):
-        raise bad("region_min", f"the region x {lo[0]}..{hi[0]}, y {lo[1]}..{hi[1]} is not inside the table top")
-    return lo, hi
+    return placement_region(params.region_min, params.region_max, table, "packed")
 
 
 def _blocks(rng: np.random.Generator, n: int, params: PackedSpec) -> list[np.ndarray]:

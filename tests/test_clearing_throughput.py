@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
 
 from tcf.bench.clearing import JOB_FILE
-from tcf.bench.throughput import ThroughputBenchConfig, linear_model, makespan, run
+from tcf.bench.throughput import ThroughputBenchConfig, makespan, power_model, run
 from tcf.errors import ConfigError
 
 
@@ -31,9 +32,10 @@ def test_makespan_is_longest_first_list_scheduling() -> None:
     assert makespan([], 4) == 0.0
 
 
-def test_linear_model_through_the_measured_sizes() -> None:
-    assert linear_model({5: 20.0, 9: 40.0}) == pytest.approx((-5.0, 5.0))
-    assert linear_model({5: 20.0}) == (0.0, 4.0)  # one size: proportional to the object count
+def test_power_model_through_the_measured_sizes() -> None:
+    assert power_model({5: 25.0, 10: 100.0}) == pytest.approx((1.0, 2.0))  # 1 x n^2
+    assert power_model({2: 8.0, 4: 64.0, 8: 512.0}) == pytest.approx((1.0, 3.0))
+    assert power_model({5: 20.0}) == (4.0, 1.0)  # one size: proportional to the object count
 
 
 def test_throughput_per_size_and_the_plan(tmp_path: Path) -> None:
@@ -48,11 +50,14 @@ def test_throughput_per_size_and_the_plan(tmp_path: Path) -> None:
     assert sizes[5]["episodes"] == 3 and sizes[5]["cpu_s_median"] == 20.0 and sizes[5]["episodes_per_hour_per_core"] == 180.0
     assert sizes[9]["episodes"] == 2 and sizes[9]["cpu_s_median"] == 42.0 and sizes[9]["peak_rss_mb_max"] == 509
     plan = out["figures"]["plan"]
-    # mean cpu s: 21 at 5 objects, 42 at 9: 21 + 5.25 (n - 5)
-    assert plan["model"]["cpu_s_per_episode"] == {3: 10.5, 5: 21.0, 9: 42.0, 12: 57.8}
+    # mean cpu s: 21 at 5 objects, 42 at 9 (measured); elsewhere 21 (n / 5)^k with 21 (9 / 5)^k = 42
+    k = math.log(2) / math.log(9 / 5)
+    at3, at12 = 21 * (3 / 5) ** k, 21 * (12 / 5) ** k
+    assert plan["model"]["k"] == round(k, 3)
+    assert plan["model"]["cpu_s_per_episode"] == {3: round(at3, 1), 5: 21.0, 9: 42.0, 12: round(at12, 1)}
     assert plan["model"]["extrapolated"] == [3, 12] and plan["episodes"] == 40
-    assert plan["core_hours"] == round(10 * (10.5 + 21 + 42 + 57.75) / 3600, 2)
-    assert plan["wall_hours"][128] == round(57.75 / 3600, 2)  # every episode on its own core: the longest
+    assert plan["core_hours"] == round(10 * (at3 + 21 + 42 + at12) / 3600, 2)
+    assert plan["wall_hours"][128] == round(at12 / 3600, 2)  # every episode on its own core: the longest
     assert "episodes/h/core" in out["table"] and "extrapolated at [3, 12]" in out["table"]
 
 

@@ -220,11 +220,11 @@ def test_resume_reruns_only_the_failed_and_the_missing_jobs(tcf_cli, basic_sweep
 
 def test_slurm_preset_composes_with_the_settings_a_user_changes(tcf_cli) -> None:
     out = tcf_cli("tcf-bench", *TINY, "hydra/launcher=slurm", "hydra.launcher.partition=cpu",
-                      "hydra.launcher.timeout_min=20", "hydra.launcher.cpus_per_task=1",
+                      "hydra.launcher.timeout_min=20", "hydra.launcher.cpus_per_task=2",
                       "hydra.launcher.array_parallelism=8", "--cfg", "hydra", "-p", "hydra.launcher")
     assert out.returncode == 0, out.stderr[-2000:]
     assert "hydra_submitit_launcher.submitit_launcher.SlurmLauncher" in out.stdout
-    for line in ("partition: cpu", "timeout_min: 20", "cpus_per_task: 1", "array_parallelism: 8", "mem_gb: 4"):
+    for line in ("partition: cpu", "timeout_min: 20", "cpus_per_task: 2", "array_parallelism: 8", "mem_gb: 2"):
         assert line in out.stdout.splitlines(), (line, out.stdout)
 
 

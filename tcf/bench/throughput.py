@@ -9,8 +9,9 @@ says nothing about a normal one); episodes cut by a time limit are counted (they
 
 Then the plan for a sweep of ``bench.plan_episodes_per_size`` episodes at each of
 ``bench.plan_sizes`` (default: the density experiment, 5 sizes x 120 = 600 episodes): the mean
-CPU seconds per episode as a straight line in the object count through the measured sizes
-(sizes outside them are extrapolated, and said so), the total core-hours, and the wall-clock on
+CPU seconds per episode of each measured size, and for the others a power law in the object
+count fitted to the measured sizes (sizes outside them are extrapolated, and said so), the
+total core-hours, and the wall-clock on
 each of ``bench.cores`` cores, one episode per core at a time, longest first (list scheduling:
 the last episodes keep a few cores busy while the others are done).
 
@@ -20,6 +21,7 @@ Measure on the machines the sweep will run on: CPU seconds are per core of *this
 from __future__ import annotations
 
 import heapq
+import math
 import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -54,15 +56,20 @@ def episode_costs(sweep_dir: Path) -> dict[int, list[dict[str, float]]]:
     return dict(sorted(out.items()))
 
 
-def linear_model(points: dict[int, float]) -> tuple[float, float]:
-    """(a, b) of mean CPU seconds = a + b * objects, least squares over the measured sizes (through 0 for one size)."""
+def power_model(points: dict[int, float]) -> tuple[float, float]:
+    """(c, k) of mean CPU seconds = c * objects ** k, least squares in log-log over the measured sizes.
+
+    A power law, not a line: the cost is iterations (about proportional to the objects) times the
+    cost of one (perception and state generation grow with the objects), it stays positive below
+    the measured sizes, and one measured size gives k = 1.
+    """
     if len(points) == 1:
         (n, cost), = points.items()
-        return 0.0, cost / n
-    xs, ys = list(points), list(points.values())
+        return cost / n, 1.0
+    xs, ys = [math.log(n) for n in points], [math.log(c) for c in points.values()]
     mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-    return my - b * mx, b
+    k = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    return math.exp(my - k * mx), k
 
 
 def makespan(costs: list[float], cores: int) -> float:
@@ -95,12 +102,14 @@ def run(cfg: DictConfig, bcfg: ThroughputBenchConfig) -> dict[str, Any]:
                       "wall_s_median": round(statistics.median(r["wall_s"] for r in res), 1),
                       "peak_rss_mb_max": round(max(r.get("peak_rss_mb", 0.0) for r in res), 0),
                       "episodes_per_hour_per_core": round(3600.0 / statistics.median(cpu), 1)})
-    a, b = linear_model({s["objects"]: s["cpu_s_mean"] for s in sizes})
-    measured = {s["objects"] for s in sizes}
-    plan_costs = {n: max(1.0, a + b * n) for n in bcfg.plan_sizes}
+    c, k = power_model({s["objects"]: s["cpu_s_mean"] for s in sizes})
+    measured = {s["objects"]: s["cpu_s_mean"] for s in sizes}
+    # A measured size costs what it cost; the others what the power law says.
+    plan_costs = {n: measured.get(n, c * n ** k) for n in bcfg.plan_sizes}
     jobs = [plan_costs[n] for n in bcfg.plan_sizes for _ in range(bcfg.plan_episodes_per_size)]
     plan = {"episodes": len(jobs), "sizes": bcfg.plan_sizes, "episodes_per_size": bcfg.plan_episodes_per_size,
-            "model": {"a": round(a, 2), "b": round(b, 2), "cpu_s_per_episode": {n: round(c, 1) for n, c in plan_costs.items()},
+            "model": {"c": round(c, 3), "k": round(k, 3),
+                      "cpu_s_per_episode": {n: round(cost, 1) for n, cost in plan_costs.items()},
                       "extrapolated": sorted(n for n in bcfg.plan_sizes if n < min(measured) or n > max(measured))},
             "core_hours": round(sum(jobs) / 3600.0, 2),
             "wall_hours": {c: round(makespan(jobs, c) / 3600.0, 2) for c in bcfg.cores}}
@@ -109,7 +118,8 @@ def run(cfg: DictConfig, bcfg: ThroughputBenchConfig) -> dict[str, Any]:
                          [[s["objects"], s["episodes"], s["cpu_s_median"], s["cpu_s_mean"], s["wall_s_median"],
                            s["peak_rss_mb_max"], s["episodes_per_hour_per_core"]] for s in sizes])
     table += (f"\n\nplan: {len(jobs)} episodes ({bcfg.plan_episodes_per_size} at each of {bcfg.plan_sizes} objects; "
-              f"cpu s = {a:.1f} + {b:.1f} x objects"
+              f"mean cpu s per episode {', '.join(f'{n}: {cost:.1f}' for n, cost in plan_costs.items())}; "
+              f"between and beyond the measured sizes {c:.3f} x objects^{k:.2f}"
               + (f", extrapolated at {plan['model']['extrapolated']}" if plan["model"]["extrapolated"] else "")
               + f"): {plan['core_hours']} core-hours; wall-clock "
               + ", ".join(f"{h} h on {c} cores" for c, h in plan["wall_hours"].items()))

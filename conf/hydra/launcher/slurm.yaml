@@ -13,8 +13,8 @@ defaults:
 
 partition: null          # the SLURM partition (null: the cluster's default partition)
 timeout_min: 30          # per job: one episode (loop.episode_time_limit is 900 s) plus start-up
-cpus_per_task: 2         # perception (open3d) and the simulation use up to 2 cores well
-mem_gb: 4                # an episode peaks at ~0.6 GB resident (bench=soak), headroom for 12 objects
+cpus_per_task: 1         # one episode per core: what bench=throughput measures (docs/experiments.md)
+mem_gb: 2                # an episode's process peaks under 0.6 GB at 3-12 objects, the job's own ~0.1 GB
 array_parallelism: 64    # jobs running at the same time (the array's %N)
 tasks_per_node: 1
 nodes: 1

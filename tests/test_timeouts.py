@@ -304,7 +304,8 @@ def test_cli_planner_timeout_ends_the_episode_cleanly(tcf_cli, tmp_path: Path) -
     assert out.result["stop_reason"] == "no_feasible_action"
     trace = json.loads((run / "trace.json").read_text())
     decision = trace["iterations"][0]["decision"]
-    assert decision["status"] == "planner_failed" and "planner.max_nodes" in decision["message"]
+    # The 1e-9 s limit holds from the call's start (grounding included), before any expansion.
+    assert decision["status"] == "planner_failed" and "(planner.time_limit)" in decision["message"]
 
 
 def _planner_children() -> list[str]:

@@ -17,6 +17,19 @@ import pytest
 
 from test_bad_input import assert_words, one_error_line, run_scene
 
+
+def library_line(call, error: type) -> str:
+    """The one line of the typed ``error`` that ``call()`` raises (the same text the CLI prints).
+
+    The first case of each list below runs through the command; the others run the same reader
+    in-process, which keeps the file's time down (a command starts in 1.5-3 s here).
+    """
+    with pytest.raises(error) as info:
+        call()
+    line = info.value.one_line()
+    assert "\n" not in line and "(fix: " in line, line
+    return line
+
 # --- time limits that hold -------------------------------------------------------------------------
 
 
@@ -66,10 +79,16 @@ def alias_bomb(levels: int = 9) -> str:
     ("objects: &a [*a]\n", ["a recursive alias"]),
     ("objects: " + "[" * 3000 + "]" * 3000 + "\n", ["nested too deeply"]),
 ], ids=["alias-bomb", "recursive-alias", "deep"])
-def test_scene_file_yaml_aliases_and_depth_are_bounded(text, words, tmp_path, tcf_cli):
+def test_scene_file_yaml_aliases_and_depth_are_bounded(text, words, tmp_path, tcf_cli, request):
+    from tcf.errors import SceneError
+    from tcf.scenes import load_scene_file
+
     path = tmp_path / "bomb.yaml"
     path.write_text(text)
-    line = one_error_line(run_scene(tcf_cli, path, tmp_path), "tcf")
+    if request.node.callspec.id == "alias-bomb":
+        line = one_error_line(run_scene(tcf_cli, path, tmp_path), "tcf")
+    else:
+        line = library_line(lambda: load_scene_file(path, seed=0), SceneError)
     assert_words(line, f"scene file {path} is refused", *words)
 
 
@@ -88,11 +107,17 @@ def test_scene_file_yaml_aliases_and_depth_are_bounded(text, words, tmp_path, tc
     ('{"objects": ' + "[" * 5000 + "]" * 5000 + "}", ["nested too deeply for a state"]),
 ], ids=["on-2-cycle", "on-3-cycle", "duplicate-key", "duplicate-cost-key", "cost-keys-spacing",
         "push-cost-in-both-tables", "push-cost-in-costs", "deeply-nested"])
-def test_inconsistent_state_file_is_rejected(text, words, tmp_path, tcf_cli):
+def test_inconsistent_state_file_is_rejected(text, words, tmp_path, tcf_cli, request):
+    from tcf.planning.errors import StateFileError
+    from tcf.planning.state import load_state
+
     path = tmp_path / "state.json"
     path.write_text(text)
-    out = tcf_cli("tcf-plan", f"state={path}", f"hydra.run.dir={tmp_path / 'run'}")
-    assert_words(one_error_line(out, "tcf-plan"), f"state file '{path}'", *words)
+    if request.node.callspec.id in ("on-2-cycle", "duplicate-key"):
+        line = one_error_line(tcf_cli("tcf-plan", f"state={path}", f"hydra.run.dir={tmp_path / 'run'}"), "tcf-plan")
+    else:
+        line = library_line(lambda: load_state(path), StateFileError)
+    assert_words(line, f"state file '{path}'", *words)
 
 
 def test_state_file_that_is_not_utf8(tmp_path, tcf_cli):
@@ -242,9 +267,17 @@ def table_ply(tmp_path_factory) -> Path:
     (["input.frame=camera", "input.extrinsics=[-1,0,0,0,0,1,0,0,0,0,1,0.5,0,0,0,1]"], ["mirrors (det < 0)"]),
     (["input.frame=camera", "input.extrinsics=[0,0,0.5,0,0,0,0]"], ["quaternion [0.0, 0.0, 0.0, 0.0] is not a rotation"]),
 ], ids=["extrinsics-without-camera-frame", "scaled", "sheared", "mirrored", "zero-quaternion"])
-def test_extrinsics_are_used_or_rejected(args, words, table_ply, tmp_path, tcf_cli):
-    out = tcf_cli("tcf-perceive", f"input={table_ply}", *args, f"output_dir={tmp_path / 'out'}")
-    assert_words(one_error_line(out, "tcf-perceive"), *words)
+def test_extrinsics_are_used_or_rejected(args, words, table_ply, tmp_path, tcf_cli, request):
+    from tcf.cli.perceive import parse_extrinsics
+    from tcf.errors import TcfError
+
+    if request.node.callspec.id in ("extrinsics-without-camera-frame", "scaled"):
+        out = tcf_cli("tcf-perceive", f"input={table_ply}", *args, f"output_dir={tmp_path / 'out'}")
+        line = one_error_line(out, "tcf-perceive")
+    else:  # the reader of input.extrinsics
+        values = [float(v) for v in args[-1].split("=", 1)[1].strip("[]").split(",")]
+        line = library_line(lambda: parse_extrinsics(values), TcfError)
+    assert_words(line, *words)
 
 
 @pytest.mark.parametrize(("content", "words"), [
@@ -260,9 +293,16 @@ def test_bad_extrinsics_file_is_one_line(content, words, table_ply, tmp_path, tc
     else:
         with open(path, "wb") as fh:  # an .npz archive under a .npy name
             np.savez(fh, m=np.eye(4))
-    out = tcf_cli("tcf-perceive", f"input={table_ply}", "input.frame=camera", f"input.extrinsics={path}",
-                  f"output_dir={tmp_path / 'out'}")
-    assert_words(one_error_line(out, "tcf-perceive"), *words)
+    if content is not None:
+        out = tcf_cli("tcf-perceive", f"input={table_ply}", "input.frame=camera", f"input.extrinsics={path}",
+                      f"output_dir={tmp_path / 'out'}")
+        line = one_error_line(out, "tcf-perceive")
+    else:
+        from tcf.cli.perceive import parse_extrinsics
+        from tcf.errors import InputFileError
+
+        line = library_line(lambda: parse_extrinsics(str(path)), InputFileError)
+    assert_words(line, *words)
 
 
 def ascii_pcd(path: Path, xyz, points: int, width: int | None = None) -> Path:
@@ -300,8 +340,14 @@ def test_cloud_file_that_lies_is_rejected(case, words, tmp_path, tcf_cli):
         path = tmp_path / "c.npz"
         rgb = np.full((100, 3), 200.0) if case == "rgb-0-255-floats" else np.full((10, 3), 0.5)
         np.savez(path, xyz=xyz, rgb=rgb)
-    out = tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}")
-    assert_words(one_error_line(out, "tcf-perceive"), *words)
+    if case in ("header-half", "text-garbage"):
+        line = one_error_line(tcf_cli("tcf-perceive", f"input={path}", f"output_dir={tmp_path / 'out'}"), "tcf-perceive")
+    else:
+        from tcf.cloud_io import load_cloud
+        from tcf.errors import InputFileError
+
+        line = library_line(lambda: load_cloud(path), InputFileError)
+    assert_words(line, *words)
 
 
 @pytest.mark.parametrize(("item", "words"), [
@@ -312,10 +358,16 @@ def test_cloud_file_that_lies_is_rejected(case, words, tmp_path, tcf_cli):
     ("objects:\n  - {name: a, shape: box, size: [0.05, 0.05, 0.05], position: [1.0e30, 0.0, 0.025]}\n",
      ["'a' is not inside the table top", "move it onto the table"]),
 ], ids=["nan-friction", "nan-table-size", "1e30-position"])
-def test_scene_numbers_that_are_not_numbers(item, words, tmp_path, tcf_cli):
+def test_scene_numbers_that_are_not_numbers(item, words, tmp_path, tcf_cli, request):
+    from tcf.errors import SceneError
+    from tcf.scenes import load_scene_file
+
     path = tmp_path / "s.yaml"
     path.write_text("name: n\ngenerator: fixed\n" + item)
-    line = one_error_line(run_scene(tcf_cli, path, tmp_path), "tcf")
+    if request.node.callspec.id == "nan-friction":
+        line = one_error_line(run_scene(tcf_cli, path, tmp_path), "tcf")
+    else:
+        line = library_line(lambda: load_scene_file(path, seed=0), SceneError)
     assert_words(line, f"scene 'n' (scene file {path}) is invalid", *words)
 
 

@@ -50,14 +50,19 @@ def test_throughput_per_size_and_the_plan(tmp_path: Path) -> None:
     assert sizes[5]["episodes"] == 3 and sizes[5]["cpu_s_median"] == 20.0 and sizes[5]["episodes_per_hour_per_core"] == 180.0
     assert sizes[9]["episodes"] == 2 and sizes[9]["cpu_s_median"] == 42.0 and sizes[9]["peak_rss_mb_max"] == 509
     plan = out["figures"]["plan"]
-    # mean cpu s: 21 at 5 objects, 42 at 9 (measured); elsewhere 21 (n / 5)^k with 21 (9 / 5)^k = 42
+    # mean cpu s 21 at 5 objects, 42 at 9: k with (9 / 5)^k = 2; 3 and 12 objects scale the
+    # episodes of 5 and 9 objects, taken in turn (10 planned of 3 measured: 18, 20, 25, 18, ...)
     k = math.log(2) / math.log(9 / 5)
-    at3, at12 = 21 * (3 / 5) ** k, 21 * (12 / 5) ** k
+    at3 = [c * (3 / 5) ** k for c in (18, 20, 25, 18, 20, 25, 18, 20, 25, 18)]
+    at5 = [18, 20, 25, 18, 20, 25, 18, 20, 25, 18]
+    at9 = [40, 44] * 5
+    at12 = [c * (12 / 9) ** k for c in (40, 44) * 5]
     assert plan["model"]["k"] == round(k, 3)
-    assert plan["model"]["cpu_s_per_episode"] == {3: round(at3, 1), 5: 21.0, 9: 42.0, 12: round(at12, 1)}
+    assert plan["model"]["cpu_s_per_episode"] == {n: round(sum(v) / 10, 1) for n, v in
+                                                  ((3, at3), (5, at5), (9, at9), (12, at12))}
     assert plan["model"]["extrapolated"] == [3, 12] and plan["episodes"] == 40
-    assert plan["core_hours"] == round(10 * (at3 + 21 + 42 + at12) / 3600, 2)
-    assert plan["wall_hours"][128] == round(at12 / 3600, 2)  # every episode on its own core: the longest
+    assert plan["core_hours"] == round(sum(at3 + at5 + at9 + at12) / 3600, 2)
+    assert plan["wall_hours"][128] == round(max(at12) / 3600, 3)  # every episode on its own core: the longest
     assert "episodes/h/core" in out["table"] and "extrapolated at [3, 12]" in out["table"]
 
 

@@ -8,10 +8,11 @@ per hour per core** (3600 / median CPU seconds). Episodes that raised are left o
 says nothing about a normal one); episodes cut by a time limit are counted (they cost it).
 
 Then the plan for a sweep of ``bench.plan_episodes_per_size`` episodes at each of
-``bench.plan_sizes`` (default: the density experiment, 5 sizes x 120 = 600 episodes): the mean
-CPU seconds per episode of each measured size, and for the others a power law in the object
-count fitted to the measured sizes (sizes outside them are extrapolated, and said so), the
-total core-hours, and the wall-clock on
+``bench.plan_sizes`` (default: the density experiment, 5 sizes x 120 = 600 episodes): each
+planned episode costs what a measured episode of its size cost, in turn (so the plan has the
+measured spread and its long episodes); a size that was not measured takes the nearest measured
+size's episodes scaled by a power law in the object count fitted to the measured means
+(extrapolated beyond them, and said so). Then the total core-hours and the wall-clock on
 each of ``bench.cores`` cores, one episode per core at a time, longest first (list scheduling:
 the last episodes keep a few cores busy while the others are done).
 
@@ -72,6 +73,15 @@ def power_model(points: dict[int, float]) -> tuple[float, float]:
     return math.exp(my - k * mx), k
 
 
+def planned_costs(costs: dict[int, list[dict[str, float]]], n: int, count: int, k: float) -> list[float]:
+    """CPU seconds of ``count`` planned episodes of ``n`` objects: the measured episodes of the nearest
+    measured size in turn (their spread, the long tail included), scaled by ``(n / size) ** k``."""
+    size = min(costs, key=lambda m: (abs(m - n), -m))
+    measured = [r["cpu_s"] for r in costs[size]]
+    scale = (n / size) ** k
+    return [measured[i % len(measured)] * scale for i in range(count)]
+
+
 def makespan(costs: list[float], cores: int) -> float:
     """Seconds until ``costs`` (one job per core at a time) are done on ``cores`` cores, longest first."""
     loads = [0.0] * max(1, min(cores, len(costs)))
@@ -104,22 +114,21 @@ def run(cfg: DictConfig, bcfg: ThroughputBenchConfig) -> dict[str, Any]:
                       "episodes_per_hour_per_core": round(3600.0 / statistics.median(cpu), 1)})
     c, k = power_model({s["objects"]: s["cpu_s_mean"] for s in sizes})
     measured = {s["objects"]: s["cpu_s_mean"] for s in sizes}
-    # A measured size costs what it cost; the others what the power law says.
-    plan_costs = {n: measured.get(n, c * n ** k) for n in bcfg.plan_sizes}
-    jobs = [plan_costs[n] for n in bcfg.plan_sizes for _ in range(bcfg.plan_episodes_per_size)]
+    jobs = [cost for n in bcfg.plan_sizes for cost in planned_costs(costs, n, bcfg.plan_episodes_per_size, k)]
+    plan_costs = {n: statistics.fmean(planned_costs(costs, n, bcfg.plan_episodes_per_size, k)) for n in bcfg.plan_sizes}
     plan = {"episodes": len(jobs), "sizes": bcfg.plan_sizes, "episodes_per_size": bcfg.plan_episodes_per_size,
             "model": {"c": round(c, 3), "k": round(k, 3),
                       "cpu_s_per_episode": {n: round(cost, 1) for n, cost in plan_costs.items()},
                       "extrapolated": sorted(n for n in bcfg.plan_sizes if n < min(measured) or n > max(measured))},
             "core_hours": round(sum(jobs) / 3600.0, 2),
-            "wall_hours": {c: round(makespan(jobs, c) / 3600.0, 2) for c in bcfg.cores}}
+            "wall_hours": {c: round(makespan(jobs, c) / 3600.0, 3) for c in bcfg.cores}}
     table = format_table(["objects", "episodes", "cpu s (median)", "cpu s (mean)", "wall s (median)", "peak MB",
                           "episodes/h/core"],
                          [[s["objects"], s["episodes"], s["cpu_s_median"], s["cpu_s_mean"], s["wall_s_median"],
                            s["peak_rss_mb_max"], s["episodes_per_hour_per_core"]] for s in sizes])
     table += (f"\n\nplan: {len(jobs)} episodes ({bcfg.plan_episodes_per_size} at each of {bcfg.plan_sizes} objects; "
               f"mean cpu s per episode {', '.join(f'{n}: {cost:.1f}' for n, cost in plan_costs.items())}; "
-              f"between and beyond the measured sizes {c:.3f} x objects^{k:.2f}"
+              f"sizes not measured scaled by objects^{k:.2f}"
               + (f", extrapolated at {plan['model']['extrapolated']}" if plan["model"]["extrapolated"] else "")
               + f"): {plan['core_hours']} core-hours; wall-clock "
               + ", ".join(f"{h} h on {c} cores" for c, h in plan["wall_hours"].items()))

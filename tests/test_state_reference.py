@@ -101,11 +101,9 @@ def reference_state(objs, table, checker, cfg: StateConfig):
                 if b == a:
                     continue
                 hit = any(checker.collide(p, pp, shapes[b], world) for p in closed)
-                dist = 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed)
-                # The documented rule beyond Alg. 4: a near miss within push_pose_clearance blocks too.
-                if (hit or dist < cfg.push_pose_clearance - DIST_TOL) and b not in bo:
+                if hit and b not in bo:
                     bo.append(b)
-                d_min = min(d_min, dist)
+                d_min = min(d_min, 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed))
             # The documented rule beyond Alg. 4: the closed gripper along its approach to A.
             gap = cfg.pushing_distance - geoms[d].front_extent
             if cfg.push_approach_step > 0 and gap > 0:
@@ -124,16 +122,15 @@ def reference_state(objs, table, checker, cfg: StateConfig):
 DEFAULT = StateConfig()
 
 
-@pytest.mark.parametrize("tolerance, approach, clearance, palm", [
-    (0.0, 0.0, 0.0, DEFAULT.grasp_clearance), (DEFAULT.push_contact_tolerance, 0.0, 0.0, DEFAULT.grasp_clearance),
-    (DEFAULT.push_contact_tolerance, DEFAULT.push_approach_step, DEFAULT.push_pose_clearance, DEFAULT.palm_clearance)],
+@pytest.mark.parametrize("tolerance, approach, palm", [
+    (0.0, 0.0, DEFAULT.grasp_clearance), (DEFAULT.push_contact_tolerance, 0.0, DEFAULT.grasp_clearance),
+    (DEFAULT.push_contact_tolerance, DEFAULT.push_approach_step, DEFAULT.palm_clearance)],
     ids=["thesis", "contact_tol", "defaults"])
 @pytest.mark.parametrize("seed", range(12))
-def test_generator_equals_the_literal_algorithms(seed, tolerance, approach, clearance, palm):
+def test_generator_equals_the_literal_algorithms(seed, tolerance, approach, palm):
     checker = make_checker("coal")
     objs = clutter_models(seed)
-    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach, push_pose_clearance=clearance,
-                      palm_clearance=palm)
+    cfg = StateConfig(push_contact_tolerance=tolerance, push_approach_step=approach, palm_clearance=palm)
     res = generate_state(objs, TABLE, checker, cfg)
     facts, lengths, costs = reference_state(objs, TABLE, checker, cfg)
     assert res.state.facts == facts

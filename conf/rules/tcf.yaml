@@ -19,7 +19,6 @@ state:
   max_push_length: 0.45
   push_contact_tolerance: 0.005
   push_approach_step: 0.01
-  push_pose_clearance: 0.005
   on_margin: 0.003
   on_min_fraction: 0.15
   on_height_margin: 0.003

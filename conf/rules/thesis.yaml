@@ -19,7 +19,6 @@ state:
   min_push_steps: 0           # Alg. 4: push until graspable, zero steps if it already is
   max_push_length: 0.45       # the thesis gives no bound; Alg. 4's loop needs one to end
   push_contact_tolerance: 0   # Alg. 4: the pushed hull as perceived
-  push_pose_clearance: 0      # Alg. 4: only a collision at the pushing pose blocks; a near miss costs
   push_approach_step: 0       # Alg. 4: the closed gripper at the pushing pose only, hence no shove fallback
   on_margin: 0                # Eq. 4.4.1: every point inside the hull counts
   on_min_fraction: 0          # Eq. 4.4.1 only

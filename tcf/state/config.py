@@ -42,10 +42,6 @@ class StateConfig:
     # default scene a box with a stack behind it was pushed, stack and all, five times. 0: Alg. 4 (pushing
     # pose only; also no shove fallback, loop.last_resorts' shove in tcf/decision/last_resorts.py).
     push_approach_step: float = 0.01
-    # Rule: an object closer than this (m) to the closed gripper at the pushing pose blocks the push, as
-    # one it collides with does; the gripper lowered within a millimetre of two boxes launched both off
-    # the table (clutter of 9). 0: Alg. 4 (a near miss only costs, Sec. 3.4.3).
-    push_pose_clearance: float = 0.005
 
     # --- push cost (Sec. 3.4.3) -------------------------------------------------------------
     cost_k: float = 100.0  # gain k (1/m)
@@ -117,13 +113,10 @@ class StateConfig:
                 f"state.max_push_length ({self.max_push_length} m) is below min_push_steps x push_step"
                 f" ({max(self.min_push_steps, 1)} x {self.push_step} m)"
             )
-        if self.push_pose_clearance > self.cost_n:
-            problems.append(f"state.push_pose_clearance ({self.push_pose_clearance} m) must not exceed state.cost_n "
-                            f"({self.cost_n} m), the distance the pushing pose's neighbours are looked for within")
         if not 0.0 <= self.on_min_fraction <= 1.0:
             problems.append(f"state.on_min_fraction must be in [0, 1], got {self.on_min_fraction}")
         for key in ("grasp_clearance", "palm_clearance", "cost_n", "on_margin", "pushing_distance", "approach_distance",
-                    "push_contact_tolerance", "predicted_overshoot", "push_approach_step", "push_pose_clearance"):
+                    "push_contact_tolerance", "predicted_overshoot", "push_approach_step"):
             if getattr(self, key) < 0.0:
                 problems.append(f"state.{key} must not be negative (m), got {getattr(self, key)}")
         for key in ("raised_grasp_min_hold", "on_height_margin", "tip_clearance"):  # 0 is off, null is not

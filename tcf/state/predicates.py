@@ -545,17 +545,13 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
             blockers.append(b)
             skip.add(b)
         length = t
-    # The closed gripper at the pushing pose: collisions (and, beyond Alg. 4, objects nearer than
-    # push_pose_clearance) block, the clearance sets the cost.
+    # The closed gripper at the pushing pose: collisions block, the clearance sets the cost.
     d_min = math.inf
     pp = geom.pushing_pose
     distance = ws.checker.distance
-    margin = cfg.push_pose_clearance
-    hit: list[int] = []  # collide
-    close: list[int] = []  # within the clearance, not (yet) colliding
+    hit: list[int] = []
     for b, p, bound in ws.pp_cands.get((a, di), []):
-        near = margin > 0 and bound <= margin + _TIE and b not in close  # may lie within the clearance
-        if (hit and hit[-1] == b) or (bound > _TIE and d_min <= 0.0 and not near):
+        if (hit and hit[-1] == b) or (bound > _TIE and d_min <= 0.0):
             continue  # B already hits, or this piece cannot collide and the cost is already maximal
         if bound <= _TIE:
             queries += 1
@@ -563,13 +559,10 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
                 hit.append(b)
                 d_min = min(d_min, 0.0)
                 continue
-        if d_min > 0.0 or near:
+        if d_min > 0.0:
             queries += 1
-            dist = distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b])
-            d_min = min(d_min, dist)
-            if near and dist < margin - DIST_TOL:
-                close.append(b)
-    blockers.extend(b for b in dict.fromkeys(hit + close) if b not in blockers)
+            d_min = min(d_min, distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]))
+    blockers.extend(b for b in hit if b not in blockers)
     shoved, approach_queries = _approach_blockers(ws, a, geom, blockers)
     ws.queries["block_push"] += queries + approach_queries
     return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)

@@ -4,6 +4,7 @@ sets in one sweep, aggregated per scene set."""
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import pytest
@@ -27,4 +28,4 @@ def test_density_experiment_runs_both_scene_sets_and_reports_them_apart(tcf_cli,
     assert sorted(g["scene_set"] for g in out.result["groups"]) == ["clutter", "packed"]
     # The packed job's scene is the packed generator's (named after it), not the clutter's.
     packed = next(p for p in sweep.iterdir() if "packed" in p.name)
-    assert '"scene": "packed_3_0"' in (packed / "summary.json").read_text().replace("\n", "")
+    assert json.loads((packed / "clearing_job.json").read_text())["scene"] == "packed_3_0"

@@ -169,7 +169,7 @@ def test_state_generation_config_and_pre_checks_of_the_nudge(nudge_site):
     assert out["predicted"]  # the grasp at the predicted place, for the IK checker
     assert out["grasp_blocked"] == ["block_grasp o0 o1"]  # the tall box blocks the low one's grasp
     assert out["block_push_facts"] and out["same_facts"]  # the push's facts block both kinds
-    assert out["checks"] == ["tipping", "table_edge"]  # the push's physical pre-checks (by name)
+    assert out["checks"] == ["tipping", "table_edge", "prediction"]  # the push's pre-checks and look-ahead (by name)
     assert out["unreachable_fact"] == ["ik_unfeasible_nudge", "o0", "dir1"]
 
 

@@ -85,9 +85,9 @@ def test_a_sliding_box_stops_where_it_stops_in_pybullet(on_box: bool) -> None:
 
 
 def _scripted_push(backend: str, length: float) -> float:
-    """Displacement (m) along the push of a 5 cm box pushed ``length`` m along +x (dir1) by the
+    """Displacement (m) along the push of a 5 cm box pushed ``length`` m along +x by the
     executor, on the planner's push waypoints for the box's exact shape, along the ik checker's
-    joint path: what the loop does for `(push o0 dir1)`."""
+    joint path: what the loop does for a `(push o0 dirK)`."""
     scene = SceneSpec("push", TableSpec(), BinSpec(), [ObjectSpec("b", "box", [0.05] * 3, [0.5, 0.0, 0.025], mass=0.1)])
     robot = _robot(backend, scene)
     try:
@@ -96,7 +96,9 @@ def _scripted_push(backend: str, length: float) -> float:
         cfg = StateConfig(gripper=robot.arm.gripper)
         table = table_plane(scene.table.height)
         model = object_models_from_specs(scene.objects, scene.table.height)[0]
-        geometry = all_push_geometries(model, table, cfg, GripperModel(robot.arm.gripper))["dir1"]
+        # The direction along +x (a cube's dir1 is either side of its top: perception.directions_from_outline).
+        geometry = next(g for g in all_push_geometries(model, table, cfg, GripperModel(robot.arm.gripper)).values()
+                        if g.vector[0] > 0.99)
         assert not geometry.thin  # the wide push: fingers side by side across the push
         action = push_action(model, geometry, length, 1, grasp_pose(model, table, cfg), table, cfg)
         path = reach.check(action, robot.arm.home)

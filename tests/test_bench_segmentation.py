@@ -4,6 +4,7 @@ on the real Kinect frames of mOSD learn (../shared/data/mosd-learn) with ``perce
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +14,19 @@ from tcf.bench.segmentation import categories_of, score_segments
 from tcf.cloud import PointCloud
 from tcf.evaluation.labelled import read_labelled_pcd, truth_of_labels, write_labelled_pcd
 
-MOSD = Path(__file__).resolve().parents[2] / "shared" / "data" / "mosd-learn"
+def _mosd_dir() -> Path:
+    """``TCF_MOSD_DIR``, else ``shared/data/mosd-learn`` beside the checkout or any folder above it
+    (the team's data sits in ../shared; a CI clone may be deeper)."""
+    if os.environ.get("TCF_MOSD_DIR"):
+        return Path(os.environ["TCF_MOSD_DIR"])
+    here = Path(__file__).resolve()
+    for parent in here.parents[1:]:
+        if (parent / "shared" / "data" / "mosd-learn").is_dir():
+            return parent / "shared" / "data" / "mosd-learn"
+    return here.parents[2] / "shared" / "data" / "mosd-learn"
+
+
+MOSD = _mosd_dir()
 
 
 def test_mosd_labels_to_objects() -> None:
@@ -57,7 +70,8 @@ def test_categories_from_the_readme_table(tmp_path) -> None:
 
 
 @pytest.mark.segmenters
-@pytest.mark.skipif(not MOSD.is_dir(), reason=f"the mOSD learn subset is not at {MOSD}")
+@pytest.mark.skipif(not MOSD.is_dir(), reason=f"the mOSD learn subset is not at {MOSD} nor in a shared/data/ above the "
+                    "checkout: set TCF_MOSD_DIR=<folder of learn*.pcd>")
 def test_mosd_learn_with_the_real_preset(tmp_path, tcf_cli) -> None:
     """The issue's acceptance on the learn subset: >= 85 % of objects at IoU >= 0.5, <= 1.3 segments each."""
     out = tcf_cli("tcf-bench", "bench=segmentation", f"dataset={MOSD}", "perception=real", f"hydra.run.dir={tmp_path}")

@@ -26,6 +26,10 @@ $(BIN)/python:
 
 $(STAMP): pyproject.toml $(addsuffix pyproject.toml,$(PLUGIN_DIRS)) | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --upgrade "pip>=24" "setuptools>=77" wheel
+	@# The core's distribution was called "tcf" (a name taken on the public index by an unrelated
+	@# project); it is "tcf-clearing" now. A venv made before keeps the old one: drop it first
+	@# (its uninstall would remove the tcf commands the new one installs).
+	@if $(BIN)/python -m pip show tcf >/dev/null 2>&1; then $(BIN)/python -m pip uninstall --quiet -y tcf; fi
 	$(BIN)/python -m pip install --quiet -e ".[test,sweeps]" $(addprefix -e ,$(PLUGIN_DIRS))
 	@# sapien (tcf-sapien) pulls in opencv-python, the GUI build; both it and our
 	@# opencv-python-headless provide cv2. Keep headless: drop the GUI build and restore the

@@ -1,6 +1,6 @@
 """The `rules` config group: `rules=thesis` is the thesis's literal rules, `rules=tcf` tcf's (the default).
 
-The presets are conf/rules/thesis.yaml and conf/rules/tcf.yaml; the README's rules table lists
+The presets are conf/rules/thesis.yaml and conf/rules/tcf.yaml; docs/rules.md's table lists
 the keys where they differ (docs/rules.md says why). World frame, metres.
 """
 
@@ -146,35 +146,35 @@ def test_null_is_not_off(key):
         StateConfig(**{key: None})
 
 
-# --- the README's table -----------------------------------------------------------------------------
+# --- docs/rules.md's table -----------------------------------------------------------------------------
 
 ROW = re.compile(r"^\| `([a-z_.]+)` \| `([^`]*)` \| `([^`]*)` \| (.+) \|$")
 
 
 def readme_table() -> dict[str, tuple[object, object]]:
-    """The README's rules table: key -> (thesis value, tcf value)."""
-    lines = (REPO / "README.md").read_text().splitlines()
+    """docs/rules.md's table of the keys where the presets differ: key -> (thesis value, tcf value)."""
+    lines = (REPO / "docs" / "rules.md").read_text().splitlines()
     start = lines.index("| key | `rules=thesis` | `rules=tcf` | why tcf differs |")
     rows: dict[str, tuple[object, object]] = {}
     for line in lines[start + 2:]:
         if not line.startswith("|"):
             break
         match = ROW.match(line)
-        assert match, f"README rules table: unreadable row {line!r}"
+        assert match, f"docs/rules.md rules table: unreadable row {line!r}"
         key, thesis, tcf, why = match.groups()
-        assert key not in rows, f"README rules table: {key} twice"
+        assert key not in rows, f"docs/rules.md rules table: {key} twice"
         assert why.strip(), key
         rows[key] = (yaml.safe_load(thesis), yaml.safe_load(tcf))
     return rows
 
 
-def test_the_readme_table_lists_exactly_the_keys_where_the_presets_differ():
+def test_the_docs_table_lists_exactly_the_keys_where_the_presets_differ():
     thesis, tcf = preset("thesis"), preset("tcf")
     differ = {key for key in thesis if thesis[key] != tcf[key]}
     table = readme_table()
-    assert set(table) == differ, "README rules table vs conf/rules/: add or remove rows"
+    assert set(table) == differ, "docs/rules.md rules table vs conf/rules/: add or remove rows"
     for key, (thesis_value, tcf_value) in table.items():
-        assert (thesis_value, tcf_value) == (thesis[key], tcf[key]), f"README rules table: {key}'s values"
+        assert (thesis_value, tcf_value) == (thesis[key], tcf[key]), f"docs/rules.md rules table: {key}'s values"
 
 
 def test_docs_rules_names_every_preset_key():

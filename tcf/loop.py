@@ -180,7 +180,7 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     capture_failed / physics_error) as it goes."""
     robot, lcfg = ep.world.robot, ep.lcfg
     times = summary.times
-    t0 = time.perf_counter()
+    t0 = t_iteration = time.perf_counter()
     capture = _capture(ep.sensor, robot, lcfg.capture_retries, record)
     times["capture"] += time.perf_counter() - t0
     if capture is None:
@@ -210,6 +210,7 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
             draw(None)
         return
 
+    t0 = time.perf_counter()
     checks = ep.checks
     checks.set_obstacles([np.asarray(o.hull_vertices, float) for o in perception.objects])
     # Too wide is not excluded from the goal: a merged segment of two objects looks wide, and
@@ -218,6 +219,7 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     # (perception.split_color_delta) before they get here.
     table_points = capture.cloud.xyz[perception.tabletop.table_mask]
     checks.update(perception.objects, perception.plane, state.state.facts, table_points[~over_bin(table_points)])
+    record["timings"]["checks"] = time.perf_counter() - t0  # the physical pre-checks' set-up for this scene
 
     def decide(state_result: Any, subdir: str) -> Decision:
         return ep.strategy.decide(DecisionProblem(
@@ -235,6 +237,8 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
         record["predictions"] = list(checks.predictions)
     record["plan"] = decision.plan
     record["timings"].update(decision.timings)
+    # capture -> decided (a checked first action, or none): every stage above, last resorts included
+    record["timings"]["decision_latency"] = time.perf_counter() - t_iteration
     if draw:
         draw(decision)
     if decision.status == REACHABILITY_TIMEOUT:  # no answer in time: the episode stops, saying so

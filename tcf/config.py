@@ -31,6 +31,10 @@ class OutputConfig:
 
     images: bool = True  # rgb.png, depth.png
     cloud: bool = True  # cloud.ply
+    report: bool = True  # report.html: the episode's page (tcf.report), written also when it fails
+    animation: bool = True  # episode.gif: overview-camera frames after every trajectory (tcf.report.animation)
+    animation_width: int = 320  # pixels (4:3)
+    progress: bool = True  # tcf-bench sweeps, the soak: k/N, failures, ETA on stderr when it is a terminal
 
 
 @dataclass

@@ -11,13 +11,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from tcf.errors import ConfigError
 
 #: How far a given 4x4 matrix's rotation block may be from a rotation (max |R^T R - I|, and
 #: |det R - 1|) and its bottom row from (0, 0, 0, 1): text files print 6-8 digits.
 RIGID_TOLERANCE = 1e-4
+
+
+def _rotation() -> type:
+    """SciPy's ``Rotation``, imported on first use: ``import scipy.spatial`` costs 0.3-0.6 s of start-up."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation
 
 
 class TransformError(ConfigError, ValueError):
@@ -98,7 +104,7 @@ class Pose:
         if q.shape != (4,) or not np.all(np.isfinite(q)) or not np.linalg.norm(q) > 1e-9:
             raise TransformError(f"quaternion {q.tolist()} is not a rotation (zero, NaN or not 4 numbers)",
                                  "give a unit quaternion qx qy qz qw")
-        return cls(Rotation.from_quat(q).as_matrix(), translation, frame, child)
+        return cls(_rotation().from_quat(q).as_matrix(), translation, frame, child)
 
     @classmethod
     def from_rpy(
@@ -108,7 +114,7 @@ class Pose:
         angles = np.asarray(rpy, float)
         if angles.shape != (3,) or not np.all(np.isfinite(angles)):
             raise TransformError(f"roll pitch yaw {angles.tolist()} are not 3 finite angles", "give 3 angles in radians")
-        return cls(Rotation.from_euler("xyz", angles).as_matrix(), translation, frame, child)
+        return cls(_rotation().from_euler("xyz", angles).as_matrix(), translation, frame, child)
 
     @classmethod
     def look_at(
@@ -150,12 +156,12 @@ class Pose:
     @property
     def quat_xyzw(self) -> np.ndarray:
         """The rotation as a unit quaternion (x, y, z, w)."""
-        return Rotation.from_matrix(self.rotation).as_quat()
+        return _rotation().from_matrix(self.rotation).as_quat()
 
     @property
     def rpy(self) -> np.ndarray:
         """The rotation as roll, pitch, yaw (rad) about fixed x, y, z axes."""
-        return Rotation.from_matrix(self.rotation).as_euler("xyz")
+        return _rotation().from_matrix(self.rotation).as_euler("xyz")
 
     # algebra ------------------------------------------------------------------------
     def __matmul__(self, other: Pose) -> Pose:

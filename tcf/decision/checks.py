@@ -57,7 +57,6 @@ from functools import cached_property
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from tcf.actions import Action
 from tcf.actions.kinds import ActionKinds, thesis_kinds
@@ -110,6 +109,8 @@ class CheckScene:
             return None
         basis = plane_basis(self.table.normal)
         uv = pts @ basis.T
+        from scipy.spatial import ConvexHull, QhullError  # here: importing SciPy costs every command's start-up
+
         try:
             hull = ConvexHull(uv)
         except QhullError:  # a degenerate table: no edge check

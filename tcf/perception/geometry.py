@@ -7,7 +7,6 @@ backend. 2D coordinates are in a plane's own basis (:func:`plane_basis`).
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 # Two measured traps on tall (N, 3) arrays, and the forms used instead:
 # - numpy reduces along axis 0 with a strided inner loop, ~10x slower than one reduction per
@@ -158,6 +157,8 @@ def convex_hull_2d(points2d: np.ndarray) -> np.ndarray:
     pts = np.asarray(points2d, float)
     if len(pts) < 3:
         raise ValueError(f"a 2D convex hull needs 3 points, got {len(pts)}")
+    from scipy.spatial import ConvexHull  # SciPy on first use: plane_basis is on every command's start-up path
+
     return pts[ConvexHull(pts).vertices]  # scipy orders 2D hull vertices counter-clockwise
 
 
@@ -167,6 +168,8 @@ def convex_hull_3d(points: np.ndarray) -> np.ndarray:
     Flat inputs (all points coplanar) are joggled (Qhull ``QJ``) rather than rejected: the
     vertices are then the input points on the flat hull's border.
     """
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         return points[ConvexHull(points).vertices]
     except QhullError:

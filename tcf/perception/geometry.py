@@ -95,7 +95,10 @@ def ransac_plane(
     if n < max(sample_size, 3):
         return best, best_mask
     rng = np.random.default_rng(np.random.SeedSequence(int(seed) % 2**63))
-    scored = pts.astype(np.float32)  # scoring only: float32 halves the memory traffic, 1e-7 m at 1 m
+    # Scoring only: float32 halves the memory traffic (1e-7 m at 1 m), and the (3, N) layout makes every
+    # hypothesis one contiguous row of a (batch, N) distance array: three broadcast multiply-adds in the
+    # calling thread (no BLAS threads) and a count along rows, ~3x faster than einsum's (N, batch) + sum(axis=0).
+    scored = np.ascontiguousarray(pts.T, dtype=np.float32)
     max_batch = int(np.clip(4_000_000 // n, 8, 64))  # bounds the (N, batch) distance matrix
     batch = min(16, max_batch)  # a dominant plane stops after ~20 hypotheses: start small
     best_count, done, bound = 0, 0, iterations
@@ -115,7 +118,7 @@ def ransac_plane(
             continue
         normals = normals[ok] / norms[ok, None]
         offsets = -np.einsum("bi,bi->b", normals, sample[ok].mean(axis=1))
-        counts = (np.abs(dot_rows(scored, normals) + offsets.astype(np.float32)) <= threshold).sum(axis=0)
+        counts = _inlier_counts(scored, normals.astype(np.float32), offsets.astype(np.float32), threshold)
         k = int(np.argmax(counts))  # first maximum: ties go to the earlier hypothesis
         if counts[k] > best_count:
             best_count = int(counts[k])
@@ -127,6 +130,16 @@ def ransac_plane(
     if best_count:
         best_mask = np.abs(dot_rows(pts, best[:3]) + best[3]) <= threshold
     return best, best_mask
+
+
+def _inlier_counts(coords: np.ndarray, normals: np.ndarray, offsets: np.ndarray, threshold: float) -> np.ndarray:
+    """(B,) points within ``threshold`` (m) of each plane ``normals[b] . x + offsets[b] = 0``; ``coords`` (3, N)."""
+    dist = normals[:, 0:1] * coords[0]
+    dist += normals[:, 1:2] * coords[1]
+    dist += normals[:, 2:3] * coords[2]
+    dist += offsets[:, None]
+    np.abs(dist, out=dist)
+    return np.count_nonzero(dist <= threshold, axis=1)
 
 
 def points_in_convex_polygon(points2d: np.ndarray, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, List, Optional
 
-from hydra.core.config_store import ConfigStore
+from hydra.core.config_store import ConfigNode, ConfigStore
 
 from tcf.errors import ConfigError
 from tcf.faults import FaultsConfig
@@ -33,7 +33,8 @@ class OutputConfig:
     cloud: bool = True  # cloud.ply
     report: bool = True  # report.html: the episode's page (tcf.report), written also when it fails
     animation: bool = True  # episode.gif: overview-camera frames after every trajectory (tcf.report.animation)
-    animation_width: int = 320  # pixels (4:3)
+    animation_width: int = 256  # pixels (4:3)
+    animation_interval: float = 4.0  # simulated s between two frames, at least
     progress: bool = True  # tcf-bench sweeps, the soak: k/N, failures, ETA on stderr when it is a terminal
 
 
@@ -184,19 +185,53 @@ class PerceiveConfig(TcfConfig):
 _STORED: set[int] = set()
 
 
+class _LazyConfigNode(ConfigNode):
+    """A ConfigStore entry whose structured config is built from its dataclass when Hydra first loads it.
+
+    ``ConfigStore.store`` builds ``OmegaConf.structured`` of every entry at once: 10 ms each, a
+    third of a second for the ~35 backends of a full install, of which a run loads five or so.
+    Hydra reads an entry only through :meth:`ConfigStore.load` (a copy, then ``node``).
+    """
+
+    def __init__(self, name: str, schema: type, group: str, package: str | None, provider: str | None) -> None:
+        self.name, self.group, self.package, self.provider = name, group, package, provider
+        self._schema = schema
+        self._node: Any = None
+
+    @property  # type: ignore[override]
+    def node(self) -> Any:
+        """The structured config of the schema (built once; Hydra deep-copies it on every load)."""
+        if self._node is None:
+            from omegaconf import OmegaConf
+
+            self._node = OmegaConf.structured(self._schema)
+        return self._node
+
+    @node.setter
+    def node(self, value: Any) -> None:
+        self._node = value
+
+
+def _store(group: str, name: str, schema: type, package: str | None = None, provider: str | None = None) -> None:
+    """``ConfigStore.instance().store(group=..., name=..., node=schema, ...)``, with the node built on first load."""
+    folder = ConfigStore.instance().repo
+    for part in group.split("/"):
+        folder = folder.setdefault(part, {})
+    folder[f"{name}.yaml"] = _LazyConfigNode(f"{name}.yaml", schema, group, package, provider)
+
+
 def register_configs(registry: Registry) -> None:
     """Put the top-level schema, the scene schema and every backend's config into Hydra's ConfigStore."""
     if id(registry) in _STORED:
         return
-    cs = ConfigStore.instance()
     # The top-level schema is a group of its own so an app's primary config can swap it for
     # an extended one (`override schema: perceive`) while reusing conf/config.yaml.
-    cs.store(group="schema", name="tcf", node=TcfConfig, package="_global_")
-    cs.store(group="schema", name="perceive", node=PerceiveConfig, package="_global_")
-    cs.store(group="scene", name="base", node=SceneConfig)
-    cs.store(group="faults", name="base", node=FaultsConfig)
+    _store("schema", "tcf", TcfConfig, package="_global_")
+    _store("schema", "perceive", PerceiveConfig, package="_global_")
+    _store("scene", "base", SceneConfig)
+    _store("faults", "base", FaultsConfig)
     for spec in registry.specs():
-        cs.store(group=spec.kind, name=spec.name, node=spec.config, provider=spec.distribution or spec.plugin)
+        _store(spec.kind, spec.name, spec.config, provider=spec.distribution or spec.plugin)
     _STORED.add(id(registry))
 
 

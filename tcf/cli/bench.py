@@ -1,5 +1,5 @@
 """``tcf-bench bench=NAME``: the benchmarks (``state``, ``perception``, ``planning``, ``sensors``, ``clearing``, ``soak``, ``segmentation``,
-``throughput``).
+``throughput``, ``decision``).
 
 Each prints a readable table, writes ``bench.json`` and ``bench.md`` to the run directory,
 and prints one JSON object with its figures as the last line of stdout. Every benchmark's
@@ -30,6 +30,7 @@ BENCHES = {
     "soak": "tcf.bench.soak:SoakBenchConfig",
     "segmentation": "tcf.bench.segmentation:SegmentationBenchConfig",
     "throughput": "tcf.bench.throughput:ThroughputBenchConfig",
+    "decision": "tcf.bench.decision:DecisionBenchConfig",
 }
 
 
@@ -70,6 +71,10 @@ _app = hydra_app(bench_task, config_name="bench", prog="tcf-bench")
 
 def main() -> None:
     """Console entry point of ``tcf-bench``."""
+    from tcf.cli.help import answer
+
+    if answer("tcf-bench", "bench", options={"bench": BENCHES}):  # before the benchmarks are imported
+        return
     register_bench_configs()
     # `dataset=DIR` is shorthand for `bench.dataset=DIR` (bench=segmentation)
     sys.argv = [sys.argv[0], *(("bench.dataset=" + a[len("dataset="):]) if a.startswith("dataset=") else a

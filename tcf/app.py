@@ -316,6 +316,29 @@ def _unless(condition: Any, value: Any) -> Any:
     return None if condition not in (None, "", False) else value
 
 
+def _mode_from_the_command_line() -> None:
+    """Let Hydra take the run mode from ``-m`` (or a ``hydra.mode=`` override) without composing for it.
+
+    Hydra 1.3 composes the whole config once only to read ``hydra.mode`` (``Hydra.get_mode``)
+    and then again to run: a sixth of ``tcf-plan``'s start-up. tcf's ``conf/`` never sets
+    ``hydra.mode``, so the answer is None (Hydra's own default: the ``-m`` flag decides) unless an
+    override names it, in which case Hydra composes as before.
+    """
+    from hydra._internal.hydra import Hydra
+
+    original = Hydra.get_mode
+    if getattr(original, "tcf_cheap", False):
+        return
+
+    def get_mode(self: Any, config_name: str | None, overrides: list[str]) -> Any:
+        if any("hydra.mode" in o for o in overrides):
+            return original(self, config_name=config_name, overrides=overrides)
+        return None
+
+    get_mode.tcf_cheap = True  # type: ignore[attr-defined]
+    Hydra.get_mode = get_mode  # type: ignore[method-assign]
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
     """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``.
 
@@ -324,6 +347,10 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
     """
 
     def main() -> None:
+        from tcf.cli.help import answer, register_help_resolvers
+
+        if answer(prog, config_name):  # --help, --version: printed before any config is composed
+            return
         import uuid
 
         import hydra
@@ -334,7 +361,9 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
 
         registry = get_registry()
         register_configs(registry)
+        _mode_from_the_command_line()
         OmegaConf.register_new_resolver("tcf.unless", _unless, replace=True)
+        register_help_resolvers()  # hydra.help.template's ${tcf.help_groups:...} (tcf/cli/help.py)
         # conf/hydra/launcher/ray.yaml completes the plugin's `ray` schema of the same name on purpose.
         warnings.filterwarnings("ignore", message="\n'hydra/launcher/ray' is validated against ConfigStore schema",
                                 category=UserWarning)

@@ -3,7 +3,8 @@ and the loop's camera view of an iteration.
 
 :func:`draw_top_view` looks down the table normal; image right is the plane's first basis axis
 (world x for a horizontal table), image up its second (world y). Scale is pixels per metre.
-:func:`draw_iteration` draws on the camera picture (``iter_NN.png``).
+:func:`draw_iteration` draws on the camera picture (``iter_NN.png``): cropped to the table,
+the segments outlined in their colours over the real ones, labels that do not overlap.
 """
 
 from __future__ import annotations
@@ -78,53 +79,186 @@ def draw_top_view(
 
 
 def draw_iteration(path: str | Path, it: int, capture: Capture, perception: Any, decision: Decision | None) -> None:
-    """Write ``path``: the camera RGB of ``capture``, the objects of ``perception`` (a
-    :class:`tcf.perception.pipeline.PerceptionResult`) tinted by label, their names and dir1..dir4
-    (5 cm arrows, world), and the decision's action: a push-shaped action's arrow from its
-    ``pushing`` to its ``end`` waypoint, else a circle at its ``grasp`` waypoint."""
+    """Write ``path`` (PNG): :func:`iteration_image` of the arguments."""
+    import cv2
+
+    cv2.imwrite(str(path), iteration_image(it, capture, perception, decision))
+
+
+def iteration_image(it: int, capture: Capture, perception: Any, decision: Decision | None,
+                    min_width: int = 640, margin_px: int = 12) -> np.ndarray:
+    """(H, W, 3) uint8 BGR picture of iteration ``it`` (``iter_NN.png``).
+
+    The camera RGB of ``capture`` in its real colours, cropped to the perceived table (the
+    objects perception found and the action's marks, with room around them; the bare table when
+    there is no object) and scaled up to at least ``min_width`` pixels (4x at most); every object of ``perception`` (a
+    :class:`tcf.perception.pipeline.PerceptionResult` of an organized cloud: one label per
+    pixel) outlined in its palette colour and named in a box of that colour beside it, placed
+    so that no box covers a segment or another box (a leader line to the object); the decision's
+    action drawn: a push-shaped action's arrow from its ``pushing`` to its ``end`` waypoint
+    (world, projected with the capture's intrinsics and pose), a grasp's ring and cross at its
+    ``grasp`` waypoint. A banner above the picture says the iteration, the objects, the action
+    (or why none) and the backtracks.
+    """
     import cv2
 
     img = cv2.cvtColor(np.ascontiguousarray(capture.rgb), cv2.COLOR_RGB2BGR)
     h, w = img.shape[:2]
     labels = np.asarray(perception.labels)
-    if labels.size == h * w:  # organized cloud: one label per pixel
-        tint_labels(img, labels.reshape(h, w))
+    lab = labels.reshape(h, w) if labels.size == h * w else None
     k_ = capture.intrinsics
     cam_T_world = capture.pose.inverse()
 
-    def px(points: np.ndarray) -> np.ndarray:
+    def project(points: np.ndarray) -> np.ndarray:  # world (m) -> full-image pixels (float)
         pc = cam_T_world.apply(np.atleast_2d(np.asarray(points, float)))
         z = np.maximum(pc[:, 2], 1e-6)
-        return np.column_stack([k_.fx * pc[:, 0] / z + k_.cx, k_.fy * pc[:, 1] / z + k_.cy]).round().astype(int)
+        return np.column_stack([k_.fx * pc[:, 0] / z + k_.cx, k_.fy * pc[:, 1] / z + k_.cy])
 
-    for obj in perception.objects:
-        c = np.asarray(obj.centroid, float)
-        tips = px(np.array([c + 0.05 * obj.direction(d) for d in DIRECTIONS]))
-        pc = tuple(px(c)[0])
-        for d, tip in zip(DIRECTIONS, tips):
-            cv2.arrowedLine(img, pc, tuple(tip), (255, 255, 255), 1, tipLength=0.25)
-            cv2.putText(img, d[-1], tuple(tip + 2), cv2.FONT_HERSHEY_SIMPLEX, 0.35, (255, 255, 255), 1)
-        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 3)
-        cv2.putText(img, obj.name, (pc[0] + 6, pc[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1)
+    action = decision.action if decision is not None else None
+    poses = dict(action.waypoints) if action is not None else {}
+    marks = [poses[k].translation for k in ("pushing", "end", "grasp") if k in poses]
+    # The crop: the objects and the action's marks on the table (the whole table when it is bare),
+    # with room around them for the labels.
+    if lab is not None and (lab > 0).any():
+        vs, us = np.nonzero(lab > 0)
+    elif lab is not None and (lab == 0).any():
+        vs, us = np.nonzero(lab == 0)
+    else:
+        vs, us = np.array([0, h - 1]), np.array([0, w - 1])
+    box = [us.min(), vs.min(), us.max(), vs.max()]
+    if marks:
+        m = project(np.array(marks))
+        box = [min(box[0], m[:, 0].min()), min(box[1], m[:, 1].min()), max(box[2], m[:, 0].max()), max(box[3], m[:, 1].max())]
+    pad = margin_px + 0.35 * max(box[2] - box[0], box[3] - box[1], 40)
+    x0 = int(np.clip(np.floor(box[0] - pad), 0, w - 1))
+    y0 = int(np.clip(np.floor(box[1] - pad), 0, h - 1))
+    x1 = int(np.clip(np.ceil(box[2] + pad) + 1, x0 + 1, w))
+    y1 = int(np.clip(np.ceil(box[3] + pad) + 1, y0 + 1, h))
+    s = float(np.clip(min_width / (x1 - x0), 1.0, 4.0))
+    out = cv2.resize(img[y0:y1, x0:x1], (int(round((x1 - x0) * s)), int(round((y1 - y0) * s))),
+                     interpolation=cv2.INTER_CUBIC if s > 1 else cv2.INTER_AREA)
+    oh, ow = out.shape[:2]
+
+    def px(points: np.ndarray) -> np.ndarray:  # world (m) -> picture pixels (int)
+        q = (project(points) - [x0 - 0.5, y0 - 0.5]) * s - 0.5
+        return q.round().astype(int)
+
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    anchors: list[tuple[str, tuple[int, int], tuple[int, int, int]]] = []
+    boxes: list[tuple[int, int, int, int]] = []  # each segment's bounding box in the picture
+    by_name = {o.name: o for o in perception.objects}
+    for k in range(1, int(lab.max(initial=0)) + 1 if lab is not None else 1):
+        name = f"o{k - 1}"
+        if name not in by_name:
+            continue
+        colour = PALETTE[(k - 1) % len(PALETTE)][::-1]
+        mask = (lab[y0:y1, x0:x1] == k).astype(np.uint8)
+        if not mask.any():
+            continue
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        scaled = [((c.astype(float) + 0.5) * s - 0.5).round().astype(np.int32) for c in contours]
+        cv2.polylines(out, scaled, True, (255, 255, 255), 4, cv2.LINE_AA)
+        cv2.polylines(out, scaled, True, colour, 2, cv2.LINE_AA)
+        vs, us = np.nonzero(mask)
+        at = int(np.argmin((us - np.median(us)) ** 2 + (vs - np.median(vs)) ** 2))  # on the segment itself
+        anchors.append((name, (int((us[at] + 0.5) * s), int((vs[at] + 0.5) * s)), colour))
+        boxes.append((int(us.min() * s), int(vs.min() * s), int((us.max() + 1) * s), int((vs.max() + 1) * s)))
+    if lab is None:  # an unorganized cloud: no segments on the picture, the names at the centroids
+        for k, obj in enumerate(perception.objects):
+            c = tuple(px(obj.centroid)[0])
+            anchors.append((obj.name, c, PALETTE[k % len(PALETTE)][::-1]))
+            boxes.append((c[0] - 4, c[1] - 4, c[0] + 4, c[1] + 4))
+
+    if action is not None:
+        if "pushing" in poses and "end" in poses:
+            a, b = px(np.array([poses["pushing"].translation, poses["end"].translation]))
+            cv2.arrowedLine(out, tuple(a), tuple(b), (255, 255, 255), 7, cv2.LINE_AA, tipLength=0.25)
+            cv2.arrowedLine(out, tuple(a), tuple(b), (0, 0, 230), 3, cv2.LINE_AA, tipLength=0.25)
+        elif "grasp" in poses:
+            g = tuple(px(poses["grasp"].translation)[0])
+            r = max(int(7 * s), 9)
+            cv2.circle(out, g, r, (255, 255, 255), 5, cv2.LINE_AA)
+            cv2.circle(out, g, r, (0, 0, 230), 2, cv2.LINE_AA)
+            cv2.drawMarker(out, g, (0, 0, 230), cv2.MARKER_CROSS, r, 2)
+    _place_labels(out, anchors, boxes, font)
+
     text = f"iter {it:02d}: {len(perception.objects)} objects"
     if decision is not None:
-        action = decision.action
-        if action is not None:
-            poses = dict(action.waypoints)
-            if "pushing" in poses and "end" in poses:
-                a, b = px(np.array([poses["pushing"].translation, poses["end"].translation]))
-                cv2.arrowedLine(img, tuple(a), tuple(b), (0, 0, 255), 3, tipLength=0.25)
-            elif "grasp" in poses:
-                g = px(poses["grasp"].translation)[0]
-                cv2.circle(img, tuple(g), 9, (0, 0, 255), 2)
-            text += f", action {action.pddl}"
-        else:
-            text += f", no action ({decision.status})"
+        text += f", action {action.pddl}" if action is not None else f", no action ({decision.status})"
         text += f", {len(decision.backtracks)} backtracks"
-    (tw, th), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)
-    cv2.rectangle(img, (0, 0), (min(tw + 16, w - 1), th + 14), (40, 40, 40), -1)
-    cv2.putText(img, text, (8, th + 6), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1, cv2.LINE_AA)
-    cv2.imwrite(str(path), img)
+    return _with_banner(out, text, font)
+
+
+def _place_labels(img: np.ndarray, anchors: Sequence[tuple[str, tuple[int, int], tuple[int, int, int]]],
+                  segments: Sequence[tuple[int, int, int, int]], font: int, scale: float = 0.55) -> None:
+    """Draw each (name, anchor pixel, BGR colour) as a box of its colour beside its segment, in place.
+
+    ``segments`` are the segments' bounding boxes (x0, y0, x1, y1 pixels). Greedy: for each
+    label, the first candidate position (just above its segment, right, below, left, then
+    further out) whose box lies inside the image and covers no segment and no box placed
+    before; a leader line joins the box to the anchor (a pixel of the segment).
+    """
+    import cv2
+
+    h, w = img.shape[:2]
+    placed: list[tuple[int, int, int, int]] = []
+
+    def free(rect: tuple[int, int, int, int], others: Sequence[tuple[int, int, int, int]]) -> bool:
+        return all(rect[2] <= p[0] or rect[0] >= p[2] or rect[3] <= p[1] or rect[1] >= p[3] for p in others)
+
+    for k, (name, (ax, ay), colour) in enumerate(anchors):
+        (tw, th), base = cv2.getTextSize(name, font, scale, 1)
+        bw, bh = tw + 8, th + base + 6
+        sx0, sy0, sx1, sy1 = segments[k]
+        cx, cy = (sx0 + sx1) // 2, (sy0 + sy1) // 2
+        choice = None
+        for gap in (4, 4 + bh, 4 + 2 * bh, 4 + 4 * bh):
+            for x, y in ((cx - bw // 2, sy0 - gap - bh), (sx1 + gap, cy - bh // 2), (cx - bw // 2, sy1 + gap),
+                         (sx0 - gap - bw, cy - bh // 2), (sx1 + gap, sy0 - gap - bh), (sx0 - gap - bw, sy0 - gap - bh),
+                         (sx1 + gap, sy1 + gap), (sx0 - gap - bw, sy1 + gap)):
+                rect = (int(x), int(y), int(x) + bw, int(y) + bh)
+                if rect[0] < 0 or rect[1] < 0 or rect[2] > w or rect[3] > h:
+                    continue
+                if free(rect, placed) and free(rect, segments):
+                    choice = rect
+                    break
+            if choice is not None:
+                break
+        if choice is None:  # crowded: beside the segment, over whatever is there
+            x = int(np.clip(sx1 + 4, 0, max(w - bw, 0)))
+            y = int(np.clip(cy - bh // 2, 0, max(h - bh, 0)))
+            choice = (x, y, x + bw, y + bh)
+        placed.append(choice)
+        bx = int(np.clip(ax, choice[0], choice[2] - 1))
+        by = int(np.clip(ay, choice[1], choice[3] - 1))
+        cv2.line(img, (ax, ay), (bx, by), (255, 255, 255), 3, cv2.LINE_AA)
+        cv2.line(img, (ax, ay), (bx, by), colour, 1, cv2.LINE_AA)
+        cv2.circle(img, (ax, ay), 3, colour, -1, cv2.LINE_AA)
+        cv2.rectangle(img, choice[:2], (choice[2] - 1, choice[3] - 1), colour, -1)
+        cv2.rectangle(img, choice[:2], (choice[2] - 1, choice[3] - 1), (30, 30, 30), 1)
+        ink = (0, 0, 0) if 0.114 * colour[0] + 0.587 * colour[1] + 0.299 * colour[2] > 140 else (255, 255, 255)
+        cv2.putText(img, name, (choice[0] + 4, choice[3] - base - 3), font, scale, ink, 1, cv2.LINE_AA)
+
+
+def _with_banner(img: np.ndarray, text: str, font: int, scale: float = 0.5) -> np.ndarray:
+    """``img`` below a dark banner holding ``text``, wrapped at the image's width."""
+    import cv2
+
+    h, w = img.shape[:2]
+    lines, line = [], ""
+    for word in text.split(" "):
+        trial = f"{line} {word}".strip()
+        if line and cv2.getTextSize(trial, font, scale, 1)[0][0] > w - 16:
+            lines.append(line)
+            line = word
+        else:
+            line = trial
+    lines.append(line)
+    step = cv2.getTextSize("Ag", font, scale, 1)[0][1] + 10
+    banner = np.full((step * len(lines) + 8, w, 3), 40, np.uint8)
+    for i, t in enumerate(lines):
+        cv2.putText(banner, t, (8, step * (i + 1)), font, scale, (255, 255, 255), 1, cv2.LINE_AA)
+    return np.vstack([banner, img])
 
 
 def tint_labels(img_bgr: np.ndarray, labels: np.ndarray) -> None:

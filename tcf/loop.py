@@ -23,7 +23,9 @@ Injected faults (``faults.*``, :mod:`tcf.faults`) wrap the sensor, segmenter, pl
 reachability checker and act in the executor; the loop recovers from them by replanning.
 
 Outputs in ``run_dir``: ``trace.json`` (rewritten after every iteration, and in a
-``finally`` when an exception ends the episode), ``summary.json``, ``iter_NN.png``. Frames:
+``finally`` when an exception ends the episode), ``summary.json``, ``iter_NN.png``, and
+(``output.report``, also when the episode fails) ``report.html`` and ``episode.gif``
+(:mod:`tcf.report`). Frames:
 ``world``; units SI; times wall-clock seconds unless called ``sim_time``.
 """
 
@@ -77,6 +79,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     trace = EpisodeTrace(run_dir / "trace.json")
     world = make_world(cfg, run_dir, registry)
     faults: FaultInjector | None = None
+    recorder = _start_animation(cfg, world)
     try:
         write_resolved(cfg, world.scene, run_dir)
         n0 = summary.objects_initial = len(world.scene.objects)
@@ -153,9 +156,39 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
         trace.meta["summary"] = summary.to_dict()
         trace.flush()
         write_json_atomic(run_dir / "summary.json", summary.to_dict())
+        _finish_report(cfg, run_dir, recorder)
         world.close()
     log.info("episode: %s", summary.one_line())
     return summary
+
+
+def _start_animation(cfg: DictConfig, world: Any) -> Any:
+    """The overview-camera recorder of ``episode.gif`` (``output.animation``), started; None when off."""
+    out = cfg.get("output")
+    if out is None or not out.get("animation", True) or not out.get("report", True):
+        return None
+    from tcf.report.animation import OverviewRecorder, overview_camera
+
+    camera = overview_camera(world.scene, int(out.get("animation_width", 256)))
+    return OverviewRecorder(world.robot, camera, float(out.get("animation_interval", 4.0))).start()
+
+
+def _finish_report(cfg: DictConfig, run_dir: Path, recorder: Any) -> None:
+    """Write ``episode.gif`` and ``report.html`` (``output.report``); never raises (the episode's error wins)."""
+    out = cfg.get("output")
+    if recorder is not None:
+        recorder.stop()
+        try:
+            from tcf.report.animation import ANIMATION_FILE
+
+            recorder.write(run_dir / ANIMATION_FILE)
+            log.info("animation: %d frames, %.2f s rendering", len(recorder.frames), recorder.render_time)
+        except Exception as exc:  # noqa: BLE001
+            log.warning("could not write the animation: %s: %s", type(exc).__name__, exc)
+    if out is None or out.get("report", True):
+        from tcf.report import write_report
+
+        write_report(run_dir)
 
 
 def _capture(sensor: Any, robot: Any, retries: int, record: dict[str, Any]) -> Any:

@@ -4,11 +4,13 @@
 #  - mesa-vulkan-drivers >= 24.3 (lavapipe, a CPU Vulkan driver with VK_KHR_external_semaphore_fd)
 #    for SAPIEN's renderer on machines without a GPU; Debian 12 has it only in bookworm-backports.
 #  - libvulkan1: the Vulkan loader.
+#  - chromium: the headless browser the report tests load report.html / results.html in.
 set -euo pipefail
 
 need=()
 dpkg -s libusb-1.0-0 >/dev/null 2>&1 || need+=(libusb-1.0-0)
 dpkg -s libvulkan1 >/dev/null 2>&1 || need+=(libvulkan1)
+dpkg -s chromium >/dev/null 2>&1 || need+=(chromium)
 
 mesa_ok() {
   local v

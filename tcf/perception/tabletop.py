@@ -330,18 +330,22 @@ def _cut_off(band_xyz: np.ndarray, band_height: np.ndarray, uv_band: np.ndarray,
              hull: np.ndarray, cfg: PerceptionConfig) -> int:
     """Points above the table but outside its hull (within ``warn_discard_margin``, m) of objects standing on
     the table across the hull's edge: clusters (open3d DBSCAN, 1.5 cm) that reach inside the hull, or that
-    touch it (within 2 cm) less than 5 cm above the table. A robot or a person beside the table does neither."""
-    import open3d as o3d
-
+    touch it (within 2 cm) less than 5 cm above the table. A robot or a person beside the table does neither.
+    Returns 0 without clustering when fewer points are near the hull outside it than inside (the warning
+    compares the two), so the common frame pays no DBSCAN."""
     outside = ~in_prism
     near = np.zeros(len(uv_band), dtype=bool)
     near[outside] = points_in_convex_polygon(uv_band[outside], hull, cfg.warn_discard_margin)
     if near.sum() < cfg.min_object_points:
         return 0
+    if near.sum() <= in_prism.sum():  # the warning needs more cut-off points than kept ones: it cannot fire
+        return 0
     edge = in_prism & ~points_in_convex_polygon(uv_band, hull, -cfg.warn_discard_margin)  # inside, near the edge
     touching = near & (band_height < 0.05)
     touching[touching] = points_in_convex_polygon(uv_band[touching], hull, 0.02)
     pool = near | edge
+    import open3d as o3d  # only here: most frames never cluster
+
     pts = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.ascontiguousarray(band_xyz[pool])))
     ids = np.asarray(pts.cluster_dbscan(eps=0.015, min_points=1))
     anchored = np.unique(ids[(edge | touching)[pool]])

@@ -71,6 +71,10 @@ _app = hydra_app(bench_task, config_name="bench", prog="tcf-bench")
 
 def main() -> None:
     """Console entry point of ``tcf-bench``."""
+    from tcf.cli.help import answer
+
+    if answer("tcf-bench", "bench", options={"bench": BENCHES}):  # before the benchmarks are imported
+        return
     register_bench_configs()
     # `dataset=DIR` is shorthand for `bench.dataset=DIR` (bench=segmentation)
     sys.argv = [sys.argv[0], *(("bench.dataset=" + a[len("dataset="):]) if a.startswith("dataset=") else a

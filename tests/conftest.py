@@ -1,4 +1,6 @@
-"""Shared helpers for tcf's tests: running the console scripts as a user would; one marker per backend."""
+"""Shared helpers for tcf's tests: running the console scripts as a user would; one marker per backend;
+the work units of a parallel run (``make test``: pytest-xdist, ``--dist loadgroup``), longest first.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +15,15 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
+#: Measured seconds per test id (setup + call + teardown), to start the longest work units first;
+#: refresh it with ``python tests/durations.py`` (it says how).
+DURATIONS = Path(__file__).with_name("durations.json")
+#: Estimates for a test the file does not know (seconds): marked slow, or not.
+UNKNOWN_SLOW_S, UNKNOWN_S = 20.0, 0.5
+#: Modules that start Ray (a local instance, a two-node cluster): one worker runs them, one after the other.
+RAY_MODULES = ("tests/test_sweep_launchers.py", "tests/test_clearing_sweeps.py")
+#: Module-scoped fixtures that cost nothing: no reason to keep their modules on one worker.
+FREE_SHARED_FIXTURES = {"tcf_cli_module"}
 
 
 @dataclass
@@ -74,3 +85,49 @@ def pytest_configure(config: pytest.Config) -> None:
             config.addinivalue_line(
                 "markers", f"{marker}: needs the {spec.kind} backend {spec.name!r} ({spec.distribution or spec.plugin})"
             )
+
+
+def _shares_a_fixture(item: pytest.Item) -> bool:
+    """Whether ``item`` uses a module-, class- or package-scoped fixture that costs something to build."""
+    info = getattr(item, "_fixtureinfo", None)
+    for name, defs in (info.name2fixturedefs.items() if info is not None else ()):
+        if defs and name not in FREE_SHARED_FIXTURES and defs[-1].scope in ("module", "class", "package"):
+            return True
+    return False
+
+
+def work_group(item: pytest.Item) -> str | None:
+    """The xdist group of a test: ``ray`` for the Ray tests, its module for a test that shares a
+    fixture with its neighbours (one worker builds it once), else None (a work unit of its own)."""
+    module = item.nodeid.split("::", 1)[0]
+    if module in RAY_MODULES:
+        return "ray"
+    return module if _shares_a_fixture(item) else None
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On an xdist worker: group the tests that must share a worker (:func:`work_group`), then order
+    the work units longest first by their measured (``tests/durations.json``) or estimated seconds.
+
+    With ``--dist loadgroup --no-loadscope-reorder`` (``make test``) the controller hands the units
+    out in this order as the workers free up, so the short ones at the end even out the finish.
+    Every worker sorts the same collection the same way, as xdist requires.
+    """
+    if not hasattr(config, "workerinput"):  # a serial run keeps pytest's order
+        return
+    try:
+        measured: dict[str, float] = json.loads(DURATIONS.read_text())
+    except (OSError, ValueError):
+        measured = {}
+    unit_of, cost, first = {}, {}, {}
+    for index, item in enumerate(items):
+        group = work_group(item)
+        if group is not None:
+            item.add_marker(pytest.mark.xdist_group(group))
+        unit = unit_of[item.nodeid] = group or item.nodeid
+        guess = UNKNOWN_SLOW_S if item.get_closest_marker("slow") else UNKNOWN_S
+        cost[unit] = cost.get(unit, 0.0) + float(measured.get(item.nodeid, guess))
+        first.setdefault(unit, index)
+    order = {item.nodeid: i for i, item in enumerate(items)}
+    items.sort(key=lambda it: (-cost[unit_of[it.nodeid]], first[unit_of[it.nodeid]], order[it.nodeid]))

@@ -9,6 +9,8 @@ STAMP := $(VENV)/.stamp-install
 SYSTEM_STAMP := $(VENV)/.stamp-system
 ARGS ?=
 PYTEST_ARGS ?=
+# make test: pytest-xdist workers (0: one process, in pytest's order); the work units start longest first
+PYTEST_WORKERS ?= 2
 
 .PHONY: setup system run test bench clean
 
@@ -47,7 +49,7 @@ run: setup
 	$(BIN)/tcf $(ARGS)
 
 test: setup
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -n $(PYTEST_WORKERS) --dist loadgroup --no-loadscope-reorder $(PYTEST_ARGS)
 
 clean:
 	rm -rf $(VENV) outputs multirun .pytest_cache

@@ -30,6 +30,27 @@ from tcf.app import emit_result, hydra_app, run_dir_of_job
 
 log = logging.getLogger("tcf")
 CONFIG_NAME = "tcf_calibrate"
+#: ``tcf-calibrate --help`` (tcf.cli.help fills in the groups from the registry).
+HELP = """\
+tcf-calibrate: calibrate the simulated stereo rig of sensor=stereo (tcf-stereo). It renders
+sensor.chessboard.views chessboard view pairs, runs cv2.calibrateCamera per camera and
+cv2.stereoCalibrate, and writes intrinsics.yaml and extrinsics.yaml (OpenCV FileStorage, what
+`tcf sensor=stereo sensor.calibration=DIR` loads) and calibration.json (reprojection errors and
+the errors against the true rig); the last stdout line is a JSON summary.
+
+Usage: tcf-calibrate [output_dir=DIR] [save_views=true] [sensor.KEY=VALUE ...]
+
+Keys: the rig's, as in `tcf sensor=stereo` (sensor.baseline=0.13 m, sensor.arrangement=vertical|
+horizontal, sensor.width=640, sensor.fov_deg=58.5) and the board's (sensor.chessboard.views=15,
+sensor.chessboard.square_size=0.03 m, sensor.chessboard.seed=0: the views' poses and noise).
+
+Examples:
+  tcf-calibrate output_dir=calib                          # the default rig, into calib/
+  tcf-calibrate sensor.baseline=0.10 sensor.chessboard.views=12 save_views=true
+  tcf sensor=stereo sensor.calibration=calib              # an episode with that calibration
+  tcf-calibrate --cfg job                                 # every key of the rig and the board
+
+More: `tcf-calibrate --version` prints the versions; plugins/tcf-stereo/README.md."""
 
 
 @dataclass
@@ -48,6 +69,8 @@ class CalibrateAppConfig:
     sensor: Any = None
     output_dir: Optional[str] = None  # write here instead of the Hydra run directory
     save_views: bool = False  # also write the chessboard view pairs as PNG into <output_dir>/views
+    # Hydra's settings of this command: its log file is tcf-calibrate.log; its --help.
+    hydra: Any = field(default_factory=lambda: {"job": {"name": "tcf-calibrate"}, "help": {"template": HELP}})
 
 
 ConfigStore.instance().store(name=CONFIG_NAME, node=CalibrateAppConfig)

@@ -57,7 +57,13 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="tcf-plugins", description=__doc__.splitlines()[0])
     parser.add_argument("--kind", choices=KIND_NAMES, help="only this kind")
     parser.add_argument("--no-import", action="store_true", help="check availability without importing (faster)")
+    parser.add_argument("--version", action="store_true", help="print tcf's and the plugins' versions and exit")
     args = parser.parse_args(argv)
+    if args.version:
+        from tcf.cli.help import version_text
+
+        sys.stdout.write(version_text("tcf-plugins") + "\n")
+        return
     rows = [r for r in collect(not args.no_import) if args.kind in (None, r["kind"])]
     header = ("KIND", "NAME", "DISTRIBUTION", "VERSION", "STATUS")
     table = [

@@ -40,11 +40,13 @@ class HullMesh:
         triangles: (F, 3) int64 indices into ``vertices``, counter-clockwise seen from outside.
         padded_axes: how many principal axes were padded to ``min_thickness`` (0 for a
             proper 3D set, 1 for a flat set, 2 for a segment, 3 for a point).
+        source: (K,) int64 input row of each hull vertex; None when the set was padded (or unknown).
     """
 
     vertices: np.ndarray
     triangles: np.ndarray
     padded_axes: int = 0
+    source: np.ndarray | None = None
 
 
 def validate_vertices(vertices: object) -> np.ndarray:
@@ -126,4 +128,26 @@ def build_hull(vertices: object, min_thickness: float) -> HullMesh:
     a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
     inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), hull.equations[:, :3]) < 0.0
     tris[inward] = tris[inward][:, ::-1]
-    return HullMesh(pts, np.ascontiguousarray(tris), padded)
+    return HullMesh(pts, np.ascontiguousarray(tris), padded, None if padded else np.asarray(keep, dtype=np.int64))
+
+
+def remap_hull(mesh: HullMesh, vertices: object, min_thickness: float) -> HullMesh | None:
+    """The hull of ``vertices`` from ``mesh``'s triangles, without a new Qhull, or None.
+
+    ``vertices`` ((N, 3), m, in the new shape's frame) must be the image, row for row, of the
+    input ``mesh`` was built from under an affine map with a positive determinant (a
+    translation, a rotation, a positive scaling along some axes: the sides of an object
+    eroded about its centre): such a map keeps which points are hull vertices and how the
+    facets connect, and an outward triangle stays outward. None, when the caller must build
+    the hull anew: ``mesh`` was padded or does not know its source rows, or the new set is
+    degenerate (it would be padded) or has another number of rows than the mesh's source.
+    """
+    if mesh.padded_axes or mesh.source is None:
+        return None
+    v = validate_vertices(vertices)
+    if len(v) <= int(mesh.source.max(initial=-1)):
+        return None
+    _, padded = pad_degenerate(v, min_thickness)
+    if padded:
+        return None
+    return HullMesh(np.ascontiguousarray(v[mesh.source]), mesh.triangles, 0, mesh.source)

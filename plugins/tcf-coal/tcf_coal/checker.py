@@ -8,7 +8,9 @@ What coal 3.0 does and how this module uses it:
 
 - ``coal.Convex(points, triangles)`` takes a ``coal.StdVec_Vec3s`` of points and a
   ``coal.StdVec_Triangle`` (numpy arrays are not converted implicitly) and builds the
-  vertex neighbour graph GJK's support function walks. coal can build hulls itself
+  vertex neighbour graph GJK's support function walks. The same Convex is made from numpy
+  arrays by ``BVHModelOBBRSS.addVertices`` / ``addTriangles`` and
+  ``buildConvexRepresentation(False)``, ~4x cheaper (:class:`CoalShape`). coal can build hulls itself
   (``ConvexBase.convexHull(points, keepTriangles, qhullCommand)``); this checker uses the
   scipy hull of :mod:`tcf.convex` instead, so that the fcl and coal checkers query
   identical polytopes. With outward triangles ``computeVolume()`` is the hull's volume.
@@ -38,7 +40,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_coal.config import CoalConfig
-from tcf.convex import InvalidShapeError, build_hull
+from tcf.convex import HullMesh, InvalidShapeError, build_hull, remap_hull
 
 # coal reports an EPA failure as -DBL_MAX; anything below this is such a failure.
 _EPA_FAILED = -1e300
@@ -52,18 +54,26 @@ class CoalShape:
         vertices: (K, 3) hull vertices in the shape's frame (m), after degenerate padding.
         triangles: (F, 3) outward (counter-clockwise) triangles indexing ``vertices``.
         geometry: the ``coal.Convex``.
+        source: (K,) the input row of each vertex (:class:`tcf.convex.HullMesh`), or None.
     """
 
-    __slots__ = ("vertices", "triangles", "geometry")
+    __slots__ = ("vertices", "triangles", "geometry", "source")
 
-    def __init__(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
+    def __init__(self, vertices: np.ndarray, triangles: np.ndarray, source: np.ndarray | None = None) -> None:
         self.vertices = vertices
         self.triangles = triangles
-        points = coal.StdVec_Vec3s()
-        points.extend(list(vertices))
-        tris = coal.StdVec_Triangle()
-        tris.extend([coal.Triangle(int(i), int(j), int(k)) for i, j, k in triangles])
-        self.geometry = coal.Convex(points, tris)
+        self.source = source
+        # The arrays go to C++ in two numpy calls through a BVH model, whose
+        # buildConvexRepresentation(False) makes the same Convex(points, triangles) as the
+        # StdVec_Vec3s / StdVec_Triangle constructor, from copies; building those vectors one
+        # coal.Triangle at a time from Python cost ~4x more. The BVH tree itself is not needed
+        # (no endModel) and the model can go: the Convex owns its copies.
+        model = coal.BVHModelOBBRSS()
+        model.beginModel(len(triangles), len(vertices))
+        model.addVertices(np.ascontiguousarray(vertices, dtype=np.float64))
+        model.addTriangles(np.ascontiguousarray(triangles, dtype=np.int64))
+        model.buildConvexRepresentation(False)
+        self.geometry = model.convex
 
     def __repr__(self) -> str:
         return f"CoalShape({len(self.vertices)} vertices, {len(self.triangles)} triangles)"
@@ -102,7 +112,24 @@ class CoalChecker:
         (see :mod:`tcf.convex`); non-finite or mis-shaped input raises InvalidShapeError.
         """
         mesh = build_hull(vertices, self.cfg.min_thickness)
-        return CoalShape(mesh.vertices, mesh.triangles)
+        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex_like(self, shape: CoalShape, vertices: np.ndarray) -> CoalShape:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame), reusing ``shape``'s triangles.
+
+        ``vertices`` must be the rows ``shape`` was built from (by :meth:`convex`) moved by one
+        affine map with a positive determinant (e.g. sides eroded about the centre); the hull
+        is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
+        Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
+        cannot be reused (a padded or degenerate set).
+        """
+        mesh = None
+        if isinstance(shape, CoalShape) and shape.source is not None:
+            mesh = remap_hull(HullMesh(shape.vertices, shape.triangles, 0, shape.source), vertices,
+                              self.cfg.min_thickness)
+        if mesh is None:
+            return self.convex(vertices)
+        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

@@ -45,7 +45,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_fcl.config import GJK_SOLVERS, FclConfig
-from tcf.convex import InvalidShapeError, build_hull
+from tcf.convex import HullMesh, InvalidShapeError, build_hull, remap_hull
 
 _SOLVER_TYPES = {"libccd": fcl.GJKSolverType.GST_LIBCCD, "indep": fcl.GJKSolverType.GST_INDEP}
 
@@ -57,13 +57,15 @@ class FclShape:
         vertices: (K, 3) hull vertices in the shape's frame (m), after degenerate padding.
         triangles: (F, 3) outward (counter-clockwise) triangles indexing ``vertices``.
         geometry: the ``fcl.Convex``.
+        source: (K,) the input row of each vertex (:class:`tcf.convex.HullMesh`), or None.
     """
 
-    __slots__ = ("vertices", "triangles", "geometry", "_objects", "_marks")
+    __slots__ = ("vertices", "triangles", "geometry", "source", "_objects", "_marks")
 
-    def __init__(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
+    def __init__(self, vertices: np.ndarray, triangles: np.ndarray, source: np.ndarray | None = None) -> None:
         self.vertices = vertices
         self.triangles = triangles
+        self.source = source
         faces = np.empty((len(triangles), 4), dtype=np.int64)
         faces[:, 0] = 3
         faces[:, 1:] = triangles
@@ -109,7 +111,24 @@ class FclChecker:
         (see :mod:`tcf.convex`); non-finite or mis-shaped input raises InvalidShapeError.
         """
         mesh = build_hull(vertices, self.cfg.min_thickness)
-        return FclShape(mesh.vertices, mesh.triangles)
+        return FclShape(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex_like(self, shape: FclShape, vertices: np.ndarray) -> FclShape:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame), reusing ``shape``'s triangles.
+
+        ``vertices`` must be the rows ``shape`` was built from (by :meth:`convex`) moved by one
+        affine map with a positive determinant (e.g. sides eroded about the centre); the hull
+        is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
+        Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
+        cannot be reused (a padded or degenerate set).
+        """
+        mesh = None
+        if isinstance(shape, FclShape) and shape.source is not None:
+            mesh = remap_hull(HullMesh(shape.vertices, shape.triangles, 0, shape.source), vertices,
+                              self.cfg.min_thickness)
+        if mesh is None:
+            return self.convex(vertices)
+        return FclShape(mesh.vertices, mesh.triangles, mesh.source)
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

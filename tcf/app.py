@@ -207,10 +207,41 @@ class SweepReport(HydraCallback):  # type: ignore[misc]
 
     #: The sweep folder of the multirun that started last in this process.
     sweep_dir: Path | None = None
+    #: The running command's sweep id (set by :func:`hydra_app`): where its jobs report.
+    sweep_id: str | None = None
+    _progress: Any = None
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        """Record ``hydra.sweep.dir`` (resolved as the launcher resolves it)."""
+        """Record ``hydra.sweep.dir`` (resolved as the launcher resolves it); start the progress bar
+        (:mod:`tcf.progress`: on a terminal, unless ``output.progress=false``)."""
         SweepReport.sweep_dir = Path(str(config.hydra.sweep.dir))
+        from tcf import progress
+
+        if SweepReport.sweep_id and progress.enabled(config):
+            folder = SweepReport.sweep_dir / SWEEP_REPORT_DIR / SweepReport.sweep_id
+            SweepReport._progress = progress.SweepProgress(folder, progress.sweep_size(config),
+                                                           str(config.hydra.job.get("name") or "sweep")).start()
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        """Close the progress bar; a sweep of episodes that no other callback aggregates (``tcf -m``)
+        gets ``results.html`` and one aggregate result line (:mod:`tcf.report.sweep`)."""
+        if SweepReport._progress is not None:
+            SweepReport._progress.stop()
+            SweepReport._progress = None
+        if SweepReport.sweep_dir is None or not SweepReport.sweep_id:
+            return
+        from tcf.report.sweep import sweep_line, write_sweep_results
+
+        entries = _sweep_entries(SweepReport.sweep_dir / SWEEP_REPORT_DIR / SweepReport.sweep_id)
+        dirs = [Path(str(e["job_dir"])) for e in entries if e.get("job_dir")]
+        if not dirs or not any((d / "summary.json").is_file() for d in dirs) or any((d / "clearing_job.json").is_file() for d in dirs):
+            return
+        try:
+            page = write_sweep_results(SweepReport.sweep_dir, dirs)
+        except OSError as exc:
+            log.warning("could not write results.html: %s", exc)
+            page = None
+        emit_result(sweep_line(str(config.hydra.job.get("name") or "tcf"), SweepReport.sweep_dir, dirs, page))
 
 
 def _with_sweep_callback(argv: list[str]) -> list[str]:
@@ -278,6 +309,18 @@ def _sweep_job_failed(prog: str, exc: Exception, registry: Registry, full_error:
     return result
 
 
+def _sweep_entries(folder: Path) -> list[dict[str, Any]]:
+    """The jobs' reports in ``folder`` (``.tcf_sweep/<sweep id>``), by job number."""
+    entries = []
+    for path in sorted(folder.glob("*.json")):
+        try:
+            entries.append(json.loads(path.read_text(encoding="utf-8")))
+        except (OSError, ValueError):
+            continue
+    entries.sort(key=lambda e: (not isinstance(e.get("job"), int), e.get("job") if isinstance(e.get("job"), int) else 0))
+    return entries
+
+
 def _sweep_outcome(sweep_id: str) -> tuple[int, list[dict[str, Any]]]:
     """(jobs reported, the failed ones) of this process's last sweep; its report folder is removed."""
     import shutil
@@ -285,18 +328,12 @@ def _sweep_outcome(sweep_id: str) -> tuple[int, list[dict[str, Any]]]:
     if SweepReport.sweep_dir is None:
         return 0, []
     folder = SweepReport.sweep_dir / SWEEP_REPORT_DIR / sweep_id
-    entries = []
-    for path in sorted(folder.glob("*.json")):
-        try:
-            entries.append(json.loads(path.read_text(encoding="utf-8")))
-        except (OSError, ValueError):
-            continue
+    entries = _sweep_entries(folder)
     shutil.rmtree(folder, ignore_errors=True)
     try:
         folder.parent.rmdir()  # only when no other sweep into this folder is running
     except OSError:
         pass
-    entries.sort(key=lambda e: (not isinstance(e.get("job"), int), e.get("job") if isinstance(e.get("job"), int) else 0))
     return len(entries), [e for e in entries if e.get("failed")]
 
 
@@ -373,6 +410,7 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         # This command's sweep id: its jobs report under it (never a parent's or an earlier sweep's).
         # The jobs get it in the task function's closure, which every launcher ships to them.
         sweep_id = f"{os.getpid()}-{uuid.uuid4().hex[:12]}"
+        SweepReport.sweep_id = sweep_id
         sys.argv[:] = _with_sweep_callback(sys.argv)
 
         def job(cfg: DictConfig) -> Any:

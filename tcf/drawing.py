@@ -190,8 +190,10 @@ def iteration_image(it: int, capture: Capture, perception: Any, decision: Decisi
 
 
 def _place_labels(img: np.ndarray, anchors: Sequence[tuple[str, tuple[int, int], tuple[int, int, int]]],
-                  segments: Sequence[tuple[int, int, int, int]], font: int, scale: float = 0.55) -> None:
-    """Draw each (name, anchor pixel, BGR colour) as a box of its colour beside its segment, in place.
+                  segments: Sequence[tuple[int, int, int, int]], font: int,
+                  scale: float = 0.55) -> list[tuple[int, int, int, int]]:
+    """Draw each (name, anchor pixel, BGR colour) as a box of its colour beside its segment, in place;
+    returns the boxes (x0, y0, x1, y1 pixels).
 
     ``segments`` are the segments' bounding boxes (x0, y0, x1, y1 pixels). Greedy: for each
     label, the first candidate position (just above its segment, right, below, left, then
@@ -238,6 +240,7 @@ def _place_labels(img: np.ndarray, anchors: Sequence[tuple[str, tuple[int, int],
         cv2.rectangle(img, choice[:2], (choice[2] - 1, choice[3] - 1), (30, 30, 30), 1)
         ink = (0, 0, 0) if 0.114 * colour[0] + 0.587 * colour[1] + 0.299 * colour[2] > 140 else (255, 255, 255)
         cv2.putText(img, name, (choice[0] + 4, choice[3] - base - 3), font, scale, ink, 1, cv2.LINE_AA)
+    return placed
 
 
 def _with_banner(img: np.ndarray, text: str, font: int, scale: float = 0.5) -> np.ndarray:

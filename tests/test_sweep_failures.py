@@ -54,9 +54,10 @@ def test_tcf_sweep_basic_launcher_runs_past_a_job_that_raises(tcf_cli, tmp_path:
     failed = json.loads((sweep / "1" / "summary.json").read_text())
     assert failed["stop_reason"].startswith("error: RobotError") and "panda.urdf" in failed["stop_reason"]
     assert "Traceback" in (sweep / "1" / "error.txt").read_text()
-    # One JSON line per job on stdout, the failed one saying so.
+    # One JSON line per job on stdout, the failed one saying so, then the sweep's aggregate line.
     lines = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]
-    assert [bool(line.get("failed")) for line in lines] == [False, True]
+    assert [bool(line.get("failed")) for line in lines[:-1]] == [False, True]
+    assert lines[-1]["sweep"] is True and lines[-1]["jobs"] == 2 and lines[-1]["failed"] == 1
 
 
 def test_bench_sweep_joblib_records_the_failed_job_and_reruns_only_it(tcf_cli, tmp_path: Path) -> None:

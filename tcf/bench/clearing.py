@@ -6,8 +6,10 @@ timings). A sweep (``tcf-bench -m bench=clearing ...`` or ``experiment=NAME``, w
 Hydra launcher) is aggregated by :class:`AggregateCallback` at the end of the multirun, or on
 demand with ``bench.aggregate=SWEEP_DIR``, into ``results.csv`` (one row per episode),
 ``results.md`` (mean +- std per strategy and size, like the thesis's Table 7.1, and the
-thesis's numbers beside ours for ``bench.reference=thesis_table_7_1``) and the plots
-``actions_vs_objects.png``, ``completion_rate.png``, ``time_per_iteration.png`` (Fig. 7.7).
+thesis's numbers beside ours for ``bench.reference=thesis_table_7_1``), the plots
+``actions_vs_objects.png``, ``completion_rate.png``, ``time_per_iteration.png`` (Fig. 7.7), and
+``results.html`` (:mod:`tcf.report.sweep`: the tables, the plots and a link to each job's
+``report.html``).
 
 Scene sets (``bench.scene_set``):
 
@@ -236,6 +238,9 @@ def run(cfg: DictConfig, bcfg: ClearingBenchConfig) -> dict[str, Any]:
     except Exception as exc:
         # Recorded as a failed episode (results.csv / results.md), then raised: the sweep reports
         # the job as failed and goes on (tcf.app), a single run exits non-zero.
+        from tcf.cli.run import write_missing_report
+
+        write_missing_report(cfg, run_dir)  # a child process that died wrote none
         record = {"params": params, "scene": _scene_name(run_dir), "summary": failed_summary(run_dir, exc),
                   "iterations": _iteration_times(run_dir / "trace.json"), "target_object": bcfg.target_object,
                   "actions_to_target": None, "error": f"{type(exc).__name__}: {exc}", "worker": worker}
@@ -479,11 +484,15 @@ def plot(rows: list[dict[str, Any]], records: list[dict[str, Any]], summary: lis
     width = 0.8 / max(len(series), 1)
     for k, key in enumerate(series):
         rate = {e["objects"]: e["completion_rate"] for e in summary if (e["scene_set"], e["strategy"]) == key}
-        ax.bar([x + (k - (len(series) - 1) / 2) * width for x in sizes], [100 * rate.get(x, 0.0) for x in sizes],
-               width, label=label[key])
+        xs = [x + (k - (len(series) - 1) / 2) * width for x in sizes if x in rate]
+        values = [100 * rate[x] for x in sizes if x in rate]
+        # A 0 % bar is drawn 1 % high (and labelled): a measured zero must not look like no run.
+        bars = ax.bar(xs, [max(v, 1.0) for v in values], width, label=label[key])
+        ax.bar_label(bars, labels=[f"{v:.0f}%" for v in values], fontsize=7, padding=1)
+    ax.set_xticks(sizes)
     ax.set_xlabel("objects")
     ax.set_ylabel("completion rate [%]")
-    ax.set_ylim(0, 105)
+    ax.set_ylim(0, 112)
     ax.legend()
     fig.tight_layout()
     fig.savefig(out_dir / "completion_rate.png", dpi=120)
@@ -539,6 +548,10 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
     md_path = sweep_dir / "results.md"
     md_path.write_text(md)
     written = plot(rows, records, summary, sweep_dir) if plots else []
+    from tcf.report.sweep import write_sweep_results
+
+    html_path = write_sweep_results(sweep_dir, [Path(str(r["job_dir"])) for r in rows], md,
+                                    [sweep_dir / p for p in written], title=f"tcf-bench clearing sweep: {sweep_dir.name}")
     groups = [{"strategy": e["strategy"], "scene_set": e["scene_set"], "planner": e["planner"], "robot": e["robot"],
                "objects": e["objects"],
                "episodes": e["episodes"], "failed": e["failed"], "completion_rate": round(e["completion_rate"], 4),
@@ -546,7 +559,7 @@ def aggregate(sweep_dir: Path, reference: str | None = None, plots: bool = True)
                **({} if math.isnan(e["actions_to_target"][0]) else
                   {"actions_to_target_mean": round(e["actions_to_target"][0], 3)})} for e in summary]
     return {"table": md, "episodes": len(rows), "failed": [{"job_dir": r["job_dir"], "failure": r["failure"]} for r in failed],
-            "results_csv": str(csv_path), "results_md": str(md_path),
+            "results_csv": str(csv_path), "results_md": str(md_path), "results_html": str(html_path),
             "plots": [str(sweep_dir / p) for p in written], "groups": groups}
 
 

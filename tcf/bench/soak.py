@@ -109,13 +109,14 @@ def run(cfg: DictConfig, bcfg: SoakBenchConfig) -> dict[str, Any]:
     from joblib import Parallel, delayed
 
     from tcf.app import run_dir_of_job
+    from tcf.progress import progress
 
     run_dir = run_dir_of_job()
     plan = episode_plan(int(cfg.seed), bcfg)
     base = OmegaConf.to_container(cfg, resolve=True)
     base["faults"] = fault_levels(cfg, bcfg.fault_levels)  # type: ignore[index]
     base["loop"]["images"] = False  # type: ignore[index]
-    base["output"] = {"images": False, "cloud": False}  # type: ignore[index]
+    base["output"] = {"images": False, "cloud": False, "animation": False, "report": True}  # type: ignore[index]
     base["bench"] = None  # type: ignore[index]
     log.info("soak: %d episodes (%d-%d objects) with faults %s on %d workers", len(plan), bcfg.min_objects,
              bcfg.max_objects, FaultsConfig(**base["faults"]).levels() or "off", bcfg.n_jobs)  # type: ignore[arg-type,index]
@@ -126,7 +127,8 @@ def run(cfg: DictConfig, bcfg: SoakBenchConfig) -> dict[str, Any]:
         writer.writeheader()
         jobs = (delayed(run_soak_episode)(base, k, s, n, str(run_dir / "episodes" / f"{k:03d}_seed{s}_{n}obj"))
                 for k, s, n in plan)
-        for row in Parallel(n_jobs=bcfg.n_jobs, backend="loky", return_as="generator_unordered")(jobs):
+        done = Parallel(n_jobs=bcfg.n_jobs, backend="loky", return_as="generator_unordered")(jobs)
+        for row in progress(done, total=len(plan), desc="soak", cfg=cfg, failed=lambda r: bool(r["crashed"])):
             rows.append(row)
             writer.writerow(row)
             fh.flush()

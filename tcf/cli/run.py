@@ -4,8 +4,8 @@ It resolves the configured scene, loads it into the configured robot backend and
 decision loop (:func:`tcf.loop.run_episode`): capture, perceive, plan with backtracking,
 execute, until the table is clear or a stop rule fires. It writes into the Hydra run
 directory ``scene.yaml``, ``config.yaml``, the first capture (``cloud.ply``, ``rgb.png``,
-``depth.png``, ``capture.json``), ``trace.json``, ``summary.json``, ``iter_NN.png`` and the
-planner files ``iter_NN/plan_KK/``. The last stdout line is a JSON object with the summary
+``depth.png``, ``capture.json``), ``trace.json``, ``summary.json``, ``iter_NN.png``, the
+planner files ``iter_NN/plan_KK/``, ``report.html`` and ``episode.gif`` (:mod:`tcf.report`). The last stdout line is a JSON object with the summary
 and the run directory. An episode that raises (a time limit, a backend error) still leaves a
 ``summary.json`` whose ``stop_reason`` is ``error: <type>: <message>``.
 """
@@ -62,7 +62,17 @@ def run_episode_recorded(cfg: DictConfig, run_dir: Path) -> Any:
         return run_episode(cfg, run_dir)
     except (Exception, Terminated) as exc:
         failed_summary(run_dir, exc)
+        write_missing_report(cfg, run_dir)
         raise
+
+
+def write_missing_report(cfg: DictConfig, run_dir: Path) -> None:
+    """``report.html`` of an episode that died before its loop wrote one (``output.report``)."""
+    out = cfg.get("output")
+    if (out is None or out.get("report", True)) and not (Path(run_dir) / "report.html").is_file():
+        from tcf.report import write_report
+
+        write_report(run_dir)
 
 
 def episode_result(cfg: DictConfig, summary: dict, run_dir: Path, seconds: float) -> dict:

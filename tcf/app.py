@@ -396,6 +396,13 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
 
         from omegaconf import OmegaConf
 
+        from tcf.threads import configure
+
+        try:
+            configure()  # BLAS threads (tcf.threads): before any engine loads, inherited by sweep and bench workers
+        except TcfError as exc:
+            sys.stderr.write(f"{prog}: error: {exc.one_line()}\n")
+            sys.exit(2)
         registry = get_registry()
         register_configs(registry)
         _mode_from_the_command_line()
@@ -414,6 +421,7 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         sys.argv[:] = _with_sweep_callback(sys.argv)
 
         def job(cfg: DictConfig) -> Any:
+            configure()  # a launcher's worker process (joblib, Ray, SLURM) did not run main()
             multirun = _is_multirun()
             try:
                 result = task(cfg)

@@ -1,0 +1,116 @@
+"""Start-up and thread hygiene (issue 20 items 1 and 5): what a command imports, and its BLAS threads.
+
+The wall-clock figures are in docs/results.md ("Start-up and threads"); here the causes are
+kept away: ``tcf-plan`` must not import SciPy, open3d or an engine it never calls, and every
+command sets its BLAS threads as :mod:`tcf.threads` says, the user's environment winning.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+STATE = REPO / "tests" / "data" / "thesis_fig_4_32_state.json"
+#: What a command that plans from a state file must not pay for at start-up.
+HEAVY = ("scipy", "open3d", "pybullet", "cv2", "matplotlib", "pinocchio", "sapien", "coal", "fcl", "ompl",
+         "unified_planning", "torch")
+
+#: Runs a console script's main in this interpreter as its entry point does, then reports the
+#: heavy modules imported and the BLAS thread counts (threadpoolctl) on one JSON line of stderr.
+PROBE = """
+import json, sys
+module, *args = sys.argv[1:]
+sys.argv = [module, *args]
+import importlib
+main = importlib.import_module(module).main
+code = 0
+try:
+    main()
+except SystemExit as exc:
+    code = exc.code or 0
+heavy = sorted({m.split(".")[0] for m in sys.modules} & set(%r))
+from threadpoolctl import threadpool_info
+blas = sorted({i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"})
+sys.stderr.write("\\nPROBE " + json.dumps({"heavy": heavy, "blas": blas, "code": code}) + "\\n")
+""" % (HEAVY,)
+
+
+def probe(module: str, *args: str, env: dict[str, str] | None = None, cwd: Path | None = None) -> dict:
+    """Run ``module.main()`` with ``args`` in a fresh interpreter; its heavy imports, BLAS threads, exit code."""
+    full = {k: v for k, v in os.environ.items()
+            if k not in ("HYDRA_FULL_ERROR", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS",
+                         "TCF_BLAS_THREADS")}
+    full.update(env or {})
+    proc = subprocess.run([sys.executable, "-c", PROBE, module, *args], capture_output=True, text=True, env=full,
+                          cwd=cwd, timeout=300)
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("PROBE ")]
+    assert lines, proc.stderr[-3000:]
+    return json.loads(lines[-1][len("PROBE "):])
+
+
+def test_tcf_plan_on_a_state_file_imports_no_engine(tmp_path: Path) -> None:
+    """The whole command: registry discovery, config composition, the native planner, the plan check."""
+    out = probe("tcf.cli.plan", f"state={STATE}", f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
+    assert out["code"] == 0
+    assert out["heavy"] == [], f"tcf-plan imported {out['heavy']}: import them where they are used"
+    assert json.loads((tmp_path / "run" / "plan.json").read_text())["status"] == "solved"
+
+
+@pytest.mark.parametrize("module", ["tcf.cli.plan", "tcf.cli.perceive", "tcf.cli.run", "tcf.cli.bench",
+                                    "tcf.cli.plugins"])
+def test_importing_a_command_imports_no_engine(module: str, tmp_path: Path) -> None:
+    """``import tcf.cli.X`` (what every console script does first) stays cheap for every command."""
+    out = _import_probe(module, tmp_path)
+    assert out["heavy"] == [], f"import {module} imported {out['heavy']}"
+
+
+def _import_probe(module: str, cwd: Path) -> dict:
+    code = (f"import sys, json, {module}\n"
+            f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=cwd, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return {"heavy": json.loads(proc.stdout.strip().splitlines()[-1])}
+
+
+def test_a_command_runs_blas_on_one_thread_unless_the_user_says(tmp_path: Path) -> None:
+    args = (f"state={STATE}",)
+    assert probe("tcf.cli.plan", *args, f"hydra.run.dir={tmp_path / 'a'}", cwd=tmp_path)["blas"] == [1]
+    two = probe("tcf.cli.plan", *args, f"hydra.run.dir={tmp_path / 'b'}", env={"TCF_BLAS_THREADS": "2"}, cwd=tmp_path)
+    assert two["blas"] == [2]
+    own = probe("tcf.cli.plan", *args, f"hydra.run.dir={tmp_path / 'c'}", env={"OPENBLAS_NUM_THREADS": "2"},
+                cwd=tmp_path)
+    assert own["blas"] == [2], "the user's OPENBLAS_NUM_THREADS is left in force"
+
+
+def test_a_bad_thread_count_is_one_error_line(tmp_path: Path, tcf_cli) -> None:
+    out = tcf_cli("tcf-plan", f"state={STATE}", f"hydra.run.dir={tmp_path / 'run'}", env={"TCF_BLAS_THREADS": "two"})
+    assert out.returncode == 2
+    assert out.stderr.strip() == ("tcf-plan: error: TCF_BLAS_THREADS='two' is not a thread count "
+                                  "(fix: give a whole number >= 1, e.g. TCF_BLAS_THREADS=1, or unset it)")
+
+
+def test_hydra_mode_from_an_override_still_sweeps(tmp_path: Path, tcf_cli) -> None:
+    """The run mode is read from the command line without an extra composition; ``hydra.mode=MULTIRUN`` works."""
+    out = tcf_cli("tcf-plan", f"state={STATE}", "hydra.mode=MULTIRUN", "planner.max_nodes=1000,2000",
+                  f"hydra.sweep.dir={tmp_path / 'sweep'}")
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert sorted(p.name for p in (tmp_path / "sweep").iterdir() if p.is_dir() and p.name.isdigit()) == ["0", "1"]
+
+
+def test_lazy_package_exports() -> None:
+    """``from tcf.perception import perceive`` still works; the submodule loads on that first access."""
+    code = ("import sys, tcf.perception as p, tcf.state as s\n"
+            "assert 'tcf.perception.pipeline' not in sys.modules and 'scipy' not in sys.modules\n"
+            "from tcf.perception import perceive, TableNotDominantError\n"
+            "from tcf.state import generate_state\n"
+            "assert perceive.__module__ == 'tcf.perception.pipeline' and 'perceive' in dir(p)\n"
+            "try:\n    p.nothing\nexcept AttributeError as e:\n    print(e)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "module 'tcf.perception' has no attribute 'nothing'" in proc.stdout

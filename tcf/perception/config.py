@@ -30,6 +30,7 @@ class PerceptionConfig:
     ransac_iterations: int = 1000
     ransac_points: int = 3  # points per RANSAC hypothesis
     plane_downsample: float = 0.005  # voxel size (m) of the copy RANSAC runs on; classification uses every point
+    plane_sample_points: int = 50_000  # ... built from every k-th finite point, about this many (0: all)
     # "No plane" when the table has fewer inliers than either bound (of the finite points).
     min_plane_fraction: float = 0.1
     min_plane_points: int = 100
@@ -129,6 +130,12 @@ class PerceptionConfig:
     millimetre_offset: float = 100.0
 
     def __post_init__(self) -> None:
+        if self.plane_sample_points < 0 or self.plane_downsample < 0:
+            raise ConfigError(
+                f"perception.plane_sample_points ({self.plane_sample_points}) and plane_downsample "
+                f"({self.plane_downsample} m) must be >= 0",
+                "e.g. perception.plane_sample_points=50000 (0: every point), perception.plane_downsample=0.005",
+            )
         if self.split_color_delta < 0 or self.split_color_gap <= 0 or self.split_color_max_parts < 1:
             raise ConfigError(
                 f"perception.split_color_delta ({self.split_color_delta}) must be >= 0, split_color_gap "

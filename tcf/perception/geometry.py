@@ -245,6 +245,19 @@ def largest_patch_hull(
     return in_patch, convex_hull_2d(np.compress(border, points2d, axis=0))
 
 
+def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
+    """(M, 3) centroids of the (N, 3) points (m) in each occupied ``voxel``-sized cube, cubes anchored at the
+    points' minimum corner, in the order of their linear cube index (deterministic)."""
+    pts = np.asarray(points, dtype=np.float64)
+    keys = np.floor((pts - column_min(pts)) / voxel).astype(np.int64)
+    dims = column_max(keys) + 1
+    linear = (keys[:, 0] * dims[1] + keys[:, 1]) * dims[2] + keys[:, 2]
+    _, inverse, counts = np.unique(linear, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    sums = np.stack([np.bincount(inverse, pts[:, j], len(counts)) for j in range(3)], axis=1)
+    return sums / counts[:, None]
+
+
 def voxel_representatives(points: np.ndarray, voxel: float) -> tuple[np.ndarray, np.ndarray]:
     """One representative per ``voxel``-sized cube: (R,) indices of the representatives (the
     first point of each voxel in input order) and (N,) the representative slot of every point."""

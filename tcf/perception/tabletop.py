@@ -7,9 +7,11 @@ the *input* rows, so every point is classified (NaN rows are neither table nor o
 Order of the work, so that the expensive steps run on few points:
 
 1. RANSAC (:func:`tcf.perception.geometry.ransac_plane`: open3d's ``segment_plane`` algorithm,
-   vectorised and deterministic for a seed, which open3d's is not) on a voxel-downsampled copy
-   (open3d, 5 mm: a 250k-point Kinect frame becomes ~45k points), repeated on what the earlier
-   planes left for up to ``table_candidates`` large planes (the candidates);
+   vectorised and deterministic for a seed, which open3d's is not) on a downsampled copy: every
+   k-th finite point (``plane_sample_points``, 50k) and their 5 mm voxel centroids
+   (``plane_downsample``; a 250k-point Kinect frame becomes ~30k points, 6 ms where open3d's voxel
+   pass over the whole frame took 25-40 ms), repeated on what the earlier planes left for up to
+   ``table_candidates`` large planes (the candidates);
 2. each plane is refitted to its RANSAC inliers by least squares (as PCL's
    ``setOptimizeCoefficients``), its normal oriented (up, +z, in ``world``; towards the sensor,
    the origin, in any other frame), and the inliers are recomputed on the full cloud by
@@ -70,6 +72,7 @@ from tcf.perception.geometry import (
     plane_basis,
     points_in_convex_polygon,
     ransac_plane,
+    voxel_centroids,
 )
 from tcf.plane import Plane
 
@@ -431,8 +434,6 @@ def extract_tabletop(
         CloudUnitsError: the cloud looks like millimetres. NoPlaneError: no plane with enough inliers.
         TableNotDominantError: the largest plane is tilted from up (``world`` frame or ``up`` given).
     """
-    import open3d as o3d
-
     cfg = cfg or PerceptionConfig()
     timings: dict[str, float] = {}
     t_start = t = time.perf_counter()
@@ -464,13 +465,17 @@ def extract_tabletop(
         raise _no_plane(0, valid, cfg, ": too few valid points")
     lap("validate")
 
-    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(p))
-    sample = cloud.voxel_down_sample(cfg.plane_downsample) if cfg.plane_downsample > 0 else cloud
-    if len(sample.points) < max(cfg.ransac_points, 3):
-        sample = cloud  # tiny cloud: RANSAC on every point
+    # Every k-th finite point (about plane_sample_points of them; an organized frame's rows keep their order),
+    # then their voxel centroids: what RANSAC and the refit need, at a fifth of a whole-frame voxel pass.
+    step = max(1, valid // cfg.plane_sample_points) if cfg.plane_sample_points > 0 else 1
+    sample = p[::step]
+    if cfg.plane_downsample > 0:
+        sample = voxel_centroids(sample, cfg.plane_downsample)
+    if len(sample) < max(cfg.ransac_points, 3):
+        sample = p  # tiny cloud: RANSAC on every point
     lap("downsample")
 
-    candidates = _candidate_planes(np.asarray(sample.points), p, cfg, seed, frame, up, viewpoint, timings)
+    candidates = _candidate_planes(sample, p, cfg, seed, frame, up, viewpoint, timings)
     lap("refit")
     if not candidates:
         raise _no_plane(0, valid, cfg, ": no sample of points spans a plane")

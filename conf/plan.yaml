@@ -43,7 +43,7 @@ hydra:
       Examples:
         tcf-perceive scene=clutter scene.num_objects=4 output_dir=out   # writes out/state.json
         tcf-plan state=out/state.json                                   # optimal A*, in-process
-        tcf-plan state=out/state.json planner=fast_downward 'planner.search="astar(lmcut())"'
+        tcf-plan state=out/state.json planner=fast_downward 'planner.search="astar(hmax())"'
         tcf-plan state=out/state.json planner=fast_downward_lama       # a preset (conf/planner/)
         tcf-plan state=out/state.json actions=[grasp,push,grasp_turned]
 

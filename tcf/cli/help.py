@@ -127,12 +127,11 @@ def plugin_distributions() -> list[tuple[str, str, list[str]]]:
 
     Read from the entry points' metadata: nothing is imported (``tcf-plugins`` checks that each works).
     """
-    core, _ = core_distribution()
     found: dict[str, tuple[str, list[str]]] = {}
     for ep in metadata.entry_points(group="tcf"):
-        name = ep.dist.name if ep.dist is not None else f"({ep.value.split(':')[0]})"
-        if name == core:
+        if _core_module(ep.value):  # the core's own (strategies, actions), whatever its distribution is called
             continue
+        name = ep.dist.name if ep.dist is not None else f"({ep.value.split(':')[0]})"
         version = ep.dist.version if ep.dist is not None else "?"
         found.setdefault(name, (version, []))[1].append(ep.name)
     return [(name, version, sorted(eps)) for name, (version, eps) in sorted(found.items())]

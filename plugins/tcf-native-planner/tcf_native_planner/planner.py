@@ -179,7 +179,7 @@ class Encoding:
                 _SKELETONS.clear()
             _SKELETONS[key] = skeleton
         (self.atoms, self.bit, self.ik_all, masks, self._effect_group, self.sole_achiever,
-         achievers, self.single_removal, self.deleters, self.sole_deleter) = skeleton
+         achievers, self.single_removal, self.deleters, self.sole_deleter, self.commutative) = skeleton
         self.actions = actions = [Action(t, pre, keep, add, int(ground[i].cost), o)
                                   for i, (t, pre, keep, add, o) in zip(usable, masks)]
         self.min_achiever = [min((actions[i].cost for i in ach), default=0) for ach in achievers]
@@ -190,6 +190,14 @@ class Encoding:
         self._vc_memo: dict[tuple, int] = {}
         self.relevant = self._relevant_actions(self.initial & ~self.ik_all)
         self.relevant_actions = [a for a, r in zip(self.actions, self.relevant) if r]
+        self.relevant_mask = sum(1 << i for i, r in enumerate(self.relevant) if r)
+        # landmarks of the stubborn sets: the relevant achievers of each goal object's removal
+        self.goal_achievers = [sum(1 << i for i in ach if self.relevant[i]) for ach in achievers]
+        members: dict[int, list[int]] = {}
+        for i, g in enumerate(self._effect_group):
+            members.setdefault(g, []).append(i)
+        # effect group -> its actions, cheapest first (ties: ground order)
+        self.group_members = {g: sorted(ms, key=lambda i: actions[i].cost) for g, ms in members.items()}
 
     def _skeleton(self, domain, ground) -> tuple:  # type: ignore[no-untyped-def]
         """Everything that depends on the objects and the usable actions only (not on facts or costs)."""
@@ -227,8 +235,14 @@ class Encoding:
             for b in _bits(~a.keep & everything & ~ik_all):
                 deleters[b] = deleters.get(b, 0) | (1 << i)
         sole_deleter = {b: m.bit_length() - 1 for b, m in deleters.items() if m & (m - 1) == 0}
+        added = 0
+        for a in actions:
+            added |= a.add
+        # No action deletes a fact an action adds (``removed``): with the monotone rules of
+        # tcf.domain every two actions commute and none disables another (module docstring).
+        commutative = all(not (added & ~a.keep) for a in actions)
         return (atoms, self.bit, ik_all, masks, effect_group, sole_achiever, achievers, single_removal,
-                deleters, sole_deleter)
+                deleters, sole_deleter, commutative)
 
     def _mask(self, facts) -> int:  # type: ignore[no-untyped-def]
         m = 0
@@ -324,15 +338,98 @@ class Encoding:
                     todo.append(j)
         return m
 
-    def forced_grasp(self, s: int) -> tuple[int, int] | None:
-        """(action index, next state) of the first applicable mandatory action, if any."""
-        for i in _bits(self.mandatory(s)):
+    def forced_grasp(self, s: int, m: int | None = None) -> tuple[int, int] | None:
+        """(action index, next state) of the first applicable mandatory action, if any
+        (``m``: M(s) when the caller has it)."""
+        for i in _bits(self.mandatory(s) if m is None else m):
             a = self.actions[i]
             if not s & a.pre:
                 t = (s & a.keep) | a.add
                 if t != s:
                     return (i, t)
         return None
+
+    def settle(self, s: int) -> tuple[int, list[int], int, int]:
+        """Apply forced actions until none is left: (state, their indices, their cost, M(state)).
+
+        A state with a forced action has that one successor (module docstring), so A* would
+        expand the chain one state at a time; the search takes it as one step instead (same
+        plan, same cost, the heuristic evaluated at its end only).
+        """
+        actions = self.actions
+        done: list[int] = []
+        cost = 0
+        while True:
+            m = self.mandatory(s)
+            step = self.forced_grasp(s, m)
+            if step is None:
+                return s, done, cost, m
+            i, s = step
+            done.append(i)
+            cost += actions[i].cost
+
+    def stubborn_successors(self, s: int, m: int) -> list[tuple[int, int]] | None:
+        """The successors of a strong stubborn set of ``s`` (no ik facts, no forced action; ``m`` = M(s)).
+
+        Every two actions commute and none disables another (:attr:`commutative`), so a set
+        T holding a disjunctive action landmark and, for each action of T not applicable, all
+        the (relevant) deleters of one fact of ``s`` it forbids, is strong stubborn: expanding
+        only the applicable actions of T keeps an optimal plan (Alkhazraji et al. 2012, Wehrle
+        and Helmert 2014: the first action of T in any plan is applicable and moves to the front).
+        The landmarks tried are the members of M and the relevant achievers of each goal
+        object left; the set with the fewest successors wins (ties: the first). The facts
+        chosen are those with the fewest deleters not yet in T. None: no landmark found.
+        """
+        actions, deleters, rel = self.actions, self.deleters, self.relevant_mask
+        tick = self.clock.tick
+        landmarks = [1 << i for i in _bits(m)]
+        for o in _bits(self.goal & ~s & self.full):
+            if self.sole_achiever[o] < 0:
+                landmarks.append(self.goal_achievers[o])
+        best: int | None = None
+        best_count = 0
+        for start in landmarks:
+            tick()
+            t = start
+            todo = list(_bits(start))
+            applicable = 0
+            while todo:
+                i = todo.pop()
+                blocked = actions[i].pre & s
+                if not blocked:
+                    applicable |= 1 << i
+                    continue
+                new = -1
+                for b in _bits(blocked):
+                    d = deleters.get(b, 0) & rel & ~t
+                    if new < 0 or d.bit_count() < new.bit_count():
+                        new = d
+                        if not d:
+                            break
+                if new > 0:
+                    t |= new
+                    todo.extend(_bits(new))
+            count = applicable.bit_count()
+            if count and (best is None or count < best_count):
+                best, best_count = applicable, count
+                if count == 1:
+                    break
+        if best is None:
+            return None
+        groups, members = self._effect_group, self.group_members
+        seen: set[int] = set()
+        out: list[tuple[int, int]] = []
+        for i in _bits(best):
+            g = groups[i]
+            if g in seen:
+                continue
+            seen.add(g)
+            j = next(j for j in members[g] if not s & actions[j].pre)  # the cheapest applicable, i at worst
+            a = actions[j]
+            nxt = (s & a.keep) | a.add
+            if nxt != s:
+                out.append((j, nxt))
+        return out
 
     def unforced_successors(self, s: int) -> list[tuple[int, int]]:
         """The pruned successors of a state without a forced action (see :meth:`successors`)."""
@@ -382,20 +479,22 @@ class Encoding:
         return False
 
     # heuristics ----------------------------------------------------------------------
-    def h_zero(self, s: int) -> int:
+    def h_zero(self, s: int, m: int | None = None) -> int:
         """Uniform-cost search."""
         return 0
 
-    def h_grasps(self, s: int) -> int:
+    def h_grasps(self, s: int, m: int | None = None) -> int:
         """The cheapest achiever of each goal object still on the table (0 if an action removes two)."""
         if not self.single_removal:
             return 0
         return sum(self.min_achiever[o] for o in _bits(self.goal & ~s & self.full))
 
-    def h_blocking(self, s: int) -> int:
-        """cost(M) + the minimum weight hitting set of the conflict hyperedges (module docstring)."""
+    def h_blocking(self, s: int, m: int | None = None) -> int:
+        """cost(M) + the minimum weight hitting set of the conflict hyperedges (module docstring;
+        ``m``: M(s) when the caller has it)."""
         actions = self.actions
-        m = self.mandatory(s)
+        if m is None:
+            m = self.mandatory(s)
         base = sum(actions[i].cost for i in _bits(m))
         plain = s & ~self.ik_all
         deleters, sole = self.deleters, self.sole_deleter
@@ -457,7 +556,7 @@ class Encoding:
             self._vc_memo[key] = cover
         return base + cover
 
-    def heuristic(self, name: str) -> Callable[[int], int]:
+    def heuristic(self, name: str) -> Callable[..., int]:
         """The heuristic function called ``name``."""
         return {"blocking": self.h_blocking, "grasps": self.h_grasps, "zero": self.h_zero}[name]
 
@@ -517,13 +616,93 @@ def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float | None 
           prune: bool = True) -> SearchResult:
     """A* from ``enc.initial``; ``deadline`` is a ``time.perf_counter()`` value (None: ``enc.clock``'s).
 
-    With ``prune``, successors are :meth:`Encoding.successors` ``(prune=True)`` and new
-    states that are dead ends (:meth:`Encoding.dead_end`) are dropped (h = infinity). Past the
-    deadline (read at every expansion and inside the heuristic, :class:`_Clock`) the status
-    is ``time_limit``.
+    With ``prune`` (module docstring, "Search"): every state is settled (:meth:`Encoding.settle`),
+    the initial state is tested for a dead end, and the successors of a settled state are
+    those of a strong stubborn set (:meth:`Encoding.stubborn_successors`; the initial state's
+    and, outside commutative domains, every state's: :meth:`Encoding.unforced_successors`,
+    dead ends dropped). Without it: plain A* over every applicable action but self-loops.
+    Past the deadline (read at every expansion and inside the heuristic, :class:`_Clock`) the
+    status is ``time_limit``.
     """
     if deadline is not None:
         enc.clock = _Clock(deadline)
+    if not prune:
+        return _astar_unpruned(enc, heuristic, max_nodes)
+    tick = enc.clock.tick
+    expanded = generated = 0
+    h0 = -1
+    try:
+        h = enc.heuristic(heuristic)
+        actions = enc.actions
+        root = enc.initial
+        h0 = h(root)
+        if enc.dead_end(root):
+            return SearchResult("unsolvable", None, None, 0, 0, h0)
+        # A commutative domain keeps every successor of a solvable state solvable (module
+        # docstring): only the initial state needs the dead-end test.
+        check_dead = not enc.commutative
+        start, prefix, g0, m0 = enc.settle(root)
+        tie = itertools.count()
+        h_start = h(start, m0)
+        # entries: (f, -g, tie, g, state); best: state -> (g, h, M); parent: state -> (prev, actions)
+        frontier = [(g0 + h_start, -g0, next(tie), g0, start)]
+        best: dict[int, tuple[int, int, int]] = {start: (g0, h_start, m0)}
+        parent: dict[int, tuple[int, list[int]]] = {}
+        settled: dict[int, tuple[int, list[int], int, int]] = {}
+        closed: set[int] = set()
+        dead: set[int] = set()
+        goal, ik_all = enc.goal, enc.ik_all
+        pop, push = heapq.heappop, heapq.heappush
+        while frontier:
+            _, _, _, g, s = pop(frontier)
+            if s in closed:
+                continue
+            if s & goal == goal:
+                plan: list[int] = []
+                while s != start:
+                    s, steps = parent[s]
+                    plan[:0] = steps
+                return SearchResult("solved", prefix + plan, g, expanded, generated, h0)
+            closed.add(s)
+            expanded += 1
+            if expanded > max_nodes:
+                return SearchResult("node_limit", None, None, expanded - 1, generated, h0)
+            tick()
+            succ = None
+            if enc.commutative and not s & ik_all:
+                succ = enc.stubborn_successors(s, best[s][2])
+            if succ is None:
+                succ = enc.unforced_successors(s)
+            for i, t in succ:
+                if t in dead:
+                    continue
+                generated += 1
+                chain = settled.get(t)
+                if chain is None:
+                    chain = settled[t] = enc.settle(t)
+                e, steps, c, m = chain
+                ng = g + actions[i].cost + c
+                known = best.get(e)
+                if known is None:
+                    if check_dead and enc.dead_end(e):
+                        dead.add(t)
+                        continue
+                    he = h(e, m)
+                elif ng < known[0]:  # cheaper: (re)open it
+                    he = known[1]
+                    closed.discard(e)
+                else:
+                    continue
+                best[e] = (ng, he, m)
+                parent[e] = (s, [i, *steps])
+                push(frontier, (ng + he, -ng, next(tie), ng, e))
+        return SearchResult("unsolvable", None, None, expanded, generated, h0)
+    except _OutOfTime:
+        return SearchResult("time_limit", None, None, expanded, generated, h0)
+
+
+def _astar_unpruned(enc: Encoding, heuristic: str, max_nodes: int) -> SearchResult:
+    """Plain A* over every applicable action but self-loops (``prune=False``), clock ``enc.clock``."""
     tick = enc.clock.tick
     expanded = generated = 0
     h0 = -1
@@ -532,17 +711,12 @@ def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float | None 
         actions = enc.actions
         start = enc.initial
         h0 = h(start)
-        if prune and enc.dead_end(start):
-            return SearchResult("unsolvable", None, None, 0, 0, h0)
         tie = itertools.count()
-        # entries: (f, -g, tie, g, state); best: state -> (g, h); parent: state -> (prev, action)
         frontier = [(h0, 0, next(tie), 0, start)]
         best: dict[int, tuple[int, int]] = {start: (0, h0)}
         parent: dict[int, tuple[int, int]] = {}
         closed: set[int] = set()
-        dead: set[int] = set()
         goal = enc.goal
-        successors, dead_end = enc.successors, enc.dead_end
         pop, push = heapq.heappop, heapq.heappush
         while frontier:
             _, _, _, g, s = pop(frontier)
@@ -560,25 +734,13 @@ def astar(enc: Encoding, heuristic: str, max_nodes: int, deadline: float | None 
             if expanded > max_nodes:
                 return SearchResult("node_limit", None, None, expanded - 1, generated, h0)
             tick()
-            forced_grasp = enc.forced_grasp(s) if prune else None
-            # A forced grasp keeps an optimal plan (module docstring): its child is no dead end.
-            forced = forced_grasp is not None
-            if forced_grasp is not None:
-                succ = [forced_grasp]
-            else:
-                succ = enc.unforced_successors(s) if prune else successors(s, False)
-            for i, t in succ:
-                if t in dead:
-                    continue
+            for i, t in enc.successors(s, False):
                 generated += 1
                 ng = g + actions[i].cost
                 known = best.get(t)
                 if known is None:
-                    if prune and not forced and dead_end(t):
-                        dead.add(t)
-                        continue
                     ht = h(t)
-                elif ng < known[0]:  # cheaper: (re)open it (never with a consistent heuristic)
+                elif ng < known[0]:  # cheaper: (re)open it
                     ht = known[1]
                     closed.discard(t)
                 else:

@@ -1,9 +1,26 @@
-"""tcf from a Python script: compose a config with overrides, perceive a capture, plan a
-state, run an episode. Run it from the repository root after `make setup`:
+"""tcf from a Python script: perceive a capture, plan a state, run an episode (``import tcf``).
+
+Run it after ``make setup`` (from any folder):
 
     .venv/bin/python examples/python_api.py [OUTPUT_DIR]
 
 Each step prints what it found; the last line is a JSON summary (as every tcf command).
+
+How many objects the thesis's scene of Fig. 4.32 gives, and why: perception labels the
+segments ``o0..`` in its own order, not the scene's, so the example prints the label map
+(``PerceivedObject.scene_name``, ground truth of the simulated capture). One label per box
+(3 objects) is the usual answer: the three boxes, ``thesis_o0`` 5 mm beside the taller
+``thesis_o1``, come out as three segments. More labels than boxes means perception cut one in two: the colour rule
+(``perception.split_color_delta``, 30 in CIE a*b* chroma, docs/rules.md) cuts a segment whose
+rendered colours differ by more than that, which is why the example perceives the scene a
+second time with ``perception.split_color_delta=0`` (geometry only, as the thesis). Fewer
+means two boxes merged into one segment. Measured on 2026-12-20 with ``seed=0``: 3 objects,
+``o0 = thesis_o2, o1 = thesis_o0, o2 = thesis_o1``, 15 facts, both with and without the rule
+(while the perception code was being changed that day one build gave 4, the rule cutting
+``thesis_o0`` in two). The labels being the perceiver's also explain why the perceived state's
+plan (``(push o0 dir2) (grasp o0) ...``, cost 5: o0 is thesis_o2) reads differently from the
+plan of the thesis's own state file of the figure (tests/data/thesis_fig_4_32_state.json):
+the text's ``(push o2 dir1), (grasp o2), (push o0 dir1), (grasp o1), (grasp o0)``, cost 6.
 """
 
 from __future__ import annotations
@@ -13,51 +30,52 @@ import sys
 import tempfile
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
+import tcf
 
-from tcf.config import CONF_DIR, register_configs
-from tcf.loop import run_episode
-from tcf.pipeline import build, make_world, perceive_state
-from tcf.planning.state import load_state
-from tcf.registry import BuildContext, get_registry
-from tcf.symbolic import format_fact
+STATE_FILE = Path(__file__).resolve().parents[1] / "tests" / "data" / "thesis_fig_4_32_state.json"
 
 
 def main(out_dir: Path) -> dict:
-    """Compose, perceive, plan and clear a small table; returns the key results."""
-    registry = get_registry()
-    register_configs(registry)  # every installed plugin's config becomes a Hydra option
-    with initialize_config_dir(str(CONF_DIR), version_base=None):
-        cfg = compose("config", overrides=["scene=thesis_fig_4_32", "seed=0", "segmenter=lccp", "collision=coal"])
+    """Perceive, plan and clear a small table; returns the key results."""
+    # 1. perceive one simulated capture of the figure's scene (overrides as on the command line)
+    seen = tcf.perceive(scene="thesis_fig_4_32", seed=0)
+    print(f"perceived {seen.count} objects in the {seen.frame} frame:")
+    for o in seen.objects:
+        x, y, z = o.centroid
+        print(f"  {o.name} = {o.scene_name}: centre ({x:.3f}, {y:.3f}, {z:.3f}) m, box "
+              + " x ".join(f"{v * 100:.1f}" for v in o.box_dims) + " cm")
+    print("facts:", " ".join(seen.facts))
+    named = [o.scene_name for o in seen.objects]
+    for name in sorted({n for n in named if n is not None}):
+        if named.count(name) > 1:
+            print(f"  {name} was cut into {named.count(name)} segments")
+    for name in sorted(n for n in ("thesis_o0", "thesis_o1", "thesis_o2") if n not in named):
+        print(f"  {name} has no segment of its own (merged or hidden)")
+    plain = tcf.perceive(scene="thesis_fig_4_32", seed=0, **{"perception.split_color_delta": 0})
+    print(f"without the colour rule: {plain.count} objects, {plain.scene_names}")
 
-    # 1. perceive one capture of the scene: objects and predicates
-    world = make_world(cfg, out_dir)
-    try:
-        capture = world.sensor.capture(world.robot)
-    finally:
-        world.close()
-    ctx = BuildContext(seed=cfg.seed, run_dir=out_dir)
-    scene = perceive_state(capture.cloud, build("segmenter", cfg, ctx), build("collision", cfg, ctx), cfg)
-    print(f"perceived {len(scene.perception.objects)} objects:", ", ".join(o.name for o in scene.perception.objects))
-    print("facts:", " ".join(sorted(format_fact(f) for f in scene.state.state.facts)))
+    # 2. plan: what perception found, and the thesis's state of the figure
+    ours = tcf.plan(seen, planner="native")
+    print(f"plan of the perceived state ({ours.status}, cost {ours.cost}):", " ".join(ours.plan or []))
+    thesis = tcf.plan(STATE_FILE, planner="native")
+    print(f"plan of the thesis's state ({thesis.status}, cost {thesis.cost}):", " ".join(thesis.plan or []))
 
-    # 2. plan a symbolic state from a file with the default planner (native)
-    planner = build("planner", cfg, ctx)
-    state = load_state(Path(__file__).resolve().parents[1] / "tests" / "data" / "thesis_fig_4_32_state.json")
-    plan = planner.plan(state)
-    print(f"plan ({plan.planner}, cost {plan.cost}):", " ".join(plan.plan or []))
-
-    # 3. a whole episode on a 3-object clutter, the same as `tcf scene=clutter scene.num_objects=3 seed=5`
-    with initialize_config_dir(str(CONF_DIR), version_base=None):
-        ecfg = compose("config", overrides=["scene=clutter", "scene.num_objects=3", "seed=5"])
-    summary = run_episode(ecfg, out_dir / "episode")
-    print("episode:", "cleared" if summary.cleared else f"not cleared ({summary.stop_reason})")
+    # 3. a whole episode, the same as `tcf scene=clutter scene.num_objects=3 seed=5`
+    episode = tcf.run_episode(scene="clutter", seed=5, run_dir=out_dir / "episode", **{"scene.num_objects": 3})
+    print(f"episode: {'cleared' if episode.cleared else 'not cleared'} ({episode.stop_reason}), "
+          f"{episode.objects_removed}/{episode.objects_initial} in the bin, {episode.iterations} iterations")
+    for name, per_iteration in episode.labels.items():
+        print(f"  {name}: " + " ".join("+".join(labels) or "-" for labels in per_iteration))
     return {
-        "objects_perceived": len(scene.perception.objects),
-        "plan": plan.plan,
-        "cost": plan.cost,
-        "episode_cleared": summary.cleared,
-        "run_dir": str(out_dir),
+        "objects_perceived": seen.count,
+        "scene_names": seen.scene_names,
+        "objects_without_colour_rule": plain.count,
+        "perceived_plan": ours.plan,
+        "plan": thesis.plan,
+        "cost": thesis.cost,
+        "episode_cleared": episode.cleared,
+        "episode_labels": episode.labels,
+        "run_dir": str(episode.run_dir),
     }
 
 

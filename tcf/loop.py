@@ -46,6 +46,7 @@ from tcf.drawing import draw_iteration
 from tcf.episode_parts import EpisodeParts, build_episode_parts
 from tcf.errors import PhysicsError, SensorError, TimeLimitError
 from tcf.evaluation.episode import EpisodeSummary
+from tcf.evaluation.matching import label_map
 from tcf.evaluation.places import in_bin_footprint, truth_record
 from tcf.execution import Outcome
 from tcf.faults import FaultInjector
@@ -83,6 +84,7 @@ def run_episode(cfg: DictConfig, run_dir: Path, registry: Any = None) -> Episode
     try:
         write_resolved(cfg, world.scene, run_dir)
         n0 = summary.objects_initial = len(world.scene.objects)
+        summary.labels = {o.name: [] for o in world.scene.objects}
         max_iter = lcfg.max_steps_factor * max(n0, 1)
         if lcfg.max_iterations is not None:
             max_iter = min(max_iter, lcfg.max_iterations)
@@ -229,8 +231,10 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     times["perception"] += scene_state.timings["perception"]
     times["state"] += scene_state.timings["state"]
     perception, state = scene_state.perception, scene_state.state
+    names = label_map(robot, perception.objects)  # o0.. -> scene names (ground truth), for summary.json
+    summary.add_labels(it, names)
     record.update({
-        "objects": [object_record(o) for o in perception.objects], "truth": truth_record(robot),
+        "objects": [object_record(o) for o in perception.objects], "truth": truth_record(robot), "scene_names": names,
         "ignored_over_bin": scene_state.excluded, **state_record(state),
         "plan": None, "decision": None, "action": None, "outcome": None,
         "timings": {"capture": sum(capture.timings.values()), **scene_state.timings,

@@ -57,6 +57,12 @@ class EpisodeSummary:
             ``sim_times``: simulated seconds per subsystem (only ``execution`` advances the
             simulation; perception, state generation, planning and reachability take none).
         faults: how often each injected fault fired (``faults.*``; empty without).
+        labels: scene name -> the perceived labels (``o0``..) that were that object, one list
+            per iteration (ground truth, :func:`tcf.evaluation.matching.label_map`): the map
+            from the names here to the labels of ``trace.json`` and ``iter_NN.png``. ``[]``:
+            not seen that iteration (gone, hidden, merged into another's segment, or no
+            perception); two labels: cut in two. Each iteration's reverse map (label -> scene
+            name, null for a segment of no object) is ``scene_names`` in ``trace.json``.
         run_dir: the output folder.
 
     ``to_dict`` adds ``metrics``: ``completion`` (every object in the bin, none lost, within the
@@ -88,6 +94,7 @@ class EpisodeSummary:
     sim_time: float = 0.0
     sim_times: dict[str, float] = field(default_factory=lambda: {k: 0.0 for k in SUBSYSTEMS})
     faults: dict[str, int] = field(default_factory=dict)
+    labels: dict[str, list[list[str]]] = field(default_factory=dict)
     run_dir: str = ""
 
     def add_decision(self, decision: Decision, superseded: bool = False) -> None:
@@ -103,6 +110,13 @@ class EpisodeSummary:
         self.replans += decision.replans
         self.dropped += len(decision.dropped)
         self.out_of_reach = sum(1 for why in decision.drop_reasons.values() if "unreachable" in why)
+
+    def add_labels(self, iteration: int, names: dict[str, str | None]) -> None:
+        """Record iteration ``iteration``'s label -> scene name map in :attr:`labels` (earlier
+        iterations without one get ``[]``)."""
+        for scene_name, per_iteration in self.labels.items():
+            per_iteration.extend([] for _ in range(iteration - len(per_iteration)))
+            per_iteration.append(sorted(label for label, n in names.items() if n == scene_name))
 
     def add_action(self, kind: str, removes: bool) -> None:
         """Count one executed action of ``kind``; ``removes``: the kind takes its object off the table (a grasp)."""

@@ -1,10 +1,13 @@
 """Which scene object a perceived object is, by ground truth (``world`` frame, m).
 
 Perception labels objects ``o0..oN`` afresh every iteration and knows nothing of the scene's
-names; the executor names an action's target with :func:`match_object` to judge its outcome.
+names; the executor names an action's target with :func:`match_object` to judge its outcome, and
+:func:`label_map` names every perceived object (``summary.json``'s ``labels``, the trace's ``scene_names``).
 """
 
 from __future__ import annotations
+
+from typing import Any, Iterable
 
 import numpy as np
 
@@ -34,3 +37,17 @@ def match_object(robot: RobotBackend, point: np.ndarray) -> str | None:
         if score < best_score:
             best, best_score = name, score
     return best if best_score < 0.15 else None
+
+
+def label_map(robot: RobotBackend, objects: Iterable[Any]) -> dict[str, str | None]:
+    """Perceived label -> the scene object it lies in (ground truth), None where none; ``{}`` without a scene.
+
+    ``objects``: the perceived models (``name``, ``top_centroid`` and the table ``normal``, m,
+    world); each is matched by the point 1 cm below its top-surface centroid
+    (:func:`match_object`), as the executor names an action's target. Two labels with one
+    scene name: perception cut that object in two; a scene object no label names: unseen.
+    """
+    if getattr(robot, "scene", None) is None:
+        return {}
+    return {o.name: match_object(robot, np.asarray(o.top_centroid, float) - 0.01 * np.asarray(o.normal, float))
+            for o in objects}

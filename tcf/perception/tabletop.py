@@ -283,7 +283,7 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     other = ~on_table
     on_table[other] = points_in_convex_polygon(uv[other], hull)
     c.on_table, c.hull, c.found = on_table, hull, int(on_table.sum())
-    c.coverage = _coverage(uv[on_table], hull, cfg.table_component_cell)
+    c.coverage = _coverage(uv, hull, cfg.table_component_cell, on_table)
     band = _band(c.height, cfg)
     for o in others:
         if o is not c:
@@ -292,9 +292,10 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     c.above = int(points_in_convex_polygon(dot_rows(p[rows], c.basis) - c.basis @ c.origin, hull).sum())
 
 
-def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float) -> float:
+def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float, mask: np.ndarray | None = None) -> float:
     """Share of the ``cell``-sized squares centred inside ``hull`` (m, plane basis) that hold a point of ``uv``:
-    a table is one surface (0.7-1 with objects' shadows), a plane through box tops at several heights is fragments (0.3 in one test scene)."""
+    a table is one surface (0.7-1 with objects' shadows), a plane through box tops at several heights is fragments (0.3 in one test scene).
+    ``mask`` (N,) bool: only those rows of ``uv`` count (None: all)."""
     lo, hi = hull.min(axis=0), hull.max(axis=0)
     n = np.maximum(np.ceil((hi - lo) / cell).astype(int), 1)
     if n[0] * n[1] > 4_000_000:  # a huge plane: coarser cells, the share barely changes
@@ -303,9 +304,15 @@ def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float) -> float:
     gi, gj = np.meshgrid(np.arange(n[0]), np.arange(n[1]), indexing="ij")
     centres = lo + (np.column_stack([gi.ravel(), gj.ravel()]) + 0.5) * cell
     inside = points_in_convex_polygon(centres, hull)
-    ij = np.clip(((uv - lo) / cell).astype(int), 0, n - 1)
+    # One column at a time (a (N, 2) array's axis-wise passes are several times slower), on 10^5 table points.
+    i = ((uv[:, 0] - lo[0]) / cell).astype(np.intp)
+    j = ((uv[:, 1] - lo[1]) / cell).astype(np.intp)
+    np.clip(i, 0, n[0] - 1, out=i)
+    np.clip(j, 0, n[1] - 1, out=j)
+    i *= n[1]
+    i += j
     occupied = np.zeros(n[0] * n[1], dtype=bool)
-    occupied[ij[:, 0] * n[1] + ij[:, 1]] = True
+    occupied[i if mask is None else np.compress(mask, i)] = True
     return float((occupied & inside).sum() / max(int(inside.sum()), 1))
 
 

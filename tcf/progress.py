@@ -43,7 +43,11 @@ def enabled(cfg: Any = None, stream: Any = None) -> bool:
 def _bar(total: int | None, desc: str, unit: str) -> Any:
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True, leave=True,
+    import shutil
+
+    # The terminal's width (a terminal that reports none, e.g. a fresh pseudo-terminal: 100).
+    cols = shutil.get_terminal_size((100, 24)).columns or 100
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, ncols=max(cols, 40), leave=True,
                 bar_format="{desc}: {n_fmt}/{total_fmt} {unit}s finished{postfix} [{elapsed}<{remaining}]"
                 if total else "{desc}: {n_fmt} {unit}s finished{postfix} [{elapsed}]")
 

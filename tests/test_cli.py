@@ -110,7 +110,7 @@ def test_config_works_from_an_installed_wheel(tmp_path):
         [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation", "-w", str(wheels), str(REPO)],
         check=True, capture_output=True, text=True,
     )
-    [wheel] = wheels.glob("tcf-*.whl")
+    [wheel] = wheels.glob("tcf_clearing-*.whl")  # the core distribution tcf-clearing
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(site), str(wheel)],
         check=True, capture_output=True, text=True,

@@ -93,8 +93,8 @@ class Tabletop:
         origin: (3,) the basis' origin on the plane: the table points' centroid, projected (m).
         basis: (2, 3) orthonormal in-plane axes u, v (u x v = plane normal).
         finite_mask: (N,) bool: rows with finite coordinates.
-        timings: seconds per step (``validate``, ``downsample``, ``ransac``, ``refit``,
-            ``hull``, ``prism``, ``total``).
+        timings: seconds per step (``validate``, ``downsample``, ``ransac``: the candidate planes with
+            their least-squares refits and inlier counts, ``hull``, ``prism``, ``total``).
         warnings: ``{"code", "message"}`` per doubt about the table (:data:`WARNINGS`), also logged.
         candidates: per large plane found: coefficients, inliers, tilt, prism points, ``chosen``.
     """
@@ -228,7 +228,7 @@ def _tilt(plane: Plane, frame: str, up: np.ndarray | None) -> float:
 
 def _candidate_planes(
     sampled: np.ndarray, p: np.ndarray, cfg: PerceptionConfig, seed: int, frame: str,
-    up: np.ndarray | None, viewpoint: np.ndarray | None, timings: dict[str, float],
+    up: np.ndarray | None, viewpoint: np.ndarray | None,
 ) -> list[_Candidate]:
     """Up to ``cfg.table_candidates`` planes, largest first: RANSAC on the sample, the plane's sample
     inliers (within 2 thresholds) removed, again; a plane after the first needs ``table_candidate_fraction``
@@ -236,7 +236,6 @@ def _candidate_planes(
     its inliers counted on every finite point."""
     out: list[_Candidate] = []
     rest = sampled
-    t = time.perf_counter()
     for k in range(max(1, cfg.table_candidates)):
         if len(rest) < max(cfg.ransac_points, 3):
             break
@@ -256,7 +255,6 @@ def _candidate_planes(
         plane = Plane(coeffs, frame)
         out.append(_Candidate(coeffs, plane, height, inliers, count, _tilt(plane, frame, up)))
         rest = rest[np.abs(dot_rows(rest, coeffs[:3]) + coeffs[3]) > 2.0 * cfg.plane_threshold]
-    timings["ransac"] = time.perf_counter() - t
     return out
 
 
@@ -482,8 +480,8 @@ def extract_tabletop(
         sample = p  # tiny cloud: RANSAC on every point
     lap("downsample")
 
-    candidates = _candidate_planes(sample, p, cfg, seed, frame, up, viewpoint, timings)
-    lap("refit")
+    candidates = _candidate_planes(sample, p, cfg, seed, frame, up, viewpoint)
+    lap("ransac")
     if not candidates:
         raise _no_plane(0, valid, cfg, ": no sample of points spans a plane")
     first = candidates[0]

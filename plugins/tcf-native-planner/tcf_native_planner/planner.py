@@ -85,7 +85,7 @@ from __future__ import annotations
 import heapq
 import itertools
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -102,19 +102,26 @@ _SKELETONS: dict[tuple, tuple] = {}  # (domain, objects, usable actions) -> Enco
 _BIG = 4096  # bits: above, iterate via the binary string (each ``mask ^= low`` copies the whole int)
 
 
-def _bits(mask: int) -> Iterator[int]:
-    """The indices of the set bits of ``mask``, lowest first (linear in the mask's size)."""
-    if mask.bit_length() > _BIG:
+def _bits(mask: int) -> list[int]:
+    """The indices of the set bits of ``mask``, lowest first.
+
+    Sparse masks (the usual case: a precondition met by a state) peel the lowest bit off;
+    dense large ones are read from the binary string (each ``mask ^= low`` copies the int).
+    """
+    if mask.bit_length() > _BIG and mask.bit_count() > 64:
         text = bin(mask)[:1:-1]  # lowest bit first, without the "0b"
+        out = []
         i = text.find("1")
         while i >= 0:
-            yield i
+            out.append(i)
             i = text.find("1", i + 1)
-        return
+        return out
+    out = []
     while mask:
         low = mask & -mask
-        yield low.bit_length() - 1
+        out.append(low.bit_length() - 1)
         mask ^= low
+    return out
 
 
 class _OutOfTime(Exception):
@@ -169,8 +176,9 @@ class Encoding:
         n = self.n = len(self.objects)
         self.index = {o: i for i, o in enumerate(self.objects)}
         self.full = (1 << n) - 1
-        ground = domain.ground(self.objects, state.cost_of, tick=clock.tick)
-        usable = tuple(i for i, g in enumerate(ground) if g.required <= state.facts)  # static facts hold
+        ground = domain.ground(self.objects, tick=clock.tick)  # the cached structure: costs below
+        facts = state.facts
+        usable = tuple(i for i, g in enumerate(ground) if not g.required or g.required <= facts)  # static facts
         key = (domain, tuple(self.objects), usable)
         skeleton = _SKELETONS.get(key)
         if skeleton is None:  # every call with these objects shares it (replanning, later iterations)
@@ -179,18 +187,24 @@ class Encoding:
                 _SKELETONS.clear()
             _SKELETONS[key] = skeleton
         (self.atoms, self.bit, self.ik_all, masks, self._effect_group, self.sole_achiever,
-         achievers, self.single_removal, self.deleters, self.sole_deleter, self.commutative) = skeleton
-        self.actions = actions = [Action(t, pre, keep, add, int(ground[i].cost), o)
-                                  for i, (t, pre, keep, add, o) in zip(usable, masks)]
+         achievers, self.single_removal, self.deleters, self.sole_deleter, self.commutative, self._sole_pre) = skeleton
+        cost_of = state.cost_of
+        costs = [int(g.cost) if g.schema.cost is not None else int(cost_of(g.schema.name, g.args))
+                 for g in (ground[i] for i in usable)]
+        self.actions = actions = [Action(t, pre, keep, add, c, o) for (t, pre, keep, add, o), c in zip(masks, costs)]
         self.min_achiever = [min((actions[i].cost for i in ach), default=0) for ach in achievers]
-        self.group_actions = [sorted((i for i, a in enumerate(actions) if a.obj == o), key=lambda i: actions[i].cost)
-                              for o in range(n)]
+        by_group: list[list[int]] = [[] for _ in range(n)]
+        for i, a in enumerate(actions):
+            by_group[a.obj].append(i)
+        self.group_actions = [sorted(g, key=lambda i: actions[i].cost) for g in by_group]
         self.initial = self.encode(state.facts)
         self.goal = sum(1 << self.index[o] for o in state.goal_objects)
         self._vc_memo: dict[tuple, int] = {}
+        self._groups_memo: dict[int, int] = {}
         self.relevant = self._relevant_actions(self.initial & ~self.ik_all)
         self.relevant_actions = [a for a, r in zip(self.actions, self.relevant) if r]
         self.relevant_mask = sum(1 << i for i, r in enumerate(self.relevant) if r)
+        self.rel_deleters: dict[int, int] = {}  # fact bit -> its relevant deleters (filled on demand)
         # landmarks of the stubborn sets: the relevant achievers of each goal object's removal
         self.goal_achievers = [sum(1 << i for i in ach if self.relevant[i]) for ach in achievers]
         members: dict[int, list[int]] = {}
@@ -241,8 +255,12 @@ class Encoding:
         # No action deletes a fact an action adds (``removed``): with the monotone rules of
         # tcf.domain every two actions commute and none disables another (module docstring).
         commutative = all(not (added & ~a.keep) for a in actions)
+        sole_bits = 0
+        for b in sole_deleter:
+            sole_bits |= 1 << b
+        sole_pre = [a.pre & sole_bits for a in actions]  # the facts of each precondition one action deletes
         return (atoms, self.bit, ik_all, masks, effect_group, sole_achiever, achievers, single_removal,
-                deleters, sole_deleter, commutative)
+                deleters, sole_deleter, commutative, sole_pre)
 
     def _mask(self, facts) -> int:  # type: ignore[no-untyped-def]
         m = 0
@@ -318,7 +336,7 @@ class Encoding:
 
     def mandatory(self, s: int) -> int:
         """M(s) as a mask over action indices (module docstring; ik facts ignored)."""
-        actions, sole = self.actions, self.sole_deleter
+        sole_pre, sole = self._sole_pre, self.sole_deleter
         m = 0
         todo = []
         for o in _bits(self.goal & ~s & self.full):
@@ -326,12 +344,14 @@ class Encoding:
             if i >= 0 and not m >> i & 1:
                 m |= 1 << i
                 todo.append(i)
-        plain = s & ~self.ik_all
         tick = self.clock.tick
         while todo:
             tick()
             i = todo.pop()
-            for b in _bits(actions[i].pre & plain):
+            pre = sole_pre[i] & s  # ik facts have no sole deleter
+            if not pre:
+                continue
+            for b in _bits(pre):
                 j = sole.get(b, -1)
                 if j >= 0 and j != i and not m >> j & 1:
                     m |= 1 << j
@@ -380,35 +400,41 @@ class Encoding:
         object left; the set with the fewest successors wins (ties: the first). The facts
         chosen are those with the fewest deleters not yet in T. None: no landmark found.
         """
-        actions, deleters, rel = self.actions, self.deleters, self.relevant_mask
-        tick = self.clock.tick
+        actions, tick = self.actions, self.clock.tick
+        rel_deleters = self.rel_deleters
         landmarks = [1 << i for i in _bits(m)]
         for o in _bits(self.goal & ~s & self.full):
             if self.sole_achiever[o] < 0:
                 landmarks.append(self.goal_achievers[o])
+        blocked: dict[int, list[int]] = {}  # action -> the bits of s it is blocked by (this call)
         best: int | None = None
         best_count = 0
         for start in landmarks:
             tick()
             t = start
-            todo = list(_bits(start))
+            todo = _bits(start)
             applicable = 0
             while todo:
                 i = todo.pop()
-                blocked = actions[i].pre & s
-                if not blocked:
+                facts = blocked.get(i)
+                if facts is None:
+                    facts = blocked[i] = _bits(actions[i].pre & s)
+                if not facts:
                     applicable |= 1 << i
                     continue
                 new = -1
-                for b in _bits(blocked):
-                    d = deleters.get(b, 0) & rel & ~t
+                for b in facts:
+                    d = rel_deleters.get(b)
+                    if d is None:
+                        d = rel_deleters[b] = self.deleters.get(b, 0) & self.relevant_mask
+                    d &= ~t
                     if new < 0 or d.bit_count() < new.bit_count():
                         new = d
                         if not d:
                             break
                 if new > 0:
                     t |= new
-                    todo.extend(_bits(new))
+                    todo += _bits(new)
             count = applicable.bit_count()
             if count and (best is None or count < best_count):
                 best, best_count = applicable, count
@@ -497,16 +523,10 @@ class Encoding:
             m = self.mandatory(s)
         base = sum(actions[i].cost for i in _bits(m))
         plain = s & ~self.ik_all
-        deleters, sole = self.deleters, self.sole_deleter
-
-        def groups(mask: int) -> int:
-            out = 0
-            for i in _bits(mask):
-                out |= 1 << actions[i].obj
-            return out
-
+        deleters = self.deleters
         edges: set[int] = set()
         tick = self.clock.tick
+        groups = self._groups
         for a_i in _bits(m):
             tick()
             for b in _bits(actions[a_i].pre & plain):
@@ -538,23 +558,73 @@ class Encoding:
         w = {}
         for v in _bits(verts):
             w[v] = next((actions[i].cost for i in self.group_actions[v] if not m >> i & 1), 0)
-        key = (frozenset(edges), tuple(sorted(w.items())))
-        cover = self._vc_memo.get(key)
-        if cover is None:
-            if all(e.bit_count() == 2 for e in edges):
-                adj = [0] * self.n
-                for e in edges:
-                    x, y = _bits(e)
-                    adj[x] |= 1 << y
-                    adj[y] |= 1 << x
-                wl = [w.get(v, 0) for v in range(self.n)]
-                cover = _min_weight_cover(adj, wl, verts, {}, tick)
-            else:
-                cover = _min_weight_hitting_set(tuple(sorted(edges)), w, {}, tick)
-            if len(self._vc_memo) > 500_000:
-                self._vc_memo.clear()
-            self._vc_memo[key] = cover
-        return base + cover
+        return base + self._hitting_set(edges, w)
+
+    def _groups(self, mask: int) -> int:
+        """The groups (objects acted on) of the actions in ``mask``, as an object mask (memoised)."""
+        out = self._groups_memo.get(mask)
+        if out is None:
+            out = 0
+            actions = self.actions
+            for i in _bits(mask):
+                out |= 1 << actions[i].obj
+            if len(self._groups_memo) > 200_000:
+                self._groups_memo.clear()
+            self._groups_memo[mask] = out
+        return out
+
+    def _hitting_set(self, edges: set[int], w: dict[int, int]) -> int:
+        """The minimum weight of a set of groups meeting every hyperedge (group masks; ``w``: weights).
+
+        A one-group edge takes its group; the rest splits into connected components, each
+        solved exactly once per (edges, weights) for the whole call (memoised: a successor
+        changes the components near its action only): a vertex cover when every edge is a
+        pair, else a hitting set.
+        """
+        tick = self.clock.tick
+        total = 0
+        forced = 0
+        for e in edges:
+            if not e & (e - 1):
+                forced |= e
+        if forced:
+            total = sum(w[v] for v in _bits(forced))
+            edges = {e for e in edges if not e & forced}
+        comps: list[tuple[int, list[int]]] = []  # (vertices, edges)
+        for e in edges:
+            verts, es = e, [e]
+            rest = []
+            for cv, ce in comps:
+                if cv & e:
+                    verts |= cv
+                    es += ce
+                else:
+                    rest.append((cv, ce))
+            rest.append((verts, es))
+            comps = rest
+        memo = self._vc_memo
+        for verts, es in comps:
+            es.sort()
+            vs = _bits(verts)
+            key = (tuple(es), tuple(w[v] for v in vs))
+            cover = memo.get(key)
+            if cover is None:
+                if len(es) == 1:
+                    cover = min(w[v] for v in vs)
+                elif all(e.bit_count() == 2 for e in es):
+                    adj = {v: 0 for v in vs}
+                    for e in es:
+                        x, y = _bits(e)
+                        adj[x] |= 1 << y
+                        adj[y] |= 1 << x
+                    cover = _min_weight_cover(adj, w, verts, {}, tick)
+                else:
+                    cover = _min_weight_hitting_set(tuple(es), w, {}, tick)
+                if len(memo) > 500_000:
+                    memo.clear()
+                memo[key] = cover
+            total += cover
+        return total
 
     def heuristic(self, name: str) -> Callable[..., int]:
         """The heuristic function called ``name``."""
@@ -579,24 +649,50 @@ def _min_weight_hitting_set(edges: tuple[int, ...], w: dict[int, int], memo: dic
     return best or 0
 
 
-def _min_weight_cover(adj: list[int], w: list[int], alive: int, memo: dict[int, int],
+def _min_weight_cover(adj: dict[int, int], w: dict[int, int], alive: int, memo: dict[int, int],
                       tick: Callable[[], None]) -> int:
-    """Exact minimum weight vertex cover of the graph ``adj`` induced on ``alive``; ``tick`` at every branch."""
+    """Exact minimum weight vertex cover of the graph ``adj`` (vertex -> neighbour mask) induced on
+    ``alive``; ``tick`` at every branch.
+
+    Reductions before branching: an isolated vertex is dropped; a leaf whose neighbour weighs
+    no more than it is covered by the neighbour (some minimum cover does so). Then branch on
+    a vertex of maximum degree: it, or all its neighbours.
+    """
     if alive in memo:
         return memo[alive]
     tick()
-    best_v, best_deg = -1, 0
-    for v in _bits(alive):
-        deg = (adj[v] & alive).bit_count()
-        if deg > best_deg:
-            best_v, best_deg = v, deg
+    key = alive
+    cost = 0
+    while True:
+        best_v, best_deg = -1, 0
+        reduced = False
+        for v in _bits(alive):
+            if not alive >> v & 1:
+                continue
+            nb = adj[v] & alive
+            if not nb:
+                alive &= ~(1 << v)
+                continue
+            if not nb & (nb - 1):
+                u = nb.bit_length() - 1
+                if w[u] <= w[v]:
+                    cost += w[u]
+                    alive &= ~((1 << u) | (1 << v))
+                    reduced = True
+                    continue
+            deg = nb.bit_count()
+            if deg > best_deg:
+                best_v, best_deg = v, deg
+        if not reduced:
+            break
     if best_deg == 0:
-        return 0
+        memo[key] = cost
+        return cost
     rest = alive & ~(1 << best_v)
     nbrs = adj[best_v] & alive
     take_v = w[best_v] + _min_weight_cover(adj, w, rest, memo, tick)
     take_nbrs = sum(w[u] for u in _bits(nbrs)) + _min_weight_cover(adj, w, rest & ~nbrs, memo, tick)
-    memo[alive] = out = min(take_v, take_nbrs)
+    memo[key] = out = cost + min(take_v, take_nbrs)
     return out
 
 

@@ -185,3 +185,43 @@ def test_labels_never_overlap_each_other_or_the_segments() -> None:
         assert 0 <= r[0] and 0 <= r[1] and r[2] <= 400 and r[3] <= 240
         assert not any(overlap(r, s) for s in segments)
         assert not any(overlap(r, q) for q in placed[:i])
+
+
+class _Arm:
+    """A robot backend's clock, trajectories and renderer, as the recorder uses them (``sim_time`` a property, as tcf.sim's)."""
+
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    @property
+    def sim_time(self) -> float:
+        return self.t
+
+    def execute_trajectory(self, waypoints, duration: float) -> str:
+        self.t += duration
+        return "done"
+
+    def render(self, camera):
+        class Frame:
+            rgb = np.full((camera.intrinsics.height, camera.intrinsics.width, 3), int(self.t * 10) % 256, np.uint8)
+        return Frame()
+
+
+def test_animation_frames_every_interval_of_simulated_time(tmp_path: Path) -> None:
+    """A grasp's nine trajectory segments (their simulated seconds as measured) give a frame each 4 s, at least."""
+    from tcf.report.animation import OverviewRecorder, overview_camera
+    from tcf.scenes.spec import BinSpec, SceneSpec, TableSpec
+
+    camera = overview_camera(SceneSpec("t", TableSpec(), BinSpec(), []), width=64)
+    arm = _Arm()
+    rec = OverviewRecorder(arm, camera, interval=4.0).start()
+    for seconds in (4.35, 1.03, 1.57, 4.64, 10.06, 3.09, 0.0, 0.97, 4.89):
+        assert arm.execute_trajectory(None, seconds) == "done"
+    rec.stop()
+    assert len(rec.frames) == 6 and rec.frames[0].shape == (48, 64, 3)
+    arm.execute_trajectory(None, 10.0)  # unhooked: no more frames
+    assert len(rec.frames) == 6
+    import imageio.v3 as iio
+
+    frames = iio.imread(rec.write(tmp_path / "episode.gif"), index=None)
+    assert frames.shape[1:] == (48, 64, 3) and len(frames) >= 6

@@ -3,8 +3,9 @@
 :class:`OverviewRecorder` renders the robot backend's world (:meth:`RobotBackend.render`)
 from a camera that sees the table, the bin and the arm: one frame when the episode starts
 and one after a joint trajectory of the executor whenever ``output.animation_interval``
-simulated seconds have passed since the last (a grasp gives about four). Frames are small (``output.animation_width`` pixels wide, 4:3); what they cost
-the default episode is measured in docs/results.md.
+simulated seconds have passed since the last (a grasp gives about five). Frames are small
+(``output.animation_width`` pixels wide, 4:3); what they cost the default episode is
+measured in docs/results.md.
 
 Frames: the camera is posed in ``world`` (the robot base frame, z up), looking at a
 point between the table's centre and the bin from the far side of the table, ``0.6 m`` up.
@@ -50,9 +51,9 @@ class OverviewRecorder:
 
     Wraps the robot's ``execute_trajectory`` (instance attribute, the class is untouched) to
     take a frame after a trajectory when ``interval`` simulated seconds have passed since the
-    last frame (a grasp gives about four, a push two or three); :meth:`frame` takes one on demand. Rendering errors
-    are logged once and stop the recording: the animation is never a reason for an episode to
-    fail.
+    last frame (a grasp gives about five, a push two or three); :meth:`frame` takes one on
+    demand. Rendering errors are logged once and stop the recording: the animation is never a
+    reason for an episode to fail.
     """
 
     def __init__(self, robot: Any, camera: CameraSpec, interval: float = 4.0, max_frames: int = 400) -> None:
@@ -92,8 +93,10 @@ class OverviewRecorder:
 
     def _sim_time(self) -> float:
         try:
-            return float(self.robot.sim_time())
+            clock = self.robot.sim_time  # a property of tcf.sim backends, a method in the protocol
+            return float(clock() if callable(clock) else clock)
         except Exception:  # noqa: BLE001 - a backend without a clock: a frame per trajectory
+            self._last = -np.inf
             return np.inf
 
     def frame(self) -> None:

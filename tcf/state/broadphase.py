@@ -23,15 +23,23 @@ _PARALLEL = 1e-12  # |u . d| below this: the axis does not see the translation
 
 
 def unique_axes(axes: np.ndarray, tol: float = 1e-7) -> np.ndarray:
-    """Unit axes (K, 3) without duplicates (u and -u are the same axis)."""
+    """Unit axes (K, 3) without duplicates (u and -u are the same axis), in order of first appearance."""
+    return unique_axes_index(axes, tol)[0]
+
+
+def unique_axes_index(axes: np.ndarray, tol: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`unique_axes` and, for each input row, the index of its axis among them ((M,) int)."""
     a = np.asarray(axes, float)
     a = a / np.linalg.norm(a, axis=1, keepdims=True)
     # canonical sign: first clearly non-zero component positive
     first = np.argmax(np.abs(a) > 1e-9, axis=1)
     sign = np.sign(a[np.arange(len(a)), first])
     a = a * sign[:, None]
-    _, keep = np.unique(np.round(a / tol).astype(np.int64), axis=0, return_index=True)
-    return a[np.sort(keep)]
+    _, keep, inverse = np.unique(np.round(a / tol).astype(np.int64), axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(keep)  # unique rows by first appearance
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return a[keep[order]], rank[np.asarray(inverse).reshape(-1)]
 
 
 def project_sets(vertex_sets: list[np.ndarray], axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -96,6 +96,11 @@ class StateConfig:
     # depth puts them under the table for objects lower than the fingers. 0: Sec. 5.1/5.2's fixed depths.
     tip_clearance: float = 0.005
 
+    # Not a rule, how the same facts are computed: true: each object's hull by one Qhull (its eroded copy
+    # reuses the triangles), shapes kept per checker for hulls seen before, the broad phase pruned on three
+    # axes before its full bound; false: the plain setup (a Qhull per shape, every pair on every axis).
+    fast_setup: bool = True
+
     gripper: GripperParams = field(default_factory=GripperParams)
     # Not a rule, the robot's fact (docs/rules.md): with a robot at hand, gripper.closing_point_to_tip is the
     # robot's tool frame (the Panda's pads: 0.89 cm; the thesis's 2.25 cm put every fingertip 1.4 cm off).

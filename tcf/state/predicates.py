@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -38,7 +39,7 @@ from tcf.objects import DIRECTIONS, ObjectModel
 from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
 from tcf.pose import Pose
-from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes
+from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
 from tcf.state.poses import PushGeometry, all_push_geometries, fast_pose, grasp_pose
@@ -157,10 +158,16 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     on = (areas.T < th) & (areas > th) & (share >= cfg.on_min_fraction)
     np.fill_diagonal(on, False)
     if cfg.on_height_margin > 0 and np.any(on):
-        heights = [table.signed_distance(np.asarray(o.points, float).reshape(-1, 3)) for o in objects]
-        low = np.array([np.percentile(h, 2.0) if len(h) else np.inf for h in heights])
-        tops = np.array([np.median(table.signed_distance(np.asarray(o.top_points, float).reshape(-1, 3)))
-                         if len(o.top_points) else -np.inf for o in objects])
+        # only for the objects of a pair still on (percentiles over thousands of points each)
+        low = np.full(n_obj, np.inf)
+        tops = np.full(n_obj, -np.inf)
+        for i in np.flatnonzero(on.any(axis=1)).tolist():
+            h = table.signed_distance(np.asarray(objects[i].points, float).reshape(-1, 3))
+            if len(h):
+                low[i] = np.percentile(h, 2.0)
+        for j in np.flatnonzero(on.any(axis=0)).tolist():
+            if len(objects[j].top_points):
+                tops[j] = np.median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))
         on &= low[:, None] >= tops[None, :] - cfg.on_height_margin
     facts = {("on", objects[i].name, objects[j].name) for i, j in zip(*np.nonzero(on))}
     supports = [[int(j) for j in np.nonzero(on[i])[0]] for i in range(n_obj)]
@@ -222,10 +229,23 @@ class Workspace:
     move_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, t_lo, t_hi)]: moved object A vs B
     grip_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, piece, t_lo, t_hi)]: moved open gripper
     pp_cands: dict = field(default_factory=dict)  # (A, d) -> [(B, piece, bound)]: closed gripper, pushing pose
+    # the shared broad-phase axes (K, 3) and each object's projections on them (N, K), m; None before
+    # prepare_bounds (and in the plain setup, which projects everything in build_bounds)
+    axes: np.ndarray | None = None
+    axis_of: np.ndarray | None = None  # (N, 2): the index of each object's dir1 and dir3 in axes
+    olo: np.ndarray | None = None
+    ohi: np.ndarray | None = None
+    _resting: dict = field(default_factory=dict, repr=False)  # object -> resting height (m)
 
     def support_height(self, i: int) -> float:
         """Height (m) above the table of the surface object i stands on (its highest support's resting height)."""
-        return max((self.objects[j].resting_height(self.table) for j in self.supports[i]), default=0.0)
+        return max((self.resting_height(j) for j in self.supports[i]), default=0.0)
+
+    def resting_height(self, j: int) -> float:
+        """:meth:`ObjectModel.resting_height` of object j (m), computed once per workspace."""
+        if j not in self._resting:
+            self._resting[j] = self.objects[j].resting_height(self.table)
+        return self._resting[j]
 
 
 _GRIPPER_SHAPES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
@@ -246,6 +266,62 @@ def gripper_shapes(checker: Any, gripper: GripperModel) -> tuple[list[Any], list
     return cache[key]
 
 
+_SHAPE_CACHE_SIZE = 512  # object shapes kept per checker (about 2 x 0.1 MB of backend shapes per 100)
+_OBJECT_SHAPES: "weakref.WeakKeyDictionary[Any, OrderedDict]" = weakref.WeakKeyDictionary()
+
+
+def clear_shape_cache(checker: Any | None = None) -> None:
+    """Forget the object shapes kept for ``checker`` (every checker's when None): the next
+    state generation builds each object's hull anew (what a benchmark of the cold path needs)."""
+    if checker is None:
+        _OBJECT_SHAPES.clear()
+    else:
+        _OBJECT_SHAPES.pop(checker, None)
+
+
+def object_shapes(
+    checker: Any, objects: list[ObjectModel], tol: float, fast: bool = True
+) -> tuple[list[np.ndarray], np.ndarray, list[Any], list[Any]]:
+    """Each object's hull vertices (world, m), shape origin (its mean vertex, world, m), backend
+    shape (vertices relative to the origin) and eroded shape (:func:`eroded_sides` by ``tol``).
+
+    ``fast``: one Qhull per object (the eroded copy reuses its triangles through the checker's
+    ``convex_like`` when it has one), and the shapes of a hull seen before -- the same vertices,
+    directions and ``tol``, bit for bit -- are taken from a per-checker cache of the last
+    ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
+    """
+    verts = [np.asarray(o.hull_vertices, float) for o in objects]
+    origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
+    if not fast:
+        shapes = [checker.convex(v - c) for v, c in zip(verts, origins)]
+        slides = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, origins)]
+                  if tol > 0 else shapes)
+        return verts, origins, shapes, slides
+    try:
+        cache = _OBJECT_SHAPES.setdefault(checker, OrderedDict())
+    except TypeError:  # a checker that cannot be weakly referenced: no cache
+        cache = OrderedDict()
+    like = getattr(checker, "convex_like", None)  # optional: the coal and fcl plugins have it
+    shapes, slides = [], []
+    for v, o, c in zip(verts, objects, origins):
+        key = (v.shape, v.tobytes(), np.asarray(o.directions, float)[[0, 2]].tobytes(), float(tol))
+        hit = cache.get(key)
+        if hit is None:
+            shape = checker.convex(v - c)
+            slide = shape
+            if tol > 0:
+                eroded = eroded_sides(v, o, tol) - c
+                slide = like(shape, eroded) if like is not None else checker.convex(eroded)
+            hit = cache[key] = (shape, slide)
+            if len(cache) > _SHAPE_CACHE_SIZE:
+                cache.popitem(last=False)
+        else:
+            cache.move_to_end(key)
+        shapes.append(hit[0])
+        slides.append(hit[1])
+    return verts, origins, shapes, slides
+
+
 def build_workspace(
     objects: list[ObjectModel], table: Plane, checker: Any, cfg: StateConfig, supports: list[list[int]]
 ) -> Workspace:
@@ -253,14 +329,10 @@ def build_workspace(
     gripper = GripperModel(cfg.gripper)
     ws = Workspace(list(objects), table, cfg, checker, gripper, supports)
     ws.names = [o.name for o in objects]
-    verts = [np.asarray(o.hull_vertices, float) for o in objects]
-    ws.origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
     # Shapes in a frame at the hull's mean vertex: small coordinates keep GJK accurate.
-    ws.obj_shapes = [checker.convex(v - c) for v, c in zip(verts, ws.origins)]
+    verts, ws.origins, ws.obj_shapes, ws.slide_shapes = object_shapes(
+        checker, objects, cfg.push_contact_tolerance, cfg.fast_setup)
     ws.obj_poses = [Pose(_EYE, c) for c in ws.origins]
-    tol = cfg.push_contact_tolerance
-    ws.slide_shapes = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, ws.origins)]
-                       if tol > 0 else ws.obj_shapes)
     ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
     ws.clearances = piece_clearances(gripper, cfg)
     for i, obj in enumerate(objects):
@@ -268,6 +340,8 @@ def build_workspace(
         ws.grasps.append(grasp_pose(obj, table, cfg, support))
         for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
             ws.pushes[(i, d)] = geom
+    if cfg.fast_setup:
+        prepare_bounds(ws, verts)  # open_gripper_blockers (raising grasps) uses them
     raise_blocked_grasps(ws)
     build_bounds(ws, verts)
     return ws
@@ -279,17 +353,38 @@ def piece_clearances(gripper: GripperModel, cfg: StateConfig) -> list[float]:
     return [(cfg.palm_clearance if pc.name == "palm" else cfg.grasp_clearance) - DIST_TOL for pc in gripper.open]
 
 
-def open_gripper_blockers(ws: Workspace, a: int, pose: Pose) -> list[int]:
-    """Every object (A's supports aside) closer than its piece's clearance to the open gripper at ``pose``."""
+def open_gripper_blockers(ws: Workspace, a: int, pose: Pose, bounded: bool = False) -> list[int]:
+    """Every object (A's supports aside) closer than its piece's clearance to the open gripper at ``pose``.
+
+    ``bounded`` and the broad phase prepared (:func:`prepare_bounds`): a piece whose
+    separating-axis bound to B exceeds its clearance costs no query; the answer is the same.
+    """
     distance = ws.checker.distance
     skip = set(ws.supports[a]) | {a}
     found = []
-    for b in range(len(ws.objects)):
+    if not bounded or ws.axes is None:  # every piece against every object
+        for b in range(len(ws.objects)):
+            if b in skip:
+                continue
+            ws.queries["block_grasp"] += len(ws.open_shapes)
+            if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < c
+                   for p, c in zip(ws.open_shapes, ws.clearances)):
+                found.append(b)
+        return found
+    corners = np.stack([pc.vertices for pc in ws.gripper.open]) @ pose.rotation.T + pose.translation  # (P, 8, 3)
+    proj = corners @ ws.axes.T  # (P, 8, K)
+    sep = separation(proj.min(axis=1)[None], proj.max(axis=1)[None], ws.olo[:, None], ws.ohi[:, None])  # (N, P)
+    near = sep <= np.asarray(ws.clearances) + _TIE
+    queries = 0
+    for b in np.flatnonzero(near.any(axis=1)).tolist():
         if b in skip:
             continue
-        ws.queries["block_grasp"] += len(ws.open_shapes)
-        if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < c for p, c in zip(ws.open_shapes, ws.clearances)):
-            found.append(b)
+        for p in np.flatnonzero(near[b]).tolist():
+            queries += 1
+            if distance(ws.open_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]) < ws.clearances[p]:
+                found.append(b)
+                break
+    ws.queries["block_grasp"] += queries
     return found
 
 
@@ -308,8 +403,9 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
     if not cfg.raised_grasp_min_hold > 0 or not cfg.tip_clearance > 0:
         return []
     raised = []
+    first = _grasp_blockers_now(ws) if ws.axes is not None else None
     for a, obj in enumerate(ws.objects):
-        blockers = open_gripper_blockers(ws, a, ws.grasps[a])
+        blockers = first[a] if first is not None else open_gripper_blockers(ws, a, ws.grasps[a])
         if not blockers:
             continue
         floor = max(float(ws.objects[b].top_height) for b in blockers) + cfg.grasp_clearance
@@ -317,10 +413,46 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
         pose = grasp_pose(obj, ws.table, cfg, support)
         tip = pose.translation + cfg.gripper.closing_point_to_tip * pose.rotation[:, 2]
         hold = obj.top_level(ws.table) - float(ws.table.signed_distance(tip[None])[0])
-        if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose):
+        if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose, bounded=True):
             ws.grasps[a] = pose
             raised.append(a)
     return raised
+
+
+def _grasp_blockers_now(ws: Workspace) -> list[list[int]]:
+    """:func:`open_gripper_blockers` of every object at its current grasp, from one batched
+    broad phase (the grasp family of :func:`build_bounds`): the same lists, in the same order."""
+    n_obj, n_p = len(ws.objects), len(ws.gripper.open)
+    g_rot = np.array([g.rotation for g in ws.grasps])
+    g_pos = np.array([g.translation for g in ws.grasps])
+    local = np.stack([pc.vertices for pc in ws.gripper.open])  # (P, 8, 3)
+    proj = (np.einsum("nij,pkj->npki", g_rot, local) + g_pos[:, None, None]) @ ws.axes.T  # (N, P, 8, K)
+    glo, ghi = proj.min(axis=2), proj.max(axis=2)  # (N, P, K)
+    not_support = ~np.eye(n_obj, dtype=bool)
+    for a, sup in enumerate(ws.supports):
+        not_support[a, sup] = False
+    clear = np.asarray(ws.clearances) + _TIE  # (P,)
+    sel = np.concatenate([np.zeros((n_obj, n_obj, 1), dtype=np.int64),
+                          np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
+                          np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
+    n_idx, p_idx = np.arange(n_obj), np.arange(n_p)
+    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
+    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
+    b_sel = n_idx[None, :, None]
+    pre = separation(g_lo, g_hi, ws.olo[b_sel, sel][:, :, None], ws.ohi[b_sel, sel][:, :, None])  # (A, B, p)
+    a_, b_, p_ = np.nonzero((pre <= clear) & not_support[:, :, None])
+    near = separation(glo[a_, p_], ghi[a_, p_], ws.olo[b_], ws.ohi[b_]) <= clear[p_]
+    distance = ws.checker.distance
+    found: list[list[int]] = [[] for _ in range(n_obj)]
+    queries = 0
+    for a, b, p in zip(a_[near].tolist(), b_[near].tolist(), p_[near].tolist()):  # (A, B, p) order
+        if found[a] and found[a][-1] == b:
+            continue  # one piece too close is enough
+        queries += 1
+        if distance(ws.open_shapes[p], ws.grasps[a], ws.obj_shapes[b], ws.obj_poses[b]) < ws.clearances[p]:
+            found[a].append(b)
+    ws.queries["block_grasp"] += queries
+    return found
 
 
 def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarray:
@@ -340,6 +472,30 @@ def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarr
     return v + ((s - centre) * (scale - 1.0)) @ axes
 
 
+def _bound_axes(ws: Workspace) -> tuple[np.ndarray, np.ndarray]:
+    """The shared unit axes (K, 3): the table normal, every object's dir1 and dir3, every grasp
+    pose's tool axes, duplicates removed; and (N, 2) the index of each object's dir1, dir3 among them."""
+    axes = [ws.table.normal[None]]
+    for i, obj in enumerate(ws.objects):
+        axes.append(np.asarray(obj.directions, float)[[0, 2]])
+        axes.append(ws.grasps[i].rotation.T)  # the grasp tool axes (rows)
+    unique, index = unique_axes_index(np.concatenate(axes))
+    rows = 1 + 5 * np.arange(len(ws.objects))
+    return unique, np.stack([index[rows], index[rows + 1]], axis=1).reshape(-1, 2)
+
+
+def prepare_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
+    """Fill ``ws.axes`` and the objects' projections ``ws.olo``, ``ws.ohi`` (N, K) on them (m).
+
+    The axes depend on the grasp rotations only, which raising a grasp keeps (it moves the
+    grasp along the approach), so they hold before and after :func:`raise_blocked_grasps`.
+    """
+    if not ws.objects:
+        return
+    ws.axes, ws.axis_of = _bound_axes(ws)
+    ws.olo, ws.ohi = project_sets(verts, ws.axes)
+
+
 def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     """Project every placed shape on the shared axes and list the pairs the narrow phase needs.
 
@@ -347,16 +503,21 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     (duplicates removed). Candidates are kept per family (``grasp_cands``, ``move_cands``,
     ``grip_cands``, ``pp_cands``) in (A, direction, B, piece) order; an absent pair is proven
     farther than the family's margin (0, the grasp clearance, or n) over all push lengths.
+
+    With ``cfg.fast_setup`` every (A, direction, B, piece) entry is first bounded on five of
+    the axes (the table normal, A's and B's dir1 and dir3), and only the entries that
+    survive get the bound on all K axes (K grows with the objects: the all-pairs bound costs
+    N^2 K ~ N^3). A bound on a subset of the axes is never larger, so the candidates and their
+    values are exactly those of the all-pairs bound; the plain setup computes that directly.
     """
     n_obj = len(ws.objects)
     if n_obj == 0:
         return
-    n = ws.table.normal
-    axes = [n[None]]
-    for i, obj in enumerate(ws.objects):
-        axes.append(np.asarray(obj.directions, float)[[0, 2]])
-        axes.append(ws.grasps[i].rotation.T)  # the grasp tool axes (rows)
-    axes_arr = unique_axes(np.concatenate(axes))
+    fast = ws.cfg.fast_setup and ws.axes is not None
+    if fast:
+        axes_arr, olo, ohi = ws.axes, ws.olo, ws.ohi
+    else:
+        axes_arr = _bound_axes(ws)[0]
     n_p = len(ws.gripper.open)
     k = axes_arr.shape[0]
     # Every gripper piece at every pose in two batched transforms (poses x corners x 3).
@@ -369,14 +530,21 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     open_w = np.einsum("nij,kj->nki", g_rot, open_local) + g_pos[:, None]
     closed_w = np.einsum("nij,kj->nki", c_rot, closed_local) + c_pos[:, None]
     corners = len(ws.gripper.open[0].vertices)
-    open_v = list(open_w.reshape(n_obj * n_p, corners, 3))
-    closed_v = list(closed_w.reshape(n_obj * 4 * n_p, corners, 3))
-    lo, hi = project_sets(verts + open_v + closed_v, axes_arr)
-    olo, ohi = lo[:n_obj], hi[:n_obj]  # (N, K)
-    glo = lo[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
-    ghi = hi[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
-    clo = lo[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
-    chi = hi[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
+    if fast:
+        # the same reduction as project_sets, per piece (every piece has `corners` vertices)
+        gproj = open_w.reshape(n_obj * n_p, corners, 3) @ axes_arr.T
+        cproj = closed_w.reshape(n_obj * 4 * n_p, corners, 3) @ axes_arr.T
+        glo, ghi = gproj.min(axis=1).reshape(n_obj, n_p, k), gproj.max(axis=1).reshape(n_obj, n_p, k)
+        clo, chi = cproj.min(axis=1).reshape(n_obj, 4, n_p, k), cproj.max(axis=1).reshape(n_obj, 4, n_p, k)
+    else:
+        open_v = list(open_w.reshape(n_obj * n_p, corners, 3))
+        closed_v = list(closed_w.reshape(n_obj * 4 * n_p, corners, 3))
+        lo, hi = project_sets(verts + open_v + closed_v, axes_arr)
+        olo, ohi = lo[:n_obj], hi[:n_obj]  # (N, K)
+        glo = lo[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
+        ghi = hi[n_obj : n_obj + n_obj * n_p].reshape(n_obj, n_p, k)
+        clo = lo[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
+        chi = hi[n_obj + n_obj * n_p :].reshape(n_obj, 4, n_p, k)
     vec = np.array([[ws.pushes[(i, d)].vector for d in DIRECTIONS] for i in range(n_obj)])  # (N, 4, 3)
     s = vec @ axes_arr.T  # (N, 4, K): projection speed of a pushed shape on each axis
     c = ws.cfg
@@ -386,29 +554,86 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     not_support = other.copy()
     for a, sup in enumerate(ws.supports):
         not_support[a, sup] = False  # A's supports never count for A's grasp
+    grip_margin = max(c.grasp_clearance, c.palm_clearance)
+    if not fast:
+        # open gripper at the grasp pose vs objects, as (A, B, p)
+        sep = separation(glo[:, None], ghi[:, None], olo[None, :, None], ohi[None, :, None])
+        _group(ws.grasp_cands, (sep <= grip_margin + _TIE) & not_support[:, :, None], 1, sep)
+        # moved object vs objects, as (A, d, B)
+        mlo, mhi = sweep_interval(
+            olo[:, None, None], ohi[:, None, None], s[:, :, None], olo[None, None], ohi[None, None], _TIE
+        )
+        live = (mhi >= max(t_first, c.push_step) - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :]
+        _group(ws.move_cands, live, 2, mlo, mhi)
+        # moved open gripper vs objects, as (A, d, B, p)
+        tlo, thi = sweep_interval(
+            glo[:, None, None],
+            ghi[:, None, None],
+            s[:, :, None, None],
+            olo[None, None, :, None],
+            ohi[None, None, :, None],
+            grip_margin + _TIE,
+        )
+        live = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi) & not_support[:, None, :, None]
+        _group(ws.grip_cands, live, 2, tlo, thi)
+        # closed gripper at each pushing pose vs objects, as (A, d, B, p)
+        sep = separation(clo[:, :, None], chi[:, :, None], olo[None, None, :, None], ohi[None, None, :, None])
+        _group(ws.pp_cands, (sep < c.cost_n + _TIE) & other[:, None, :, None], 2, sep)
+        return
+    # The prefilter: each (A, B) pair on five of the shared axes, the table normal and A's and B's
+    # dir1 and dir3 (the sides of box-like objects, and of A's pushing corridor).
+    n_idx = np.arange(n_obj)
+    sel = np.concatenate([np.zeros((n_obj, n_obj, 1), dtype=np.int64),
+                          np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
+                          np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
+    a_g, b_g = n_idx[:, None, None], n_idx[None, :, None]
+    ob_lo, ob_hi = olo[b_g, sel], ohi[b_g, sel]  # B on the pair's axes (A, B, 5)
+    oa_lo, oa_hi = olo[a_g, sel], ohi[a_g, sel]  # A
+    s_sel = s[n_idx[:, None, None, None], np.arange(4)[None, :, None, None], sel[:, None]]  # (A, d, B, 5)
+    p_idx = np.arange(n_p)
+    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
+    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
     # open gripper at the grasp pose vs objects, as (A, B, p)
-    sep = separation(glo[:, None], ghi[:, None], olo[None, :, None], ohi[None, :, None])
-    _group(ws.grasp_cands, (sep <= max(c.grasp_clearance, c.palm_clearance) + _TIE) & not_support[:, :, None], 1, sep)
+    pre = separation(g_lo, g_hi, ob_lo[:, :, None], ob_hi[:, :, None])
+    a_, b_, p_ = np.nonzero((pre <= grip_margin + _TIE) & not_support[:, :, None])
+    sep = separation(glo[a_, p_], ghi[a_, p_], olo[b_], ohi[b_])
+    keep = sep <= grip_margin + _TIE
+    _group_rows(ws.grasp_cands, 1, [a_[keep], b_[keep], p_[keep]], [sep[keep]])
     # moved object vs objects, as (A, d, B)
-    mlo, mhi = sweep_interval(
-        olo[:, None, None], ohi[:, None, None], s[:, :, None], olo[None, None], ohi[None, None], _TIE
-    )
-    live = (mhi >= max(t_first, c.push_step) - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :]
-    _group(ws.move_cands, live, 2, mlo, mhi)
+    first = max(t_first, c.push_step)
+    mlo, mhi = sweep_interval(oa_lo[:, None], oa_hi[:, None], s_sel, ob_lo[:, None], ob_hi[:, None], _TIE)
+    a_, d_, b_ = np.nonzero((mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :])
+    mlo, mhi = sweep_interval(olo[a_], ohi[a_], s[a_, d_], olo[b_], ohi[b_], _TIE)
+    keep = (mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi)
+    _group_rows(ws.move_cands, 2, [a_[keep], d_[keep], b_[keep]], [mlo[keep], mhi[keep]])
     # moved open gripper vs objects, as (A, d, B, p)
-    tlo, thi = sweep_interval(
-        glo[:, None, None],
-        ghi[:, None, None],
-        s[:, :, None, None],
-        olo[None, None, :, None],
-        ohi[None, None, :, None],
-        max(c.grasp_clearance, c.palm_clearance) + _TIE,
-    )
-    live = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi) & not_support[:, None, :, None]
-    _group(ws.grip_cands, live, 2, tlo, thi)
+    margin = grip_margin + _TIE
+    tlo, thi = sweep_interval(g_lo[:, None], g_hi[:, None], s_sel[:, :, :, None], ob_lo[:, None, :, None],
+                              ob_hi[:, None, :, None], margin)
+    a_, d_, b_, p_ = np.nonzero((thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
+                                & not_support[:, None, :, None])
+    tlo, thi = sweep_interval(glo[a_, p_], ghi[a_, p_], s[a_, d_], olo[b_], ohi[b_], margin)
+    keep = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
+    _group_rows(ws.grip_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [tlo[keep], thi[keep]])
     # closed gripper at each pushing pose vs objects, as (A, d, B, p)
-    sep = separation(clo[:, :, None], chi[:, :, None], olo[None, None, :, None], ohi[None, None, :, None])
-    _group(ws.pp_cands, (sep < c.cost_n + _TIE) & other[:, None, :, None], 2, sep)
+    sel_c = sel[:, None, :, None, :]  # (A, 1, B, 1, 5)
+    c_lo = clo[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
+               p_idx[None, None, None, :, None], sel_c]  # (A, d, B, p, 5)
+    c_hi = chi[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
+               p_idx[None, None, None, :, None], sel_c]
+    pre = separation(c_lo, c_hi, ob_lo[:, None, :, None], ob_hi[:, None, :, None])
+    a_, d_, b_, p_ = np.nonzero((pre < c.cost_n + _TIE) & other[:, None, :, None])
+    sep = separation(clo[a_, d_, p_], chi[a_, d_, p_], olo[b_], ohi[b_])
+    keep = sep < c.cost_n + _TIE
+    _group_rows(ws.pp_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [sep[keep]])
+
+
+def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[np.ndarray]) -> None:
+    """:func:`_group` of entries given as index and value columns (in index order)."""
+    cols = [i.tolist() for i in index] + [v.tolist() for v in values]
+    for row in zip(*cols):
+        key = row[0] if key_dims == 1 else row[:key_dims]
+        out.setdefault(key, []).append(row[key_dims:])
 
 
 def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:

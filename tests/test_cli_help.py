@@ -190,8 +190,19 @@ def tiny(argv: list[str], run: int, cwd: Path) -> list[str]:
     return [prog, *args, *extra]
 
 
+_SIM = (pytest.mark.pybullet, pytest.mark.kinect, pytest.mark.segmenters, pytest.mark.coal, pytest.mark.native)
+#: The backends each command's examples use (markers, as the other CLI tests have them).
+EXAMPLE_MARKS = {
+    "tcf": (*_SIM, pytest.mark.ik, pytest.mark.fcl, pytest.mark.fast_downward),
+    "tcf-perceive": (*_SIM, pytest.mark.euclidean),
+    "tcf-plan": (*_SIM, pytest.mark.fast_downward),
+    "tcf-bench": (*_SIM, pytest.mark.ik, pytest.mark.fcl, pytest.mark.fast_downward),
+    "tcf-calibrate": (*_SIM, pytest.mark.ik, pytest.mark.stereo),
+}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("prog", [*COMMANDS, "tcf-calibrate"])
+@pytest.mark.parametrize("prog", [pytest.param(p, marks=EXAMPLE_MARKS[p]) for p in (*COMMANDS, "tcf-calibrate")])
 def test_every_example_in_the_help_runs(prog, tmp_path):
     if prog == "tcf-calibrate" and not calibrate_installed():
         pytest.skip("tcf-calibrate is tcf-stereo's command: pip install -e plugins/tcf-stereo")

@@ -104,14 +104,19 @@ def _core_module(value: str) -> bool:
     return value.split(":", 1)[0].split(".", 1)[0] == "tcf"
 
 
-def core_distribution() -> tuple[str, str]:
+def _entry_points(group: str, installed: metadata.EntryPoints | None = None) -> list[metadata.EntryPoint]:
+    """The entry points of ``group``, from ``installed`` (one scan of the metadata) when given."""
+    return list((installed if installed is not None else metadata.entry_points()).select(group=group))
+
+
+def core_distribution(installed: metadata.EntryPoints | None = None) -> tuple[str, str]:
     """(name, version) of the installed distribution that provides the ``tcf`` package.
 
     Found through its entry points in the ``tcf`` group (the built-in strategies and actions
     register as plugins do), else :func:`importlib.metadata.packages_distributions`; never by a
     hard-coded distribution name.
     """
-    for ep in metadata.entry_points(group="tcf"):
+    for ep in _entry_points("tcf", installed):
         if ep.dist is not None and _core_module(ep.value):
             return ep.dist.name, ep.dist.version
     for name in metadata.packages_distributions().get("tcf", []):
@@ -122,13 +127,13 @@ def core_distribution() -> tuple[str, str]:
     return "tcf", "unknown (not installed: run `make setup`)"
 
 
-def plugin_distributions() -> list[tuple[str, str, list[str]]]:
+def plugin_distributions(installed: metadata.EntryPoints | None = None) -> list[tuple[str, str, list[str]]]:
     """(distribution, version, entry-point names) of every plugin distribution of the ``tcf`` group, sorted.
 
     Read from the entry points' metadata: nothing is imported (``tcf-plugins`` checks that each works).
     """
     found: dict[str, tuple[str, list[str]]] = {}
-    for ep in metadata.entry_points(group="tcf"):
+    for ep in _entry_points("tcf", installed):
         if _core_module(ep.value):  # the core's own (strategies, actions), whatever its distribution is called
             continue
         name = ep.dist.name if ep.dist is not None else f"({ep.value.split(':')[0]})"
@@ -138,23 +143,27 @@ def plugin_distributions() -> list[tuple[str, str, list[str]]]:
 
 
 def version_text(prog: str) -> str:
-    """What ``PROG --version`` prints: the command's distribution, tcf's, the plugins', Hydra's and Python's."""
-    core, core_version = core_distribution()
+    """What ``PROG --version`` prints: the command's distribution, tcf's, the plugins', Hydra's and Python's.
+
+    Only metadata is read (one scan of the installed entry points); no plugin is imported.
+    """
+    installed = metadata.entry_points()
+    core, core_version = core_distribution(installed)
     lines = []
-    scripts = metadata.entry_points(group="console_scripts", name=prog)
-    own = next((ep.dist for ep in scripts if ep.dist is not None), None)
+    scripts = _entry_points("console_scripts", installed)
+    own = next((ep.dist for ep in scripts if ep.name == prog and ep.dist is not None), None)
     if own is not None and own.name != core:
         lines.append(f"{prog} {own.version} (distribution {own.name})")
         lines.append(f"tcf {core_version} (distribution {core})")
     else:
         lines.append(f"{prog} {core_version} (distribution {core})")
-    plugins = plugin_distributions()
+    plugins = plugin_distributions(installed)
     if plugins:
         width = max(len(name) for name, _, _ in plugins)
         lines.append("plugins (entry-point group tcf; `tcf-plugins` checks each backend imports):")
         lines += [f"  {name:<{width}}  {version:<8} {', '.join(eps)}" for name, version, eps in plugins]
     else:
-        lines.append("plugins: none installed (or TCF_DISABLE_PLUGIN_AUTOLOAD is set)")
+        lines.append("plugins: none installed")
     others = []
     for dist in ("hydra-core", "omegaconf"):
         try:
@@ -230,7 +239,7 @@ def group_options(group: str, extra: Iterable[str] = ()) -> list[str]:
 
     try:
         stored = ConfigStore.instance().list(group)
-    except (OSError, IOError, KeyError):
+    except OSError:  # no such group in the ConfigStore
         stored = []
     for item in [*stored, *extra]:
         stem = str(item).removesuffix(".yaml")
@@ -259,11 +268,10 @@ def group_lines(groups: Sequence[str], choices: Mapping[str, str | None],
 
 def _groups_resolver(*groups: str, _root_: Any = None) -> str:
     """``${tcf.help_groups:a,b}`` in Hydra's own ``--help``: the composed config knows the choices."""
-    choices: dict[str, str | None] = {}
-    try:
-        choices = dict(_root_.hydra.runtime.choices)  # type: ignore[union-attr]
-    except Exception:  # not a composed config: no defaults to mark
-        pass
+    from omegaconf import OmegaConf
+
+    chosen = OmegaConf.select(_root_, "hydra.runtime.choices") if OmegaConf.is_config(_root_) else None
+    choices = {str(k): v for k, v in chosen.items()} if chosen is not None else {}  # none: no default marked
     return "\n".join(group_lines([g.strip() for g in groups], choices))
 
 

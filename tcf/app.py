@@ -396,8 +396,10 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
 
         from omegaconf import OmegaConf
 
+        from tcf.lazy import defer_open3d_plotly
         from tcf.threads import configure
 
+        defer_open3d_plotly()  # `import open3d` without plotly and dash (0.3 s), for every command and its workers
         try:
             configure()  # BLAS threads (tcf.threads): before any engine loads, inherited by sweep and bench workers
         except TcfError as exc:

@@ -19,7 +19,7 @@ REPO = Path(__file__).resolve().parents[1]
 STATE = REPO / "tests" / "data" / "thesis_fig_4_32_state.json"
 #: What a command that plans from a state file must not pay for at start-up.
 HEAVY = ("scipy", "open3d", "pybullet", "cv2", "matplotlib", "pinocchio", "sapien", "coal", "fcl", "ompl",
-         "unified_planning", "torch")
+         "unified_planning", "torch", "plotly", "dash")
 
 #: Runs a console script's main in this interpreter as its entry point does, then reports the
 #: heavy modules imported and the BLAS thread counts (threadpoolctl) on one JSON line of stderr.
@@ -114,3 +114,36 @@ def test_lazy_package_exports() -> None:
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "module 'tcf.perception' has no attribute 'nothing'" in proc.stdout
+
+
+def test_open3d_imports_without_plotly_and_its_plotly_helpers_still_work() -> None:
+    """Every command defers open3d's plotly/dash module (``tcf.lazy.defer_open3d_plotly``); a call loads it."""
+    code = ("import sys\n"
+            "from tcf.lazy import defer_open3d_plotly\n"
+            "defer_open3d_plotly()\n"
+            "import numpy as np, open3d as o3d\n"
+            "assert 'plotly' not in sys.modules and 'dash' not in sys.modules, 'open3d imported plotly'\n"
+            "cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.zeros((4, 3))))\n"
+            "print(type(o3d.visualization.get_plotly_fig([cloud])).__name__, 'plotly' in sys.modules)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert proc.stdout.split() == ["Figure", "True"]
+
+
+def test_tcf_perceive_imports_no_plotly(tmp_path: Path) -> None:
+    """The whole command on a small cloud: open3d, SciPy and the segmenter load; plotly and dash do not."""
+    import numpy as np
+
+    from tcf.cloud import PointCloud
+
+    g = np.arange(-0.3, 0.3, 0.005)
+    x, y = np.meshgrid(g + 0.6, g)
+    table = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+    u, v = np.meshgrid(np.arange(-0.025, 0.025, 0.003), np.arange(-0.025, 0.025, 0.003))
+    box = np.column_stack([u.ravel() + 0.55, v.ravel() - 0.1, np.full(u.size, 0.06)])
+    path = tmp_path / "small.ply"
+    PointCloud(np.vstack([table, box]), "world").write_ply(path)
+    out = probe("tcf.cli.perceive", f"input={path}", f"output_dir={tmp_path / 'out'}", cwd=tmp_path)
+    assert out["code"] == 0
+    assert "open3d" in out["heavy"] and "plotly" not in out["heavy"] and "dash" not in out["heavy"], out
+    assert json.loads((tmp_path / "out" / "perception.json").read_text())["objects"]

@@ -1,42 +1,34 @@
 """The per-stage thread measurement behind :mod:`tcf.threads` (docs/results.md, "Start-up and threads").
 
-``python -m tcf.bench.threads [--runs N] [OVERRIDE ...]`` runs the first iteration of an episode
-(``tcf loop.max_iterations=1``, the default scene unless overrides say otherwise) under each
-thread setting in turn, A B C A B C ..., each in a fresh process and a fresh run folder, and
-prints the median seconds (wall clock, from the trace's ``timings``) of the stages capture,
-perception (with its sub-stages), state generation and reachability (inverse kinematics), with
-each setting's ratio to the first. The settings are environment variables read by the libraries
-when they load:
+``python -m tcf.bench.threads [--runs N] [OVERRIDE ...]`` runs, in one process, the first
+iteration of an episode (``loop.max_iterations=1``, the default scene unless overrides say
+otherwise), once to warm up and then with the BLAS on 1 thread and on 2 threads in turn (1 2 1 2 ..., threadpoolctl), and
+reads the stage times from each episode's trace: capture, perception (and its sub-stages),
+state generation and reachability (inverse kinematics). Before the episodes it times
+``Pose.apply`` on a Kinect-sized cloud (640 x 480 points), the product the issue measured. Pairs
+taken in turn, in one process, keep the ratio meaningful on a loaded machine; the table shows
+each stage's median over the runs and the median of the per-run ratios 2 threads / 1 thread.
 
-``default``   no variable: tcf's own choice (:data:`tcf.threads.BLAS_THREADS`), OpenMP's default;
-``blas2``     ``TCF_BLAS_THREADS=2``: OpenBLAS on both cores, as without tcf's choice;
-``omp1``      ``OMP_NUM_THREADS=1`` besides tcf's choice: open3d's OpenMP on one thread too.
-
-The last stdout line is one JSON object: setting -> stage -> median seconds, and the runs.
+Run it without ``OPENBLAS_NUM_THREADS`` in the environment (OpenBLAS sizes its pool when it
+loads). The last stdout line is one JSON object with the medians, ratios and every run.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
-import sys
 import tempfile
+import time
 from pathlib import Path
+from typing import Any
 
-SETTINGS: dict[str, dict[str, str]] = {
-    "default": {},
-    "blas2": {"TCF_BLAS_THREADS": "2"},
-    "omp1": {"OMP_NUM_THREADS": "1"},
-}
+SETTINGS = (1, 2)
 STAGES = ("capture", "perception", "state", "reachability")
-_CLEARED = ("TCF_BLAS_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS")
 
 
-def stage_seconds(trace: dict) -> dict[str, float]:
-    """Wall seconds of the first iteration's stages and perception sub-stages, from a ``trace.json``."""
+def stage_seconds(trace: dict[str, Any]) -> dict[str, float]:
+    """Wall seconds of the first iteration's stages and perception sub-stages, from a trace."""
     timings = trace["iterations"][0]["timings"]
     out = {k: float(timings[k]) for k in STAGES if k in timings}
     for k, v in timings.get("perception_stages", {}).items():
@@ -45,41 +37,78 @@ def stage_seconds(trace: dict) -> dict[str, float]:
     return out
 
 
-def run_once(setting: str, overrides: list[str], folder: Path) -> dict[str, float]:
-    """One ``tcf loop.max_iterations=1`` episode under ``setting``; its stage seconds."""
-    env = {k: v for k, v in os.environ.items() if k not in _CLEARED}
-    env.update(SETTINGS[setting])
-    tcf = Path(sys.executable).parent / "tcf"
-    args = [str(tcf), "loop.max_iterations=1", "output.images=false", "output.cloud=false", "loop.images=false",
-            f"hydra.run.dir={folder}", *overrides]
-    proc = subprocess.run(args, capture_output=True, text=True, env=env, timeout=900)
-    if proc.returncode != 0:
-        raise SystemExit(f"tcf.bench.threads: error: {setting} run failed: {proc.stderr.strip().splitlines()[-1:]}")
-    return stage_seconds(json.loads((folder / "trace.json").read_text()))
+def pose_apply_seconds(threads: int, repeats: int = 20) -> float:
+    """Median seconds of ``Pose.apply`` on 307,200 points (m, camera -> world) with ``threads`` BLAS threads."""
+    import numpy as np
+
+    from tcf.pose import Pose
+    from tcf.threads import blas_limited
+
+    points = np.random.default_rng(0).uniform(-1.0, 1.0, (640 * 480, 3))
+    pose = Pose.from_rpy([0.5, 0.0, 1.2], [3.0, 0.2, 1.5], "world", "camera")
+    times = []
+    with blas_limited(threads):
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            pose.apply(points)
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
 
 
-def main(argv: list[str] | None = None) -> dict:
-    """Run the settings in turn ``--runs`` times and print the medians (s) and ratios to ``default``."""
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    """Run the episodes with 1 and 2 BLAS threads in turn and print the per-stage medians and ratios."""
     parser = argparse.ArgumentParser(prog="python -m tcf.bench.threads", description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=3, help="runs of each setting (default 3)")
+    parser.add_argument("--runs", type=int, default=3, help="episodes of each setting (default 3)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the episode, e.g. scene.num_objects=9")
     args = parser.parse_args(argv)
-    runs: dict[str, list[dict[str, float]]] = {s: [] for s in SETTINGS}
+
+    from hydra import compose, initialize_config_dir
+    from threadpoolctl import threadpool_info
+
+    from tcf.config import CONF_DIR, register_configs
+    from tcf.errors import ConfigError
+    from tcf.loop import run_episode
+    from tcf.registry import get_registry
+    from tcf.threads import blas_limited
+
+    pools = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+    if not pools or max(pools) < max(SETTINGS):
+        raise ConfigError(f"the BLAS has {max(pools, default=0)} thread(s): a 2-thread run is not possible",
+                          "run it without OPENBLAS_NUM_THREADS/TCF_BLAS_THREADS on a machine with 2 or more cores")
+    apply: dict[int, list[float]] = {n: [] for n in SETTINGS}
+    for _ in range(5):
+        for n in SETTINGS:
+            apply[n].append(pose_apply_seconds(n))
+
+    register_configs(get_registry())
+    with initialize_config_dir(str(CONF_DIR), version_base=None):
+        cfg = compose("config", overrides=["loop.max_iterations=1", "loop.images=false", "output.images=false",
+                                           "output.cloud=false", *args.overrides])
+    runs: dict[int, list[dict[str, float]]] = {n: [] for n in SETTINGS}
     with tempfile.TemporaryDirectory(prefix="tcf_threads_") as tmp:
+        (Path(tmp) / "warmup").mkdir()
+        run_episode(cfg, Path(tmp) / "warmup")  # first calls (open3d's KD-tree, TBB's pool) cost seconds once
         for r in range(args.runs):
-            for setting in SETTINGS:
-                runs[setting].append(run_once(setting, args.overrides, Path(tmp) / f"{setting}_{r}"))
-    stages = sorted({k for rs in runs.values() for r in rs for k in r}, key=lambda k: (k.split(".")[0] not in STAGES, k))
-    medians = {s: {k: statistics.median(r[k] for r in rs if k in r) for k in stages} for s, rs in runs.items()}
-    names = list(SETTINGS)
-    print(f"median seconds of {args.runs} runs each (ratio to default)")
-    print(f"{'stage':<28}" + "".join(f"{n:>22}" for n in names))
+            for n in SETTINGS:
+                run_dir = Path(tmp) / f"blas{n}_{r}"
+                run_dir.mkdir()
+                with blas_limited(n):
+                    run_episode(cfg, run_dir)
+                runs[n].append(stage_seconds(json.loads((run_dir / "trace.json").read_text())))
+    stages = sorted({k for rs in runs.values() for x in rs for k in x}, key=lambda k: (k.split(".")[0] not in STAGES, k))
+    medians = {n: {k: statistics.median(x[k] for x in rs if k in x) for k in stages} for n, rs in runs.items()}
+    ratios = {k: statistics.median(b[k] / a[k] for a, b in zip(runs[1], runs[2]) if k in a and k in b and a[k] > 0)
+              for k in stages}
+    stages.insert(0, "pose_apply_307k")
+    for n in SETTINGS:
+        medians[n]["pose_apply_307k"] = statistics.median(apply[n])
+    ratios["pose_apply_307k"] = statistics.median(b / a for a, b in zip(apply[1], apply[2]))
+    runs_out = {**{f"blas{n}": rs for n, rs in runs.items()}, **{f"pose_apply_blas{n}": v for n, v in apply.items()}}
+    print(f"median wall seconds of {args.runs} runs each, BLAS threads 1 and 2 in turn; ratio: median of 2/1 pairs")
+    print(f"{'stage':<28}{'1 thread':>12}{'2 threads':>12}{'2/1':>8}")
     for k in stages:
-        base = medians["default"][k]
-        cells = [f"{medians[n][k]:.3f}" + (f" ({medians[n][k] / base:.2f})" if n != "default" and base > 0 else "")
-                 for n in names]
-        print(f"{k:<28}" + "".join(f"{c:>22}" for c in cells))
-    result = {"medians": medians, "runs": runs}
+        print(f"{k:<28}{medians[1][k]:>12.4f}{medians[2][k]:>12.4f}{ratios[k]:>8.2f}")
+    result = {"medians": medians, "ratios_2_over_1": ratios, "runs": runs_out}
     print(json.dumps(result))
     return result
 

@@ -103,9 +103,16 @@ class CollisionContract:
     #: distances to degenerate (flat, 1-3 point) sets, which may be given a tiny thickness (m)
     flat_tol: float = 1e-4
 
+    #: The registered checker to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a ``checker`` fixture.
+    backend: str | None = None
+    backend_config: dict = {}
+
     @pytest.fixture
-    def checker(self) -> CollisionChecker:  # pragma: no cover - provided by the backend's tests
-        raise NotImplementedError("a CollisionContract subclass must provide the `checker` fixture")
+    def checker(self) -> CollisionChecker:
+        """The checker named by ``backend``, built through the registry."""
+        from tcf.testing import contract_backend
+
+        return contract_backend(self, "collision")
 
     # --- protocol ------------------------------------------------------------------------
     def test_satisfies_the_protocol(self, checker: Any) -> None:

@@ -72,7 +72,18 @@ def check_result(state: SymbolicState, result: PlanResult) -> None:
 
 
 class PlannerContract:
-    """Backend-agnostic tests of the SymbolicPlanner contract; needs a fixture ``planner`` (optimal)."""
+    """Backend-agnostic tests of the SymbolicPlanner contract; needs a fixture ``planner`` (optimal), or
+    ``backend = "NAME"`` (a registered planner, built with its config and ``backend_config``)."""
+
+    backend: str | None = None
+    backend_config: dict = {}
+
+    @pytest.fixture
+    def planner(self) -> SymbolicPlanner:
+        """The planner named by ``backend``, built through the registry."""
+        from tcf.testing import contract_backend
+
+        return contract_backend(self, "planner")
 
     def test_implements_protocol(self, planner: SymbolicPlanner) -> None:
         assert isinstance(planner, SymbolicPlanner)

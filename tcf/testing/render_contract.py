@@ -23,6 +23,8 @@ depth is the z coordinate in the camera frame (m).
 
 from __future__ import annotations
 
+from typing import Iterator
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -58,7 +60,20 @@ def rays_world(cam: CameraSpec) -> np.ndarray:
 
 
 class RenderContract:
-    """Backend-agnostic tests of ``render`` against geometry; needs a fixture ``robot`` that renders."""
+    """Backend-agnostic tests of ``render`` against geometry; needs a fixture ``robot`` that renders (or ``backend``)."""
+
+    #: The registered backend to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a ``robot`` fixture.
+    backend: str | None = None
+    backend_config: dict = {}
+
+    @pytest.fixture
+    def robot(self) -> Iterator[RobotBackend]:
+        """The backend named by ``backend``, built through the registry and closed after the test."""
+        from tcf.testing import contract_backend
+
+        robot = contract_backend(self, "robot")
+        yield robot
+        robot.close()
 
     @pytest.mark.render
     def test_table_plane_depth_matches_ray_casting(self, robot: RobotBackend) -> None:

@@ -23,6 +23,7 @@ below sit on the thesis table in front of the arm (table top at z = 0).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Iterator
 
 import numpy as np
 import pytest
@@ -81,7 +82,20 @@ def _assert_pose_near(pose: Pose, spec: ObjectSpec, tol: float) -> None:
 
 
 class RobotContract:
-    """Backend-agnostic tests of the RobotBackend contract; needs a fixture ``robot``."""
+    """Backend-agnostic tests of the RobotBackend contract; needs a fixture ``robot`` (or ``backend = "NAME"``)."""
+
+    #: The registered backend to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a ``robot`` fixture.
+    backend: str | None = None
+    backend_config: dict = {}
+
+    @pytest.fixture
+    def robot(self) -> Iterator[RobotBackend]:
+        """The backend named by ``backend``, built through the registry and closed after the test."""
+        from tcf.testing import contract_backend
+
+        robot = contract_backend(self, "robot")
+        yield robot
+        robot.close()
 
     deterministic: bool = True
     determinism_reason: str = ""

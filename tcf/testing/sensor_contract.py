@@ -34,7 +34,7 @@ What it checks, in ``world`` (robot base frame, z up, metres):
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Iterator
 
 import numpy as np
 import pytest
@@ -102,14 +102,32 @@ class SensorContract:
     #: The fewest table points a capture of the contract scene must hold.
     min_table_points: int = 1000
 
+    #: The registered sensor to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a
+    #: ``sensor_factory`` fixture, its config keys overridden by ``backend_config``, rendered
+    #: through the registered robot ``robot_backend`` (instead of a ``robot`` fixture).
+    backend: str | None = None
+    backend_config: dict = {}
+    robot_backend: str = "pybullet"
+
     # fixtures ---------------------------------------------------------------------------
     @pytest.fixture
-    def robot(self) -> RobotBackend:
-        raise NotImplementedError("a SensorContract subclass must provide the `robot` fixture")
+    def robot(self) -> Iterator[RobotBackend]:
+        """The registered robot ``robot_backend``, closed after the test (skipped when not installed)."""
+        from tcf.registry import get_registry
+        from tcf.testing import build_backend
+
+        if self.robot_backend not in get_registry().names("robot"):
+            pytest.skip(f"the sensor contract renders through robot/{self.robot_backend}, which is not installed")
+        robot = build_backend("robot", self.robot_backend)
+        yield robot
+        robot.close()
 
     @pytest.fixture
     def sensor_factory(self) -> Callable[[int], DepthSensor]:
-        raise NotImplementedError("a SensorContract subclass must provide the `sensor_factory` fixture")
+        """``seed -> sensor``: the sensor named by ``backend``, built through the registry."""
+        from tcf.testing import contract_backend
+
+        return lambda seed: contract_backend(self, "sensor", seed)
 
     @pytest.fixture
     def sensor(self, sensor_factory: Callable[[int], DepthSensor]) -> DepthSensor:

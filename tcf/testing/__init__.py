@@ -29,7 +29,8 @@ Fixtures for any test:
   and returns its exit code, stdout, stderr and ``.result`` (the last stdout line's JSON).
 
 It also registers one marker per registered backend name (``-m ideal_depth``), so
-``--strict-markers`` accepts them.
+``--strict-markers`` accepts them; that discovers the registry when pytest starts (about 1 s
+here). ``pytest -p no:tcf.testing`` leaves the plugin out of a run that does not need it.
 """
 
 from __future__ import annotations
@@ -129,8 +130,8 @@ def pytest_configure(config: pytest.Config) -> None:
         from tcf.registry import discover
         from tcf.testing.pairwise import marker_name
 
-        registry = discover()
-        specs = registry.specs()
+        # A registry of its own: the process-wide one (get_registry) is left for the tests to discover.
+        specs = discover().specs()
     except Exception:  # pragma: no cover - the backend's own tests will show the problem
         return
     for spec in specs:

@@ -56,9 +56,10 @@ def median_time(fn: Callable[[], Any], repetitions: int) -> tuple[float, Any]:
 
 
 def format_table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
-    """A plain-text table with right-aligned columns."""
-    cells = [[str(h) for h in header]] + [[f"{v:.3f}" if isinstance(v, float) else str(v) for v in r] for r in rows]
-    widths = [max(len(row[i]) for row in cells) for i in range(len(header))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in cells]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+    """A plain-text table (tabulate's ``simple``): right-aligned columns, a dashed rule under the
+    header, floats with 3 decimals, ``None`` as ``None``."""
+    from tabulate import tabulate
+
+    cells = [[f"{v:.3f}" if isinstance(v, float) else str(v) for v in r] for r in rows]
+    return tabulate(cells, headers=[str(h) for h in header], tablefmt="simple", stralign="right", numalign="right",
+                    disable_numparse=True)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from tabulate import tabulate
+
 from tcf.app import emit_result
 from tcf.registry import KIND_NAMES, get_registry
 
@@ -70,9 +72,9 @@ def main(argv: list[str] | None = None) -> None:
         (r["kind"], r["name"], r["distribution"], r["version"], "available" if r["available"] else f"unavailable: {r['error']}")
         for r in rows
     ]
-    widths = [max(len(str(x)) for x in col) for col in zip(header, *table)] if table else [len(h) for h in header]
-    for line in (header, *table):
-        sys.stdout.write("  ".join(str(x).ljust(w) for x, w in zip(line[:-1], widths)) + "  " + line[-1] + "\n")
+    # The header as the first row: tabulate pads a header row by two more columns than the data.
+    text = tabulate([header, *table], tablefmt="plain", stralign="left", disable_numparse=True)
+    sys.stdout.write("\n".join(line.rstrip() for line in text.splitlines()) + "\n")
     if not rows:
         sys.stdout.write("no plugins registered (is TCF_DISABLE_PLUGIN_AUTOLOAD set?)\n")
     emit_result({"command": "tcf-plugins", "plugins": rows})

@@ -1,13 +1,14 @@
 """The per-stage thread measurement behind :mod:`tcf.threads` (docs/results.md, "Start-up and threads").
 
-``python -m tcf.bench.threads [--runs N] [OVERRIDE ...]`` runs, in one process, the first
-iteration of an episode (``loop.max_iterations=1``, the default scene unless overrides say
-otherwise), once to warm up and then with the BLAS on 1 thread and on 2 threads in turn (1 2 1 2 ..., threadpoolctl), and
-reads the stage times from each episode's trace: capture, perception (and its sub-stages),
-state generation and reachability (inverse kinematics). Before the episodes it times
-``Pose.apply`` on a Kinect-sized cloud (640 x 480 points), the product the issue measured. Pairs
-taken in turn, in one process, keep the ratio meaningful on a loaded machine; the table shows
-each stage's median over the runs and the median of the per-run ratios 2 threads / 1 thread.
+``python -m tcf.bench.threads [--runs N] [OVERRIDE ...]`` builds the configured world once (the
+default scene, robot and sensor unless overrides say otherwise) and, in one process, times its
+stages with the BLAS on 1 thread and on 2 threads in turn (threadpoolctl), ``N`` rounds after a
+warm-up round: capture (render and back-projection), perception with state generation (and
+their sub-stages), and the reachability checker (inverse kinematics) on every candidate action
+from home. Before them it times ``Pose.apply`` on a Kinect-sized cloud (640 x 480 points), the
+product the issue measured. Settings taken in turn, seconds apart, keep the ratio meaningful on
+a loaded machine: the table shows each stage's median and the median of the per-round ratios
+2 threads / 1 thread.
 
 Run it without ``OPENBLAS_NUM_THREADS`` in the environment (OpenBLAS sizes its pool when it
 loads). The last stdout line is one JSON object with the medians, ratios and every run.
@@ -18,23 +19,11 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import tempfile
 import time
-from pathlib import Path
 from typing import Any
 
 SETTINGS = (1, 2)
-STAGES = ("capture", "perception", "state", "reachability")
-
-
-def stage_seconds(trace: dict[str, Any]) -> dict[str, float]:
-    """Wall seconds of the first iteration's stages and perception sub-stages, from a trace."""
-    timings = trace["iterations"][0]["timings"]
-    out = {k: float(timings[k]) for k in STAGES if k in timings}
-    for k, v in timings.get("perception_stages", {}).items():
-        if k != "total":
-            out[f"perception.{k}"] = float(v)
-    return out
+STAGES = ("capture", "perception", "reachability")
 
 
 def pose_apply_seconds(threads: int, repeats: int = 20) -> float:
@@ -55,11 +44,56 @@ def pose_apply_seconds(threads: int, repeats: int = 20) -> float:
     return statistics.median(times)
 
 
+def stage_pairs(cfg: Any, runs: int) -> dict[int, list[dict[str, float]]]:
+    """Per BLAS setting, ``runs`` samples of the stages on one world, the settings in turn within each run.
+
+    ``capture``: ``sensor.capture`` (render and back-projection); ``perception``: segmentation,
+    modelling and state generation of that capture (:func:`tcf.pipeline.perceive_state`), with
+    its sub-stages; ``reachability``: the reachability checker (inverse kinematics) on every
+    candidate action of the state from the arm's home (rad).
+    """
+    from tcf.pipeline import build, make_world, perceive_state
+    from tcf.registry import BuildContext
+    from tcf.threads import blas_limited
+
+    world = make_world(cfg)
+    out: dict[int, list[dict[str, float]]] = {n: [] for n in SETTINGS}
+    try:
+        ctx = BuildContext(seed=int(cfg.seed), robot=world.robot)
+        segmenter, checker, reach = (build(k, cfg, ctx) for k in ("segmenter", "collision", "reachability"))
+        gripper, home = world.robot.arm.gripper, world.robot.arm.home
+        for r in range(runs + 1):  # the first round warms up (open3d's KD-tree, TBB's pool, IK caches)
+            for n in SETTINGS:
+                sample: dict[str, float] = {}
+                with blas_limited(n):
+                    t0 = time.perf_counter()
+                    cloud = world.sensor.capture(world.robot).cloud
+                    sample["capture"] = time.perf_counter() - t0
+                    t0 = time.perf_counter()
+                    seen = perceive_state(cloud, segmenter, checker, cfg, gripper)
+                    sample["perception"] = time.perf_counter() - t0
+                    for k, v in seen.perception.timings.items():
+                        if k != "total":
+                            sample[f"perception.{k}"] = float(v)
+                    sample["perception.state"] = float(seen.state.timings.get("total", 0.0))
+                    actions = list(seen.state.actions.values())
+                    t0 = time.perf_counter()
+                    for action in actions:
+                        reach.check(action, home)
+                    sample["reachability"] = time.perf_counter() - t0
+                    sample["actions"] = float(len(actions))
+                if r:
+                    out[n].append(sample)
+    finally:
+        world.close()
+    return out
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
-    """Run the episodes with 1 and 2 BLAS threads in turn and print the per-stage medians and ratios."""
+    """Time the stages with 1 and 2 BLAS threads in turn and print the per-stage medians and ratios."""
     parser = argparse.ArgumentParser(prog="python -m tcf.bench.threads", description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=3, help="episodes of each setting (default 3)")
-    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the episode, e.g. scene.num_objects=9")
+    parser.add_argument("--runs", type=int, default=10, help="samples of each setting (default 10)")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the scene and backends, e.g. scene.num_objects=9")
     args = parser.parse_args(argv)
 
     from hydra import compose, initialize_config_dir
@@ -67,7 +101,6 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
 
     from tcf.config import CONF_DIR, register_configs
     from tcf.errors import ConfigError
-    from tcf.loop import run_episode
     from tcf.registry import get_registry
     from tcf.threads import blas_limited
 
@@ -82,19 +115,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
 
     register_configs(get_registry())
     with initialize_config_dir(str(CONF_DIR), version_base=None):
-        cfg = compose("config", overrides=["loop.max_iterations=1", "loop.images=false", "output.images=false",
-                                           "output.cloud=false", *args.overrides])
-    runs: dict[int, list[dict[str, float]]] = {n: [] for n in SETTINGS}
-    with tempfile.TemporaryDirectory(prefix="tcf_threads_") as tmp:
-        (Path(tmp) / "warmup").mkdir()
-        run_episode(cfg, Path(tmp) / "warmup")  # first calls (open3d's KD-tree, TBB's pool) cost seconds once
-        for r in range(args.runs):
-            for n in SETTINGS:
-                run_dir = Path(tmp) / f"blas{n}_{r}"
-                run_dir.mkdir()
-                with blas_limited(n):
-                    run_episode(cfg, run_dir)
-                runs[n].append(stage_seconds(json.loads((run_dir / "trace.json").read_text())))
+        cfg = compose("config", overrides=list(args.overrides))
+    runs = stage_pairs(cfg, args.runs)
     stages = sorted({k for rs in runs.values() for x in rs for k in x}, key=lambda k: (k.split(".")[0] not in STAGES, k))
     medians = {n: {k: statistics.median(x[k] for x in rs if k in x) for k in stages} for n, rs in runs.items()}
     ratios = {k: statistics.median(b[k] / a[k] for a, b in zip(runs[1], runs[2]) if k in a and k in b and a[k] > 0)

@@ -19,6 +19,14 @@ collision checkers, 3 planners, 2 reachability checkers: 70 pairs, 96 combinatio
 gives 8 rows (at least 7 are needed: in 6 rows, each planner in two, at most four
 two-backend kinds can cover all their pairs), also when it avoids robot=sapien x sensor=stereo.
 
+Why not a library: allpairspy 2.5.1 (on the package index) builds covering arrays as well, but
+for this registry's factors it gives 9 rows against these 8, and each row is one episode of
+the backend matrix (tests/test_backend_matrix.py). Measured on 2026-12-20, rows (ours /
+allpairspy, both covering every pair): the registry's 2x2x2x2x3x2 8 / 9 (9 also with the kinds
+sorted by size), with robot=sapien x sensor=stereo avoided 8 / 8, 5x5x4x3x3x2 25 / 26, 4x3x2x2x2
+12 / 12, 3x3x3x3 12 / 9, 2^10 10 / 8 (docs/results.md, "Pairwise covering arrays"). Replace it
+when the library gives no more rows than this for the registry's factors.
+
 :func:`pairwise_rows` takes pairs to *avoid* (backends known not to work together): no row
 contains them, so one broken pair does not spoil several rows; :func:`row_with` makes the one
 row that tracks such a pair.

@@ -143,19 +143,29 @@ def _summary_html(summary: dict[str, Any], meta: dict[str, Any], run_dir: Path) 
     if summary.get("faults"):
         rows.append(("faults injected", _e(", ".join(f"{k} {v}" for k, v in summary["faults"].items()))))
     for key, value in summary.items():  # maps other parts of tcf add (e.g. scene names to labels)
-        if isinstance(value, dict) and key not in ("metrics", "actions", "times", "sim_times", "faults") and value:
+        if isinstance(value, dict) and key not in ("metrics", "actions", "times", "sim_times", "faults", "labels") and value:
             rows.append((key.replace("_", " "), _e(", ".join(f"{k}: {v}" for k, v in value.items()))))
     rows.append(("run folder", f"<span class='mono'>{_e(run_dir.resolve())}</span>"))
-    return _table(rows, raw=True)
+    out = _table(rows, raw=True)
+    labels = summary.get("labels") or {}
+    if labels and any(labels.values()):  # scene object -> its labels at each iteration (ground truth)
+        n = max(len(v) for v in labels.values())
+        grid = [[name, *(", ".join(per[i]) if i < len(per) and per[i] else "-" for i in range(n))]
+                for name, per in labels.items()]
+        out += ("<details><summary>which label each scene object had at each iteration</summary>"
+                + _grid(["scene object", *(f"{i:02d}" for i in range(n))], grid) + "</details>")
+    return out
 
 
 def _objects_html(rec: dict[str, Any]) -> str:
     objs = rec.get("objects") or []
     if not objs:
         return "<p>no object on the table</p>"
-    rows = [[f"<span class='sw' style='background:{_colour_of(o.get('id'))}'></span>{_e(o.get('id'))}", o.get("points"),
-             _fmt(o.get("centroid")), _fmt(o.get("box_dims")), _fmt(o.get("top_height"))] for o in objs]
-    return _grid(["object", "points", "centroid [m]", "box [m]", "top [m]"], rows, raw_cols=[0])
+    names = rec.get("scene_names") or {}
+    rows = [[f"<span class='sw' style='background:{_colour_of(o.get('id'))}'></span>{_e(o.get('id'))}",
+             names.get(o.get("id")) or "-", o.get("points"), _fmt(o.get("centroid")), _fmt(o.get("box_dims")),
+             _fmt(o.get("top_height"))] for o in objs]
+    return _grid(["object", "scene object", "points", "centroid [m]", "box [m]", "top [m]"], rows, raw_cols=[0])
 
 
 def _state_html(rec: dict[str, Any]) -> str:

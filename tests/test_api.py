@@ -130,3 +130,15 @@ def test_import_is_cheap_typed_and_versioned() -> None:
     before, version, typed, _ = json.loads(out.stdout)
     assert not before  # import tcf does not import the API's dependencies (hydra, the pipeline)
     assert version == "0.1.0" and typed
+
+
+def test_compose_inside_a_callers_hydra(tmp_path: Path) -> None:
+    """A script that initialized Hydra itself can call the API; its Hydra is put back after."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    (tmp_path / "mine.yaml").write_text("answer: 42\n")
+    with initialize_config_dir(str(tmp_path), version_base=None):
+        assert tcf.compose("config", seed=3).seed == 3
+        assert GlobalHydra.instance().is_initialized()
+        assert compose("mine").answer == 42  # the caller's config search path again

@@ -26,8 +26,15 @@ Search
 A* with duplicate detection (best g per state; a state reached again more cheaply is
 reopened, so an admissible heuristic keeps the plan optimal). Ties of f are broken by larger
 g, then by insertion order; successors are generated in the domain's ground order (grasp o0,
-push o0 dir1..dir4, grasp o1, ...): the same state gives the same plan. ``max_nodes``
-bounds expansions and ``time_limit`` the wall clock; both end in status ``timeout``.
+push o0 dir1..dir4, grasp o1, ...): the same state gives the same plan, whatever the
+machine's speed. ``max_nodes`` bounds expansions and ``time_limit`` the wall clock; both end
+in status ``timeout``.
+
+With pruning (the default) the search runs over *settled* states: after every action the
+forced actions (below) are applied until none is left (:meth:`Encoding.settle`), so a chain
+of forced grasps is one step of the search, its cost the sum, the heuristic evaluated at
+its end only; ``expanded`` counts settled states. A settled state without ik facts expands
+the applicable actions of one strong stubborn set (below) instead of all of them.
 
 The time limit covers the whole :meth:`NativePlanner.plan` call (grounding, masks, search)
 and is read at a fixed wall-clock granularity, not every k expansions: a :class:`_Clock`
@@ -55,8 +62,29 @@ Pruning (``prune=True``, the default; each keeps an optimal path from every stat
   initial fact in the precondition of a relevant action. From a state without ik facts the
   relevant actions alone form a plan no dearer, so irrelevant ones are not generated once
   the ik facts are gone (the first action may be any: it clears them).
-- **Dead ends** (:meth:`Encoding.dead_end`) get h = infinity: with no ik fact left the
-  problem is monotone and applying everything applicable to a fixpoint decides solvability.
+- **Dead ends** (:meth:`Encoding.dead_end`): with no ik fact left the problem is monotone
+  and applying everything applicable to a fixpoint decides solvability; the initial state
+  is tested (with its ik facts dropped: a relaxation). Below it no state is tested: when no
+  action deletes a fact an action adds (``removed``; :attr:`Encoding.commutative`), a plan
+  from a state s without ik facts stays valid from every successor t of s (t holds a subset
+  of s's facts plus facts no precondition forbids, and the plan's deletes and adds are
+  fixed masks), and a successor of the initial state holds a subset of its facts without
+  the ik ones plus such facts: every state the search generates is solvable. Outside such
+  domains every new state is tested and dead ends are dropped.
+- **Strong stubborn sets** (:meth:`Encoding.stubborn_successors`, commutative domains, no
+  ik fact left). No action adds a fact another forbids or deletes a fact another adds or
+  requires, so every two actions commute and none disables another: a set T of actions is
+  strong stubborn when it holds a disjunctive action landmark (a member of M, or the
+  achievers of a goal object left) and, for each of its actions not applicable, all
+  relevant deleters of one fact of s that action forbids (its necessary enabling set).
+  Expanding only the applicable actions of T keeps an optimal plan: a plan from s of
+  relevant actions holds an action of T (the landmark); the first one, a, is applicable in
+  s (were it not, T would hold every relevant deleter of a fact of s that a forbids, and
+  the plan would run one of them before a), and a commutes with the actions before it, so
+  it moves to the front at the same cost (Alkhazraji, Wehrle,
+  Mattmueller and Helmert 2012; Wehrle and Helmert 2014). Duplicate detection and
+  reopening stay sound: the pruning depends on the state only. The landmark whose set has
+  the fewest applicable actions wins (ties: the first; stop at one).
 
 Mandatory actions and the heuristic ``blocking`` (default)
 ---------------------------------------------------------

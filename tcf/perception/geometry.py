@@ -13,11 +13,21 @@ import numpy as np
 #   column (column_min / column_max / column_mean);
 # - OpenBLAS threads its products of 10^5-row arrays, and next to open3d's spinning OpenMP
 #   threads on 2 cores that oversubscription took the tabletop step from 50 to 180 ms
-#   (median). numpy's einsum loops run in the calling thread: ~1 ms for 250k points, steady.
+#   (median). Elementwise multiply-adds run in the calling thread: 0.6 ms for 250k points, steady
+#   (einsum, also BLAS-free, took 1.6 ms: its (N, 3) loops are short and strided).
 def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors."""
-    vectors = np.asarray(vectors, dtype=points.dtype)
-    return np.einsum("ij,j->i" if vectors.ndim == 1 else "ij,kj->ik", points, vectors)
+    pts = np.asarray(points)
+    vectors = np.asarray(vectors, dtype=pts.dtype)
+    if vectors.ndim == 1:
+        out = pts[:, 0] * vectors[0]
+        for j in range(1, pts.shape[1]):
+            out += pts[:, j] * vectors[j]
+        return out
+    out = np.empty((len(pts), len(vectors)), dtype=np.result_type(pts, vectors))
+    for k, v in enumerate(vectors):
+        out[:, k] = dot_rows(pts, v)
+    return out
 
 
 def column_mean(a: np.ndarray) -> np.ndarray:

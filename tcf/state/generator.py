@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -134,6 +134,7 @@ def generate_state(
     checker: CollisionChecker,
     cfg: StateConfig | None = None,
     kinds: ActionKinds | None = None,
+    clock: Callable[[], float] = time.perf_counter,
 ) -> StateResult:
     """Compute the symbolic state and the candidate actions of ``objects`` on ``table``.
 
@@ -144,6 +145,8 @@ def generate_state(
         cfg: thresholds, steps and gripper (thesis defaults when None).
         kinds: the action kinds to generate (the thesis's grasp and push when None); each
             adds its blocking facts, ground actions and costs (:meth:`tcf.actions.ActionKind.generate`).
+        clock: what ``timings`` are read from (seconds): wall-clock by default; a benchmark on a
+            loaded machine passes ``time.thread_time`` (this thread's CPU time).
 
     Raises:
         StateError: duplicate labels, a degenerate object model, frames that differ, or a
@@ -151,17 +154,17 @@ def generate_state(
     """
     cfg = cfg or StateConfig()
     kinds = kinds or thesis_kinds()
-    t_start = time.perf_counter()
+    t_start = clock()
     _check_inputs(objects, table)
     timings: dict[str, float] = {}
 
-    t0 = time.perf_counter()
+    t0 = clock()
     on = on_relations(objects, table, cfg)
-    timings["on"] = time.perf_counter() - t0
+    timings["on"] = clock() - t0
 
-    t0 = time.perf_counter()
+    t0 = clock()
     ws = build_workspace(objects, table, checker, cfg, on.supports)
-    timings["setup"] = time.perf_counter() - t0
+    timings["setup"] = clock() - t0
 
     facts = set(on.facts)
     outputs: dict[str, KindOutput] = {}
@@ -169,11 +172,11 @@ def generate_state(
     push_costs: dict[tuple[str, str], int] = {}
     costs: dict[tuple[str, ...], int] = {}
     for kind in kinds:
-        t0 = time.perf_counter()
+        t0 = clock()
         out = kind.generate(ws)
         blocking = [p.name for p in kind.schema.predicates if p.name != kind.schema.unreachable]
         family = blocking[0] if blocking else kind.name  # kinds sharing a predicate add up
-        timings[family] = timings.get(family, 0.0) + time.perf_counter() - t0
+        timings[family] = timings.get(family, 0.0) + clock() - t0
         outputs[kind.name] = out
         facts |= out.facts
         actions.update({a.pddl: a for a in out.actions.values()})
@@ -184,7 +187,7 @@ def generate_state(
 
     state = SymbolicState(objects=list(ws.names), facts=facts, push_costs=push_costs, costs=costs,
                           domain=None if kinds is thesis_kinds() else kinds.domain)
-    timings["total"] = time.perf_counter() - t_start
+    timings["total"] = clock() - t_start
     queries = dict(ws.queries)
     return StateResult(
         state=state,

@@ -366,10 +366,11 @@ def open_gripper_blockers(ws: Workspace, a: int, pose: Pose, bounded: bool = Fal
         for b in range(len(ws.objects)):
             if b in skip:
                 continue
-            ws.queries["block_grasp"] += len(ws.open_shapes)
-            if any(distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < c
-                   for p, c in zip(ws.open_shapes, ws.clearances)):
-                found.append(b)
+            for p, c in zip(ws.open_shapes, ws.clearances):
+                ws.queries["block_grasp"] += 1  # the queries made (one piece too close is enough)
+                if distance(p, pose, ws.obj_shapes[b], ws.obj_poses[b]) < c:
+                    found.append(b)
+                    break
         return found
     corners = np.stack([pc.vertices for pc in ws.gripper.open]) @ pose.rotation.T + pose.translation  # (P, 8, 3)
     proj = corners @ ws.axes.T  # (P, 8, K)

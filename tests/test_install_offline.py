@@ -97,6 +97,7 @@ def test_one_plugin_installs_offline_with_our_core(tmp_path: Path) -> None:
     assert info["dists"] == ["tcf-clearing", "tcf-native-planner"]  # no 'tcf' from elsewhere
     assert CORE in info["plugin"] and "tcf" not in info["plugin"]
     assert Path(info["tcf_file"]).is_relative_to(fresh_site)  # the installed wheel, not the checkout
+    assert (fresh_site / "tcf" / "py.typed").is_file()  # typed (PEP 561) as installed
 
     plugins = subprocess.run([str(venv / "bin" / "tcf-plugins"), "--kind", "planner"], capture_output=True,
                              text=True, env=env, cwd=tmp_path, timeout=300)

@@ -225,3 +225,22 @@ def test_animation_frames_every_interval_of_simulated_time(tmp_path: Path) -> No
 
     frames = iio.imread(rec.write(tmp_path / "episode.gif"), index=None)
     assert frames.shape[1:] == (48, 64, 3) and len(frames) >= 6
+
+
+def test_results_html_links_reports_in_override_named_folders(tmp_path: Path) -> None:
+    """Job folders named after their overrides (``hydra.sweep.subdir=${hydra.job.override_dirname}``)."""
+    from urllib.parse import unquote
+
+    from tcf.report.sweep import sweep_line, write_sweep_results
+
+    jobs = [tmp_path / "seed=0,strategy=symbolic", tmp_path / "seed=1,strategy=symbolic"]
+    for k, job in enumerate(jobs):
+        job.mkdir()
+        (job / "summary.json").write_text(json.dumps({"cleared": k == 0, "stop_reason": "table_clear" if k == 0 else "step_limit",
+                                                      "objects_initial": 3, "objects_removed": 3 - k, "actions": {"grasp": 3}}))
+        (job / "report.html").write_text("<html></html>")
+    page = parse(write_sweep_results(tmp_path, jobs, "# agg\n\n| a |\n|---|\n| 1 |\n").read_text())
+    links = [unquote(h) for h in page.links if h.endswith("report.html")]
+    assert links == [f"{j.name}/report.html" for j in jobs] and all((tmp_path / h).is_file() for h in links)
+    line = sweep_line("tcf", tmp_path, jobs, tmp_path / "results.html")
+    assert (line["jobs"], line["cleared"], line["failed"], line["objects_removed"], line["actions"]) == (2, 1, 0, 5, 6)

@@ -16,6 +16,7 @@ import json
 import os
 from pathlib import Path
 from typing import Any, Sequence
+from urllib.parse import quote
 
 from tcf.report.episode import REPORT_FILE, STYLE, data_uri
 
@@ -87,7 +88,8 @@ def job_row(job_dir: Path, sweep_dir: Path) -> dict[str, Any]:
         except (OSError, IndexError):
             error = ""
     report = job_dir / REPORT_FILE
-    return {"folder": rel, "report": f"{Path(rel).as_posix()}/{REPORT_FILE}" if report.is_file() else None,
+    href = quote(f"{Path(rel).as_posix()}/{REPORT_FILE}")  # override folder names hold = , / and maybe # or %
+    return {"folder": rel, "report": href if report.is_file() else None,
             "overrides": _overrides(job_dir), "summary": summary, "error": error}
 
 

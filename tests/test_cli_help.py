@@ -55,26 +55,26 @@ def test_help_is_short_and_lists_the_installed_backends():
     from tcf.registry import get_registry
 
     registry = get_registry()
-    for prog in COMMANDS:
-        text = help_text(prog)
+    texts = {prog: help_text(prog) for prog in (*COMMANDS, *(["tcf-calibrate"] if calibrate_installed() else []))}
+    for prog, text in texts.items():
         lines = text.splitlines()
         assert len(lines) <= MAX_LINES, f"{prog} --help has {len(lines)} lines"
         assert "powered by Hydra" not in text and "== Config ==" not in text
         assert lines[0].startswith(f"{prog}: "), lines[0]  # one paragraph saying what it does
         assert 3 <= len(examples(text)) <= 5, prog
-        assert "--cfg job" in text and "docs/" in text
+        assert "--cfg job" in text and ("docs/" in text or "README.md" in text)
         assert not re.search(r"^  schema ", text, re.M), prog  # internal groups are hidden
         assert not re.search(r"[:,] base\b", text), prog  # and so are the schemas under presets
-    tcf_help = help_text("tcf")
+    tcf_help = texts["tcf"]
     for kind in ("robot", "sensor", "segmenter", "collision", "planner", "reachability", "strategy", "predictor"):
         line = next(line for line in tcf_help.splitlines() if line.startswith(f"  {kind} "))
         for name in registry.names(kind):
             assert name in tcf_help, (kind, name)
         assert "*" in line, f"the default {kind} is marked"
-    plan_help = help_text("tcf-plan")
+    plan_help = texts["tcf-plan"]
     assert "  planner " in plan_help and "fast_downward_lama" in plan_help  # backends and conf presets
     assert "  robot " not in plan_help and "  sensor " not in plan_help  # tcf-plan uses neither
-    bench_help = help_text("tcf-bench")
+    bench_help = texts["tcf-bench"]
     for name in ("state", "planning", "clearing", "density", "strategies"):
         assert name in bench_help
 
@@ -219,3 +219,5 @@ def test_every_example_in_the_help_runs(prog, tmp_path):
             assert result is not None and result.get("command") == argv[0], (shlex.join(full), out.stdout[-2000:])
             if "-m" not in argv:
                 assert "failed" not in result, shlex.join(full)
+                run_dir = Path(next(a for a in full if a.startswith("hydra.run.dir=")).split("=", 1)[1])
+                assert (run_dir / f"{argv[0]}.log").is_file(), f"{argv[0]} logs as {argv[0]}"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import stat
 import subprocess
 import sys
@@ -99,7 +100,9 @@ def test_outputs_are_0644(episode: tcf.Episode) -> None:
     files = [p for p in episode.run_dir.rglob("*") if p.is_file()]
     assert any(p.name == "summary.json" for p in files) and any(p.name == "trace.json" for p in files)
     modes = {str(p.relative_to(episode.run_dir)): stat.S_IMODE(p.stat().st_mode) for p in files}
-    assert all(m & 0o044 == 0o044 for m in modes.values()), modes
+    umask = os.umask(0)
+    os.umask(umask)
+    assert all(m == 0o666 & ~umask for m in modes.values()), (oct(umask), modes)  # 0644 under the usual 022
 
 
 def test_perceive_a_cloud_file_and_plan_it(episode: tcf.Episode) -> None:

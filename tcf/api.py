@@ -20,10 +20,10 @@ first). Values: ``True``/``False`` -> ``true``/``false``, ``None`` -> ``null``, 
 (a :class:`tcf.errors.ConfigError` for the config) whose ``one_line()`` names the problem and the
 fix, as the commands print it.
 
-Frames and units: every position and length is in metres, in the ``world`` frame (x ahead of
-the robot's base, z up, origin on the floor below the base) unless a field says otherwise; for a
-cloud file given in the ``camera`` frame without ``input.extrinsics``, "world" is the camera
-frame (:func:`perceive` says which in :attr:`Perception.frame`). Times are wall-clock seconds.
+Frames and units: every position and length is in metres, in the ``world`` frame (the robot's
+base frame: z up, the table top at z = 0 by default, ``scene.table.height``) unless a field says otherwise; for a cloud file given
+in the ``camera`` frame without ``input.extrinsics``, the positions are in the camera frame
+(:attr:`Perception.frame` says which). Times are wall-clock seconds.
 
 The results are plain dataclasses (:class:`Perception`, :class:`PlanAnswer`,
 :class:`Episode`); each keeps the full internal object (``.result``, ``.summary``) for what the

@@ -745,7 +745,8 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
     queries = 0
     length, exhausted = None, False
     k = max(cfg.min_push_steps, 0)
-    while k <= cfg.max_push_steps:
+    max_steps = cfg.max_push_steps
+    while k <= max_steps:
         t = k * cfg.push_step
         if k > 0:
             pose_t = None
@@ -765,7 +766,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
         k += 1
     if length is None:  # never graspable: whatever blocks the grasp at the last place blocks the push
         exhausted = True
-        t = cfg.max_push_steps * cfg.push_step
+        t = max_steps * cfg.push_step
         grasp_t = fast_pose(grasp.rotation, grasp.translation + t * vec)
         for b in _grasp_blockers(ws, grip_cands, t, grasp_t, skip, False, {}):
             blockers.append(b)
@@ -803,7 +804,8 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     """
     step = ws.cfg.push_approach_step
     gap = ws.cfg.pushing_distance - geom.front_extent
-    if step <= 0 or gap <= 0:
+    cands = ws.pp_cands.get((a, DIRECTIONS.index(geom.direction)), [])
+    if step <= 0 or gap <= 0 or not cands:
         return [], 0
     pp = geom.pushing_pose
     offsets = np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])
@@ -812,7 +814,7 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
     queries = 0
-    for b, p, _ in ws.pp_cands.get((a, DIRECTIONS.index(geom.direction)), []):
+    for b, p, _ in cands:
         if b in skip or b in shoved:
             continue
         for pose in poses:

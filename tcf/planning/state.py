@@ -54,27 +54,37 @@ def check_fact(fact: tuple[str, ...], objects: Iterable[str], domain: Domain | N
     over known objects and directions."""
     from tcf.domain import thesis_domain
 
-    signatures = {p.name: p.types for p in (domain or thesis_domain()).predicates.values()}
-    objs = set(objects)
-    shown = format_fact(fact)
+    _check_fact(fact, set(objects), _signatures(domain or thesis_domain()))
+
+
+def _signatures(domain: Domain) -> dict[str, tuple[str, ...]]:
+    return {p.name: p.types for p in domain.predicates.values()}
+
+
+def _check_fact(fact: tuple[str, ...], objs: set[str] | frozenset[str], signatures: dict[str, tuple[str, ...]]) -> None:
+    """:func:`check_fact` with the object set and the predicate signatures made once per state
+    (a 200-object state has ~38k facts: rebuilding them per fact cost a second)."""
     pred, args = fact[0], fact[1:]
     if pred not in signatures:
-        raise StateError(f"fact {shown}: unknown predicate {pred!r}", f"use one of {', '.join(signatures)}")
+        raise StateError(f"fact {format_fact(fact)}: unknown predicate {pred!r}", f"use one of {', '.join(signatures)}")
     sig = signatures[pred]
     if len(args) != len(sig):
         usage = "(" + " ".join([pred, *("?o" if t == "obj" else "?d" for t in sig)]) + ")"
-        raise StateError(f"fact {shown}: {pred} takes {len(sig)} argument(s), got {len(args)}", f"write {usage}")
+        raise StateError(f"fact {format_fact(fact)}: {pred} takes {len(sig)} argument(s), got {len(args)}",
+                         f"write {usage}")
     for arg, kind in zip(args, sig):
         if kind == "direction" and arg not in DIRECTIONS:
-            raise StateError(f"fact {shown}: {arg!r} is not a direction", f"use one of {', '.join(DIRECTIONS)}")
+            raise StateError(f"fact {format_fact(fact)}: {arg!r} is not a direction",
+                             f"use one of {', '.join(DIRECTIONS)}")
         if kind == "obj" and arg not in objs:
             raise StateError(
-                f"fact {shown}: unknown object {arg!r}",
+                f"fact {format_fact(fact)}: unknown object {arg!r}",
                 f"add {arg!r} to objects or use one of {', '.join(sorted(objs))}",
             )
     if len(sig) >= 2 and sig[1] == "obj" and args[0] == args[1]:
         raise StateError(
-            f"fact {shown} relates {args[0]} to itself", "drop it: an object never blocks or supports itself"
+            f"fact {format_fact(fact)} relates {args[0]} to itself",
+            "drop it: an object never blocks or supports itself",
         )
 
 
@@ -108,8 +118,9 @@ def validate_state(state: SymbolicState) -> SymbolicState:
         if name in seen:
             raise StateError(f"object {name!r} is listed twice", "list each object once")
         seen.add(name)
+    signatures = _signatures(domain)
     for fact in sorted(state.facts):
-        check_fact(fact, seen, domain)
+        _check_fact(fact, seen, signatures)
     for (obj, direction), cost in state.push_costs.items():
         key = f"{obj} {direction}"
         if obj not in seen:

@@ -28,10 +28,10 @@ def test_unknown_strategy_lists_the_available_ones(tcf_cli) -> None:
     assert "unknown strategy 'greedy'" in out.stderr and "grasp_only, reactive, symbolic" in out.stderr
 
 
-def test_strategy_options_compose(tcf_cli) -> None:
+def test_strategy_options_compose(tcf_cli, tmp_path: Path) -> None:
     out = tcf_cli("tcf", "strategy=reactive", "strategy.max_depth=2", "--cfg", "job")
     assert out.returncode == 0 and "name: reactive" in out.stdout and "max_depth: 2" in out.stdout
-    bad = tcf_cli("tcf", "strategy=reactive", "strategy.max_depth=0", "loop.max_iterations=1")
+    bad = tcf_cli("tcf", "strategy=reactive", "strategy.max_depth=0", "loop.max_iterations=1", f"hydra.run.dir={tmp_path}")
     assert bad.returncode != 0 and "strategy.max_depth must be >= 1" in bad.stderr
 
 

@@ -98,8 +98,8 @@ def test_a_slipping_grasp_is_replanned(tcf_cli, tmp_path) -> None:
     assert summary["objects_left"] and summary["faults"] == {"grasp_slip": 2}
 
 
-def test_bad_fault_level_is_one_line(tcf_cli) -> None:
-    out = tcf_cli("tcf", "faults.grasp_slip=1.5")
+def test_bad_fault_level_is_one_line(tcf_cli, tmp_path) -> None:
+    out = tcf_cli("tcf", "faults.grasp_slip=1.5", f"hydra.run.dir={tmp_path}")
     assert out.returncode != 0 and "Traceback" not in out.stderr
     line = out.stderr.strip().splitlines()[-1]
     assert "faults.grasp_slip" in line and "probability" in line and "fix:" in line

@@ -2,7 +2,8 @@
 
 An episode runs twice through the CLI (``tcf ... seed=3``) on a fixed 3-object clutter (scene
 seed 5: a stacked pair and a neighbour, so the episode backtracks, pushes and grasps) for
-two iterations, the second time with one thread (``OMP_NUM_THREADS=1``,
+two iterations, the first time with two BLAS threads (``TCF_BLAS_THREADS=2``: tcf's own default
+is one, :mod:`tcf.threads`), the second time with one thread (``OMP_NUM_THREADS=1``,
 ``OPENBLAS_NUM_THREADS=1``: open3d's and the BLAS's thread pools; the results must not depend
 on the thread count) and another string-hash order (``PYTHONHASHSEED`` 1, then 2: sets of
 facts or names iterate in another order, which must not reach a decision). The two
@@ -51,7 +52,7 @@ SCENE = ("scene=clutter", "scene.num_objects=3", "scene.seed=5")
 EPISODE = ("loop.max_iterations=2", "loop.images=false", "output.images=false", "output.cloud=false")
 SEED, OTHER_SEED = 3, 4
 #: the two runs of a seed: another string-hash order, and the second one on one thread
-FIRST_RUN = {"PYTHONHASHSEED": "1"}
+FIRST_RUN = {"PYTHONHASHSEED": "1", "TCF_BLAS_THREADS": "2"}  # tcf runs the BLAS on 1 thread unless told (tcf.threads)
 ONE_THREAD = {"PYTHONHASHSEED": "2", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 

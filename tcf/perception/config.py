@@ -30,7 +30,10 @@ class PerceptionConfig:
     ransac_iterations: int = 1000
     ransac_points: int = 3  # points per RANSAC hypothesis
     plane_downsample: float = 0.005  # voxel size (m) of the copy RANSAC runs on; classification uses every point
-    plane_sample_points: int = 50_000  # ... built from every k-th finite point, about this many (0: all)
+    # ... built from every k-th finite point, about this many (0: every point, the default). 50000 saves ~15 ms
+    # a frame but moved segments (whole-pipeline IoU >= 0.5 on 20 simulated scenes 136/159 against 137-139,
+    # one more segment on mOSD learn): docs/results.md "Perception".
+    plane_sample_points: int = 0
     # "No plane" when the table has fewer inliers than either bound (of the finite points).
     min_plane_fraction: float = 0.1
     min_plane_points: int = 100

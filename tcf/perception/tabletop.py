@@ -7,11 +7,10 @@ the *input* rows, so every point is classified (NaN rows are neither table nor o
 Order of the work, so that the expensive steps run on few points:
 
 1. RANSAC (:func:`tcf.perception.geometry.ransac_plane`: open3d's ``segment_plane`` algorithm,
-   vectorised and deterministic for a seed, which open3d's is not) on a downsampled copy: every
-   k-th finite point (``plane_sample_points``, 50k) and their 5 mm voxel centroids
-   (``plane_downsample``; a 250k-point Kinect frame becomes ~30k points, 6 ms where open3d's voxel
-   pass over the whole frame took 25-40 ms), repeated on what the earlier planes left for up to
-   ``table_candidates`` large planes (the candidates);
+   vectorised and deterministic for a seed, which open3d's is not) on a downsampled copy: the
+   5 mm voxel centroids of the finite points (``plane_downsample``, numpy; a 250k-point Kinect
+   frame becomes ~40k points; ``plane_sample_points`` takes every k-th point first), repeated on
+   what the earlier planes left for up to ``table_candidates`` large planes (the candidates);
 2. each plane is refitted to its RANSAC inliers by least squares (as PCL's
    ``setOptimizeCoefficients``), its normal oriented (up, +z, in ``world``; towards the sensor,
    the origin, in any other frame), and the inliers are recomputed on the full cloud by
@@ -470,8 +469,8 @@ def extract_tabletop(
         raise _no_plane(0, valid, cfg, ": too few valid points")
     lap("validate")
 
-    # Every k-th finite point (about plane_sample_points of them; an organized frame's rows keep their order),
-    # then their voxel centroids: what RANSAC and the refit need, at a fifth of a whole-frame voxel pass.
+    # The voxel centroids (numpy: no open3d, no OpenMP threads) of the finite points, or of every k-th one
+    # (about plane_sample_points of them; an organized frame's rows keep their order).
     step = max(1, valid // cfg.plane_sample_points) if cfg.plane_sample_points > 0 else 1
     sample = p[::step]
     if cfg.plane_downsample > 0:

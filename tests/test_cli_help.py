@@ -170,7 +170,7 @@ TINY = {
 }
 TINY_BENCH = {
     "state": ["bench.seeds=[0]", "bench.repetitions=1", "bench.query_repetitions=20"],
-    "planning": ["bench.sizes=[4]", "bench.states=1", "bench.repeats=1", "bench.time_limit=20"],
+    "planning": ["bench.sizes=[4]", "bench.subgoal_sizes=[]", "bench.states=1", "bench.repeats=1", "bench.time_limit=20"],
     "perception": ["bench.num_objects=3", "bench.repetitions=1", "bench.seeds=[0]"],
     "clearing": ["loop.max_iterations=1", "bench.num_objects=3", "seed=0", "bench.plots=false"],
 }

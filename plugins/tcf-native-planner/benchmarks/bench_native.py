@@ -5,7 +5,8 @@
    (lifted, astar(blind()), the thesis's set-up); a mismatch is a different status or cost
    among the states FD finishes within ``--fd-time-limit``. Every plan is validated with
    :func:`tcf.planning.semantics.validate_plan`. The FD calls run ``--jobs`` at a time.
-2. Timing: for each size in ``--sizes``, ``--states`` solvable random states, each planned
+2. Timing: for each size in ``--sizes``, ``--states`` random states that native does not
+   prove unsolvable (at most 500 draws; one it does not solve counts in ``native_unsolved``), each planned
    ``--repeats`` times by native (median per-call wall time, median nodes expanded) and
    once by FD, serially, up to ``--fd-max-objects`` objects; the ratio is FD's median over
    native's on the states FD solved in time.
@@ -92,12 +93,15 @@ def timing(sizes: list[int], n_states: int, repeats: int, fd_limit: float, fd_ma
     rows = []
     for n in sizes:
         states, seed = [], 10_000 + 1000 * n
-        while len(states) < n_states:  # solvable states: the loop's workload (deadlocks end in sub-goals)
+        # the loop's workload is solvable (deadlocks end in sub-goals): states native proves
+        # unsolvable are drawn again, at most 500 draws; one it does not finish stays (a timeout)
+        while len(states) < n_states and seed < 10_500 + 1000 * n:
             state = random_state(n, seed)
             seed += 1
-            if native.plan(state).status == "solved":
+            if native.plan(state).status != "unsolvable":
                 states.append(state)
         per_state, nodes, fd_times, paired_native = [], [], [], []
+        timeouts = 0
         for state in states:
             walls = []
             for _ in range(repeats):
@@ -106,6 +110,7 @@ def timing(sizes: list[int], n_states: int, repeats: int, fd_limit: float, fd_ma
                 walls.append(time.perf_counter() - t0)
             per_state.append(statistics.median(walls))
             nodes.append(result.timings["expanded"])
+            timeouts += result.status != "solved"
             if n <= fd_max:
                 t0 = time.perf_counter()
                 other = checked(state, fd.plan(state))
@@ -114,6 +119,9 @@ def timing(sizes: list[int], n_states: int, repeats: int, fd_limit: float, fd_ma
                     assert other.cost == result.cost, (n, other.cost, result.cost)
                     fd_times.append(wall)
                     paired_native.append(per_state[-1])
+        if not states:
+            print(f"{n:>4} no state in 500 draws", flush=True)
+            continue
         native_med = statistics.median(per_state)
         fd_med = statistics.median(fd_times) if fd_times else None
         ratio = fd_med / statistics.median(paired_native) if fd_times else None
@@ -123,6 +131,7 @@ def timing(sizes: list[int], n_states: int, repeats: int, fd_limit: float, fd_ma
                 "states": len(states),
                 "native_median_s": native_med,
                 "native_max_s": max(per_state),
+                "native_unsolved": timeouts,
                 "nodes_expanded_median": statistics.median(nodes),
                 "fd_finished": len(fd_times) if n <= fd_max else None,
                 "fd_median_s": fd_med,

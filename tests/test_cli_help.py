@@ -99,11 +99,15 @@ def test_a_plugins_backends_appear_in_the_help(tmp_path):
             registry.add("robot", "toy_missing", factory="help_toy_plugin:create", config=ToyMissingConfig,
                          requires=["no_such_module_for_tcf_help"])
     '''))
-    env = {"TCF_PLUGINS": "help_toy_plugin", "PYTHONPATH": str(tmp_path)}
-    robot = next(line for line in help_text("tcf", env).splitlines() if line.startswith("  robot "))
+    (tmp_path / "help_broken_plugin.py").write_text("raise ImportError('its native library is missing')\n")
+    env = {"TCF_PLUGINS": "help_toy_plugin,help_broken_plugin", "PYTHONPATH": str(tmp_path)}
+    text = help_text("tcf", env)
+    robot = next(line for line in text.splitlines() if line.startswith("  robot "))
     assert "toy_arm," in robot or robot.endswith("toy_arm"), robot
     assert "toy_missing (unavailable)" in robot, robot
     assert "pybullet*" in robot
+    assert text.splitlines()[-1] == "Plugins that failed to load: help_broken_plugin (`tcf-plugins` shows why)."
+    assert len(text.splitlines()) <= MAX_LINES
 
 
 def test_version_names_tcf_and_every_plugin_distribution(tmp_path):
@@ -148,7 +152,8 @@ def test_hydra_composes_the_same_help_template():
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
         for name in ("config", "perceive", "plan"):
             cfg = compose(config_name=name, return_hydra_config=True)
-            assert cfg.hydra.help.template == render_help(name), name
+            # tcf's text may end with a note about plugins that failed to load
+            assert render_help(name).startswith(cfg.hydra.help.template), name
             assert cfg.hydra.job.name == {"config": "tcf"}.get(name, f"tcf-{name}")
 
 

@@ -308,4 +308,11 @@ def render_help(config_name: str, options: Mapping[str, Iterable[str]] | None = 
             return "\n".join(group_lines(args, choices, options))
         return _names_resolver(args[0]) if args else ""
 
-    return string.Template(_INTERPOLATION.sub(fill, str(template))).safe_substitute()
+    text = string.Template(_INTERPOLATION.sub(fill, str(template))).safe_substitute()
+    if _INTERPOLATION.search(str(template)):  # the groups came from the registry: say what it could not load
+        from tcf.registry import get_registry
+
+        broken = sorted({b.plugin for b in get_registry().broken})
+        if broken:
+            text += f"\nPlugins that failed to load: {', '.join(broken)} (`tcf-plugins` shows why)."
+    return text

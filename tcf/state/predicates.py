@@ -266,7 +266,7 @@ def gripper_shapes(checker: Any, gripper: GripperModel) -> tuple[list[Any], list
     return cache[key]
 
 
-_SHAPE_CACHE_SIZE = 512  # object shapes kept per checker (about 2 x 0.1 MB of backend shapes per 100)
+_SHAPE_CACHE_SIZE = 128  # objects whose shapes are kept per checker (two shapes of ~20 KB each: ~5 MB)
 _OBJECT_SHAPES: "weakref.WeakKeyDictionary[Any, OrderedDict]" = weakref.WeakKeyDictionary()
 
 

@@ -39,8 +39,8 @@ the applicable actions of one strong stubborn set (below) instead of all of them
 The time limit covers the whole :meth:`NativePlanner.plan` call (grounding, masks, search)
 and is read at a fixed wall-clock granularity, not every k expansions: a :class:`_Clock`
 is ticked at every expansion, at every ground action built, in every round of the dead-end
-fixpoint and of ``mandatory``, and at every branch of the exact vertex cover / hitting set of
-the heuristic (the evaluation that can take seconds on a dense 60-object state). The longest
+fixpoint and of ``mandatory``, at every action a stubborn set reads, and at every branch of
+the exact vertex cover / hitting set of the heuristic (the evaluation that can take seconds on a dense 60-object state). The longest
 stretch without a clock read is one of those steps (a few milliseconds at 200 objects), so
 a 1 s limit ends the call within milliseconds of 1 s. Ticks count too: the search's node
 budget (``max_nodes``) and the clock are the only two ways a call ends early, and with the
@@ -446,6 +446,7 @@ class Encoding:
                 i = todo.pop()
                 facts = blocked.get(i)
                 if facts is None:
+                    tick()
                     facts = blocked[i] = _bits(actions[i].pre & s)
                 if not facts:
                     applicable |= 1 << i

@@ -196,20 +196,23 @@ class _LazyConfigNode(ConfigNode):
     def __init__(self, name: str, schema: type, group: str, package: str | None, provider: str | None) -> None:
         self.name, self.group, self.package, self.provider = name, group, package, provider
         self._schema = schema
-        self._node: Any = None
+        self._built: dict[str, Any] = {}  # shared by the shallow copies ConfigStore.load makes
+        self._own: Any = None  # a copy's node, once Hydra has set it
 
     @property  # type: ignore[override]
     def node(self) -> Any:
         """The structured config of the schema (built once; Hydra deep-copies it on every load)."""
-        if self._node is None:
+        if self._own is not None:
+            return self._own
+        if "node" not in self._built:
             from omegaconf import OmegaConf
 
-            self._node = OmegaConf.structured(self._schema)
-        return self._node
+            self._built["node"] = OmegaConf.structured(self._schema)
+        return self._built["node"]
 
     @node.setter
     def node(self, value: Any) -> None:
-        self._node = value
+        self._own = value
 
 
 def _store(group: str, name: str, schema: type, package: str | None = None, provider: str | None = None) -> None:

@@ -81,3 +81,35 @@ def test_large_states_solved_in_few_expansions(objects: int, seed: int, goal_fra
     result = create(NativeConfig(max_nodes=nodes)).plan(state)
     assert result.status == "solved", result.output
     assert semantics.validate_plan(state, result.plan) == result.cost >= result.timings["h_init"]
+
+
+def test_optimal_with_two_achievers_per_removal() -> None:
+    # grasp and grasp_turned both remove an object: no sole achiever, the stubborn sets start
+    # from the achievers of a goal object left (a disjunctive landmark).
+    import random
+
+    from tcf.actions.kinds import build_kinds
+
+    domain = build_kinds(["grasp", "push", "grasp_turned"]).domain
+    rng = random.Random(3)
+    planner = create(NativeConfig())
+    solved = multi = 0
+    for i in range(60):
+        base = random_state(3 + i % 5, 60_000 + i, clutter=(1.0, 1.5, 2.0)[i % 3], p_on=0.2, p_ik=(0.0, 0.15)[i % 2],
+                            goal_fraction=(1.0, 0.6)[(i // 2) % 2])  # fmt: skip
+        facts = set(base.facts)
+        facts |= {("block_grasp_turned", f[1], f[2]) for f in base.facts if f[0] == "block_grasp" and rng.random() < 0.6}
+        for o in base.objects:
+            if rng.random() < 0.5:
+                facts.add(("turnable", o))
+            if rng.random() < 0.3:
+                facts.add(("ik_unfeasible_grasp_turned", o))
+        state = base.copy(facts=facts, domain=domain)
+        best = semantics.optimal_cost(state, max_states=500_000)
+        result = planner.plan(state)
+        assert result.cost == best, i
+        if result.plan is not None:
+            assert semantics.validate_plan(state, result.plan) == best
+        solved += best is not None
+        multi += any(a < 0 for a in Encoding(state).sole_achiever)
+    assert solved >= 20 and multi >= 30

@@ -12,10 +12,12 @@ fewer states (the log says so), never in an endless search for solvable ones.
 Every planner in ``planners`` plans every state of a row in the same run: ``repeats`` calls
 for in-process planners (only the first when it does not solve the state) and one for
 subprocess planners up to ``subprocess_max_objects``. Reported per planner and row: how many
-calls solved the state, timed out or ended otherwise; the median and maximum wall-clock time
-per call over all its calls, timeouts included at the time they took (what the loop pays,
-the subprocess included); the median nodes expanded where the planner reports them; and the
-ratio of the ``baseline`` planner's median to each planner's on the states both solved.
+states it solved, timed out on or ended otherwise; the wall-clock time per call, timeouts
+included at the time they took (what the loop pays, the subprocess included): the median
+over the states of each state's median call (a row whose states mostly time out has a
+timeout's median) and the longest call; the median nodes expanded where the planner
+reports them; and the ratio of the ``baseline`` planner's median to each planner's on the
+states both solved.
 Every plan is validated by the reference semantics, and the planners (all optimal) must
 agree on each state: the same cost where they solve it, no "unsolvable" where one solved it.
 """
@@ -138,7 +140,8 @@ def run(cfg: DictConfig, bench: PlanningBenchConfig) -> dict[str, Any]:
     for objects, fraction, seed in kinds:
         row = draw_row(objects, fraction, seed, bench, planners[bench.reference])
         per_state: dict[str, list[float | None]] = {n: [] for n in names}  # median wall of solved calls
-        walls: dict[str, list[float]] = {n: [] for n in names}  # every call's wall time
+        walls: dict[str, list[float]] = {n: [] for n in names}  # per state: the median of its calls' walls
+        longest: dict[str, float] = {}  # the longest call
         statuses: dict[str, list[str]] = {n: [] for n in names}
         nodes: dict[str, list[float]] = {n: [] for n in names}
         for index, state in enumerate(row.states):
@@ -148,7 +151,8 @@ def run(cfg: DictConfig, bench: PlanningBenchConfig) -> dict[str, Any]:
                     per_state[name].append(None)
                     continue
                 times, result = _call(planner, state, bench.repeats if name in IN_PROCESS else 1)
-                walls[name] += times
+                walls[name].append(statistics.median(times))
+                longest[name] = max(longest.get(name, 0.0), *times)
                 statuses[name].append(result.status)
                 outcomes[name] = result.status
                 if "expanded" in result.timings:
@@ -184,7 +188,7 @@ def run(cfg: DictConfig, bench: PlanningBenchConfig) -> dict[str, Any]:
                 "timeouts": None if skipped else timeouts,
                 "other": None if skipped else other,
                 "median_s": median,
-                "max_s": max(walls[name]) if walls[name] else None,
+                "max_s": longest.get(name),
                 "nodes_expanded_median": _median(nodes[name]),
                 f"speedup_vs_{bench.baseline}": ratio,
             }

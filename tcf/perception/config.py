@@ -30,10 +30,6 @@ class PerceptionConfig:
     ransac_iterations: int = 1000
     ransac_points: int = 3  # points per RANSAC hypothesis
     plane_downsample: float = 0.005  # voxel size (m) of the copy RANSAC runs on; classification uses every point
-    # ... built from every k-th finite point, about this many (0: every point, the default). 50000 saves ~15 ms
-    # a frame but moved segments (whole-pipeline IoU >= 0.5 on 20 simulated scenes 136/159 against 137-139,
-    # one more segment on mOSD learn): docs/results.md "Perception".
-    plane_sample_points: int = 0
     # "No plane" when the table has fewer inliers than either bound (of the finite points).
     min_plane_fraction: float = 0.1
     min_plane_points: int = 100
@@ -133,11 +129,10 @@ class PerceptionConfig:
     millimetre_offset: float = 100.0
 
     def __post_init__(self) -> None:
-        if self.plane_sample_points < 0 or self.plane_downsample < 0:
+        if self.plane_downsample < 0:
             raise ConfigError(
-                f"perception.plane_sample_points ({self.plane_sample_points}) and plane_downsample "
-                f"({self.plane_downsample} m) must be >= 0",
-                "e.g. perception.plane_sample_points=50000 (0: every point), perception.plane_downsample=0.005",
+                f"perception.plane_downsample ({self.plane_downsample} m) must be >= 0",
+                "give the voxel size of the copy the table RANSAC runs on, e.g. perception.plane_downsample=0.005",
             )
         if self.split_color_delta < 0 or self.split_color_gap <= 0 or self.split_color_max_parts < 1:
             raise ConfigError(

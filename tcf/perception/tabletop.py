@@ -9,7 +9,7 @@ Order of the work, so that the expensive steps run on few points:
 1. RANSAC (:func:`tcf.perception.geometry.ransac_plane`: open3d's ``segment_plane`` algorithm,
    vectorised and deterministic for a seed, which open3d's is not) on a downsampled copy: the
    5 mm voxel centroids of the finite points (``plane_downsample``, numpy; a 250k-point Kinect
-   frame becomes ~40k points; ``plane_sample_points`` takes every k-th point first), repeated on
+   frame becomes ~40k points), repeated on
    what the earlier planes left for up to ``table_candidates`` large planes (the candidates);
 2. each plane is refitted to its RANSAC inliers by least squares (as PCL's
    ``setOptimizeCoefficients``), its normal oriented (up, +z, in ``world``; towards the sensor,
@@ -469,10 +469,9 @@ def extract_tabletop(
         raise _no_plane(0, valid, cfg, ": too few valid points")
     lap("validate")
 
-    # The voxel centroids (numpy: no open3d, no OpenMP threads) of the finite points, or of every k-th one
-    # (about plane_sample_points of them; an organized frame's rows keep their order).
-    step = max(1, valid // cfg.plane_sample_points) if cfg.plane_sample_points > 0 else 1
-    sample = p[::step]
+    # The voxel centroids (numpy: no open3d, no OpenMP threads) of the finite points. Sampling every k-th
+    # point first saved ~15 ms a frame but moved segments (docs/results.md "Perception"): not done.
+    sample = p
     if cfg.plane_downsample > 0:
         sample = voxel_centroids(sample, cfg.plane_downsample)
     if len(sample) < max(cfg.ransac_points, 3):

@@ -22,6 +22,10 @@ DURATIONS = Path(__file__).with_name("durations.json")
 UNKNOWN_SLOW_S, UNKNOWN_S = 20.0, 0.5
 #: Modules that start Ray (a local instance, a two-node cluster): one worker runs them, one after the other.
 RAY_MODULES = ("tests/test_sweep_launchers.py", "tests/test_clearing_sweeps.py")
+#: Markers whose tests must not run at the same time on two workers: unified-planning's Fast
+#: Downward writes ``output.sas`` into the current folder (UP passes no ``--sas-file``), so two of
+#: its runs in one folder read each other's task.
+SERIAL_MARKERS = ("unified_planning",)
 #: Module-scoped fixtures that cost nothing: no reason to keep their modules on one worker.
 FREE_SHARED_FIXTURES = {"tcf_cli_module"}
 
@@ -97,11 +101,15 @@ def _shares_a_fixture(item: pytest.Item) -> bool:
 
 
 def work_group(item: pytest.Item) -> str | None:
-    """The xdist group of a test: ``ray`` for the Ray tests, its module for a test that shares a
-    fixture with its neighbours (one worker builds it once), else None (a work unit of its own)."""
+    """The xdist group of a test: ``ray`` for the Ray tests, the marker's name for a test of
+    :data:`SERIAL_MARKERS`, its module for a test that shares a fixture with its neighbours (one
+    worker builds it once), else None (a work unit of its own)."""
     module = item.nodeid.split("::", 1)[0]
     if module in RAY_MODULES:
         return "ray"
+    for marker in SERIAL_MARKERS:
+        if item.get_closest_marker(marker) is not None:
+            return marker
     return module if _shares_a_fixture(item) else None
 
 

@@ -64,8 +64,10 @@ def test_iteration_pictures(episode) -> None:
     run_dir, out = episode
     first = cv2.imread(str(run_dir / "iter_00.png"))
     rgb = cv2.imread(str(run_dir / "rgb.png"))
-    assert first is not None and first.shape == rgb.shape == (480, 640, 3)
-    assert np.abs(first.astype(int) - rgb.astype(int)).sum() > 0  # labels, directions and the action are drawn
+    assert rgb.shape == (480, 640, 3) and first is not None and first.ndim == 3
+    # Cropped to the objects and scaled up (tcf.drawing.iteration_image): legible, not the whole frame.
+    assert min(first.shape[:2]) >= 200 and first.shape != rgb.shape
+    assert (first[:8] == 40).all()  # the banner (iteration, objects, action) above the picture
     for k in range(out.result["iterations"]):
         assert (run_dir / f"iter_{k:02d}.png").is_file()
 

@@ -23,10 +23,6 @@ UNKNOWN_SLOW_S, UNKNOWN_S = 20.0, 0.5
 #: Tests that start Ray (a two-node cluster, a local instance), by test id prefix: one worker runs
 #: them, one after the other.
 RAY_TESTS = ("tests/test_sweep_launchers.py::", "tests/test_clearing_sweeps.py::test_ray_sweep_on_a_local_ray")
-#: Markers whose tests must not run at the same time on two workers: unified-planning's Fast
-#: Downward writes ``output.sas`` into the current folder (UP passes no ``--sas-file``), so two of
-#: its runs in one folder read each other's task.
-SERIAL_MARKERS = ("unified_planning",)
 #: Module-scoped fixtures that cost nothing: no reason to keep their modules on one worker.
 FREE_SHARED_FIXTURES = {"tcf_cli_module"}
 
@@ -102,14 +98,10 @@ def _shares_a_fixture(item: pytest.Item) -> bool:
 
 
 def work_group(item: pytest.Item) -> str | None:
-    """The xdist group of a test: ``ray`` for the Ray tests, the marker's name for a test of
-    :data:`SERIAL_MARKERS`, its module for a test that shares a fixture with its neighbours (one
-    worker builds it once), else None (a work unit of its own)."""
+    """The xdist group of a test: ``ray`` for the Ray tests, its module for a test that shares a
+    fixture with its neighbours (one worker builds it once), else None (a work unit of its own)."""
     if item.nodeid.startswith(RAY_TESTS):
         return "ray"
-    for marker in SERIAL_MARKERS:
-        if item.get_closest_marker(marker) is not None:
-            return marker
     return item.nodeid.split("::", 1)[0] if _shares_a_fixture(item) else None
 
 

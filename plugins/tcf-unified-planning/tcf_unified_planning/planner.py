@@ -8,6 +8,11 @@ limit is UP's solve timeout (UP kills the engine's process group) plus, for
 search can outlive the timeout (DESIGN.md). An engine that cannot handle the domain's
 features (``fast-downward-opt``: LM-cut rejects conditional effects) gives status
 ``error`` with the fix, without running.
+
+UP's Fast Downward engines run the driver in the caller's working directory, whose
+translator writes ``output.sas`` there: two plans at once in one folder (parallel sweep jobs,
+pytest-xdist workers) read each other's task. :func:`_private_sas_file` gives each call's
+driver a ``--sas-file`` in UP's own temporary folder of that call, beside its plan file.
 """
 
 from __future__ import annotations
@@ -88,6 +93,27 @@ def _kill_engine_process(engine: Any) -> None:
         pass
 
 
+def _private_sas_file(engine: Any) -> None:
+    """Make a UP PDDL engine's Fast Downward driver write its translator output beside its plan file.
+
+    The driver's ``--plan-file PATH`` is UP's per-call temporary folder; ``--sas-file`` (a driver
+    option, before the task files) there instead of ``./output.sas``. Engines whose command has
+    no ``--plan-file`` or that are not Fast Downward's driver are left as they are.
+    """
+    get_cmd = getattr(engine, "_get_cmd", None)
+    if get_cmd is None or "fast_downward" not in type(engine).__module__:
+        return
+
+    def cmd_with_private_sas(domain_filename: str, problem_filename: str, plan_filename: str) -> list[str]:
+        cmd = list(get_cmd(domain_filename, problem_filename, plan_filename))
+        if "--plan-file" in cmd and "--sas-file" not in cmd:
+            at = cmd.index("--plan-file") + 2
+            cmd[at:at] = ["--sas-file", os.path.join(os.path.dirname(plan_filename), "output.sas")]
+        return cmd
+
+    engine._get_cmd = cmd_with_private_sas
+
+
 class UnifiedPlanningPlanner:
     """A :class:`tcf.interfaces.planner.SymbolicPlanner` built on a unified-planning engine."""
 
@@ -146,6 +172,7 @@ class UnifiedPlanningPlanner:
         remaining = max(self.cfg.time_limit - timings["write"], 0.01)
         try:
             with OneshotPlanner(name=self.cfg.engine, params=self.params) as engine:
+                _private_sas_file(engine)
                 try:
                     answer = engine.solve(problem, timeout=remaining)
                 except BaseException:

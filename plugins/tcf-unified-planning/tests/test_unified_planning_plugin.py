@@ -107,3 +107,17 @@ def test_time_limit_is_enforced() -> None:
     elapsed = time.perf_counter() - t0
     assert result.status == "timeout", result.output[:500]
     assert elapsed < limit + 2.0
+
+
+def test_fast_downward_engine_writes_its_sas_file_beside_its_plan_file(tmp_path):
+    """Two plans at once in one working folder must not share ./output.sas (parallel sweeps, xdist)."""
+    from unified_planning.shortcuts import OneshotPlanner
+
+    from tcf_unified_planning.planner import _private_sas_file
+
+    with OneshotPlanner(name="fast-downward") as engine:
+        _private_sas_file(engine)
+        cmd = engine._get_cmd("d.pddl", "p.pddl", str(tmp_path / "plan.txt"))
+    at = cmd.index("--sas-file")
+    assert cmd[at + 1] == str(tmp_path / "output.sas")
+    assert at < cmd.index("d.pddl")  # a driver option: before the task files

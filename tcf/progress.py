@@ -8,7 +8,8 @@ and redirected output get none. Two users:
   (``<sweep dir>/.tcf_sweep/<sweep id>/<job>.json``, written by every launcher's jobs; see
   :mod:`tcf.app`), so it works as well for jobs on a Ray cluster or SLURM as for the basic
   launcher. N is the size of the sweep's cartesian product (Hydra's basic sweeper rules);
-- :func:`progress`: a loop of one process (the soak's episodes), as ``tqdm`` over an iterable.
+- :func:`progress`: a loop of one process (the soak's episodes, a benchmark's sizes or files), as
+  ``tqdm`` over an iterable; none inside a sweep's job, where the sweep's bar counts the jobs.
 """
 
 from __future__ import annotations
@@ -52,21 +53,40 @@ def _bar(total: int | None, desc: str, unit: str) -> Any:
                 if total else "{desc}: {n_fmt} {unit}s finished{postfix} [{elapsed}]")
 
 
+def in_sweep_job() -> bool:
+    """True inside one job of a Hydra multirun: the sweep's own bar shows the progress, not the job's loops."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        return HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
+    except Exception:  # noqa: BLE001 - no Hydra run: not a sweep job
+        return False
+
+
 def progress(items: Iterable[T], total: int | None = None, desc: str = "", unit: str = "episode", cfg: Any = None,
-             failed: Any = None) -> Iterator[T]:
-    """``items`` with a progress bar when :func:`enabled`; ``failed(item) -> bool`` counts failures shown beside it."""
-    if not enabled(cfg):
+             failed: Any = None, work: bool = False) -> Iterator[T]:
+    """``items`` with a progress bar when :func:`enabled` and not inside a sweep's job.
+
+    ``failed(item) -> bool`` counts failures shown beside it. Items are finished results (the
+    soak's episodes as they end) unless ``work`` is true: then each item is work the loop's
+    body does, counted finished when the loop asks for the next one (a benchmark's sizes).
+    """
+    if not enabled(cfg) or in_sweep_job():
         yield from items
         return
     bar = _bar(total, desc, unit)
     bad = 0
     try:
         for item in items:
+            if work:
+                yield item
             if failed is not None and failed(item):
                 bad += 1
             bar.set_postfix_str(f"{bad} failed", refresh=False)
             bar.update(1)
-            yield item
+            if not work:
+                yield item
     finally:
         bar.close()
 

@@ -106,3 +106,14 @@ def test_sweep_progress_counts_reports_and_failures(tmp_path: Path, monkeypatch)
         time.sleep(0.02)
     bar.stop()
     assert bar.finished == 2 and sum(bar._seen.values()) == 1
+
+
+def test_a_benchmark_shows_its_rows_on_a_terminal(tmp_path: Path) -> None:
+    """A single benchmark run (no sweep) counts its own work: here bench=planning's two rows."""
+    args = [str(BIN / "tcf-bench"), "bench=planning", "bench.sizes=[3,4]", "bench.subgoal_sizes=[]", "bench.states=1",
+            "bench.planners=[native]", f"hydra.run.dir={tmp_path / 'run'}"]
+    code, shown, stdout = run_on_a_terminal(args, tmp_path)
+    assert code == 0, shown[-3000:]
+    assert "tcf-bench planning: 2/2 rows finished" in shown, shown[-3000:]
+    assert "tcf-bench planning: 0/2 rows finished" in shown  # counted when a row is done, not when it starts
+    assert json.loads(stdout.strip().splitlines()[-1])["bench"] == "planning"

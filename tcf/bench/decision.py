@@ -41,6 +41,7 @@ from omegaconf import DictConfig
 from tcf.bench.clearing import GENERATED_SETS, THESIS_TABLE_7_1
 from tcf.bench.common import clutter_config, format_table
 from tcf.errors import ConfigError
+from tcf.progress import progress
 
 log = logging.getLogger("tcf.bench")
 
@@ -132,7 +133,7 @@ def run_episodes(cfg: DictConfig, bench: DecisionBenchConfig, out_dir: Path) -> 
     if bench.warmup:
         run_episode(_episode_config(cfg, bench, 2, 0, 1), out_dir / "warmup", registry)
     results: dict[int, dict[str, Any]] = {}
-    for size in bench.sizes:
+    for size in progress(bench.sizes, total=len(bench.sizes), desc="tcf-bench decision", unit="size", cfg=cfg, work=True):
         res = results[size] = {"samples": [], "first": [], "stops": {}, "errors": [], "undecided": 0}
         for seed in bench.seeds:
             run_dir = out_dir / f"{bench.scene_set}_{size:02d}_seed{seed}"

@@ -32,6 +32,7 @@ from tcf.bench.common import capture_clutter, format_table
 from tcf.evaluation.segmentation import object_ious, tabletop_from_capture
 from tcf.perception.config import PerceptionConfig
 from tcf.perception.pipeline import perceive
+from tcf.progress import progress
 from tcf.registry import BuildContext, get_registry, to_dataclass
 
 log = logging.getLogger("tcf.bench")
@@ -66,7 +67,8 @@ def run(cfg: DictConfig, bench: PerceptionBenchConfig) -> dict[str, Any]:
     frames = [capture_clutter(cfg, bench.num_objects, seed) for seed in bench.seeds]
     truths = [_truth(frame) for frame in frames]
     rows, figures, first_call = [], [], None
-    for name in bench.segmenters:
+    for name in progress(bench.segmenters, total=len(bench.segmenters), desc="tcf-bench perception", unit="segmenter",
+                         cfg=cfg, work=True):
         segmenter = registry.create("segmenter", {"name": name}, BuildContext(seed=int(cfg.seed)))
         times: dict[str, list[float]] = defaultdict(list)
         steps: dict[str, list[float]] = defaultdict(list)

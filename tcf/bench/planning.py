@@ -36,6 +36,7 @@ from tcf.bench.common import format_table
 from tcf.errors import ConfigError, TcfError
 from tcf.planning.random_states import random_state
 from tcf.planning.semantics import validate_plan
+from tcf.progress import progress
 from tcf.registry import BuildContext, get_registry
 from tcf.symbolic import PlanResult, SymbolicState
 
@@ -137,7 +138,7 @@ def run(cfg: DictConfig, bench: PlanningBenchConfig) -> dict[str, Any]:
     kinds = [(n, 1.0, bench.seed + 1000 * n) for n in bench.sizes]
     kinds += [(n, bench.subgoal_fraction, bench.seed + 1000 * n + 500) for n in bench.subgoal_sizes]
     rows, figures = [], []
-    for objects, fraction, seed in kinds:
+    for objects, fraction, seed in progress(kinds, total=len(kinds), desc="tcf-bench planning", unit="row", cfg=cfg, work=True):
         row = draw_row(objects, fraction, seed, bench, planners[bench.reference])
         per_state: dict[str, list[float | None]] = {n: [] for n in names}  # median wall of solved calls
         walls: dict[str, list[float]] = {n: [] for n in names}  # per state: the median of its calls' walls

@@ -37,6 +37,7 @@ from tcf.bench.common import format_table
 from tcf.errors import ConfigError, InputFileError
 from tcf.evaluation.labelled import LabelledCloud, read_labelled_pcd
 from tcf.evaluation.segmentation import object_ious
+from tcf.progress import progress
 
 log = logging.getLogger("tcf.bench")
 IOU_PASS = 0.5
@@ -186,7 +187,7 @@ def run(cfg: DictConfig, bench: SegmentationBenchConfig) -> dict[str, Any]:
     segmenter = get_registry().create("segmenter", cfg.segmenter, BuildContext(seed=int(cfg.seed)))
     run_dir = run_dir_of_job()
     rows: list[FileScore] = []
-    for path in files:
+    for path in progress(files, total=len(files), desc="tcf-bench segmentation", unit="file", cfg=cfg, work=True):
         lc = read_labelled_pcd(path, bench.frame)
         finite = lc.cloud.finite_mask()
         try:

@@ -37,6 +37,7 @@ from tcf.bench.common import capture_clutter, format_table
 from tcf.errors import ConfigError
 from tcf.perception.config import PerceptionConfig
 from tcf.perception.pipeline import perceive
+from tcf.progress import progress
 from tcf.registry import BuildContext, get_registry, to_dataclass
 from tcf.state.config import StateConfig
 from tcf.state.generator import generate_state
@@ -178,7 +179,7 @@ def run(cfg: DictConfig, bench: StateBenchConfig) -> dict[str, Any]:
     samples: dict[tuple[str, int], dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     per_scene: dict[tuple[str, int], dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     objects_seen: dict[int, list[int]] = defaultdict(list)
-    for size in bench.sizes:
+    for size in progress(bench.sizes, total=len(bench.sizes), desc="tcf-bench state", unit="size", cfg=cfg, work=True):
         scene_cfg = _scene_config(cfg, int(size), bench.max_density)
         for seed in bench.seeds:
             scene = capture_clutter(scene_cfg, int(size), int(seed))

@@ -10,4 +10,6 @@ pytestmark = [pytest.mark.pybullet, pytest.mark.render]
 
 
 class TestPybulletRender(RenderContract):
-    """RenderContract with conftest's ``robot``: a fresh PyBullet backend, default config."""
+    """RenderContract on the registered backend: a fresh PyBullet backend, default config."""
+
+    backend = "pybullet"  # built through the registry with its default config, as tcf.testing does

@@ -10,4 +10,6 @@ pytestmark = [pytest.mark.sapien, pytest.mark.render]
 
 
 class TestSapienRender(RenderContract):
-    """RenderContract with conftest's ``robot``: a fresh SAPIEN backend, default config (renderer on)."""
+    """RenderContract on the registered backend: a fresh SAPIEN backend, default config (renderer on)."""
+
+    backend = "sapien"  # built through the registry with its default config, as tcf.testing does

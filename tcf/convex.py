@@ -151,3 +151,20 @@ def remap_hull(mesh: HullMesh, vertices: object, min_thickness: float) -> HullMe
     if padded:
         return None
     return HullMesh(np.ascontiguousarray(v[mesh.source]), mesh.triangles, 0, mesh.source)
+
+
+def hull_like(shape: object, vertices: object, min_thickness: float) -> HullMesh:
+    """The hull of ``vertices`` ((N, 3), m, own frame), reusing ``shape``'s triangles where it can.
+
+    ``shape`` is a checker's shape built from a :class:`HullMesh` (``vertices``, ``triangles``,
+    ``source`` attributes) or None; ``vertices`` the rows it was built from under an affine map
+    with a positive determinant (:func:`remap_hull`). Otherwise, or for a padded or degenerate
+    set, the hull is built anew (:func:`build_hull`).
+    """
+    source = getattr(shape, "source", None)
+    if source is not None:
+        mesh = remap_hull(HullMesh(shape.vertices, shape.triangles, 0, source), vertices,  # type: ignore[attr-defined]
+                          min_thickness)
+        if mesh is not None:
+            return mesh
+    return build_hull(vertices, min_thickness)

@@ -5,13 +5,12 @@ the work units of a parallel run (``make test``: pytest-xdist, ``--dist loadgrou
 from __future__ import annotations
 
 import json
-import os
-import subprocess
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+
+from tcf.testing import run_command
 
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
@@ -25,35 +24,6 @@ UNKNOWN_SLOW_S, UNKNOWN_S = 20.0, 0.5
 RAY_TESTS = ("tests/test_sweep_launchers.py::", "tests/test_clearing_sweeps.py::test_ray_sweep_on_a_local_ray")
 #: Module-scoped fixtures that cost nothing: no reason to keep their modules on one worker.
 FREE_SHARED_FIXTURES = {"tcf_cli_module"}
-
-
-@dataclass
-class CommandResult:
-    """Exit code, stdout, stderr and the parsed last stdout line (None when it is not JSON)."""
-
-    returncode: int
-    stdout: str
-    stderr: str
-
-    @property
-    def result(self) -> dict | None:
-        lines = self.stdout.strip().splitlines()
-        try:
-            return json.loads(lines[-1]) if lines else None
-        except json.JSONDecodeError:
-            return None
-
-
-def run_command(
-    prog: str, *args: str, env: dict | None = None, cwd: Path | None = None, timeout: float = 300
-) -> CommandResult:
-    """Run a tcf console script (from this interpreter's venv) and capture its output."""
-    full_env = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
-    full_env.update(env or {})
-    proc = subprocess.run(
-        [str(BIN / prog), *args], capture_output=True, text=True, env=full_env, cwd=cwd, timeout=timeout
-    )
-    return CommandResult(proc.returncode, proc.stdout, proc.stderr)
 
 
 @pytest.fixture

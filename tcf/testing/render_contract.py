@@ -23,7 +23,6 @@ depth is the z coordinate in the camera frame (m).
 
 from __future__ import annotations
 
-from typing import Iterator
 
 import numpy as np
 import pytest
@@ -33,6 +32,7 @@ from tcf.camera import CameraSpec, Intrinsics, depth_to_points
 from tcf.interfaces.robot import RobotBackend
 from tcf.pose import Pose
 from tcf.scenes.spec import BinSpec, ObjectSpec, SceneSpec, TableSpec
+from tcf.testing.robot_contract import RegisteredRobot
 
 BOX_SIZE = np.array([0.10, 0.06, 0.05])  # the test box's edges (m)
 
@@ -59,21 +59,8 @@ def rays_world(cam: CameraSpec) -> np.ndarray:
     return d @ cam.pose.rotation.T
 
 
-class RenderContract:
+class RenderContract(RegisteredRobot):
     """Backend-agnostic tests of ``render`` against geometry; needs a fixture ``robot`` that renders (or ``backend``)."""
-
-    #: The registered backend to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a ``robot`` fixture.
-    backend: str | None = None
-    backend_config: dict = {}
-
-    @pytest.fixture
-    def robot(self) -> Iterator[RobotBackend]:
-        """The backend named by ``backend``, built through the registry and closed after the test."""
-        from tcf.testing import contract_backend
-
-        robot = contract_backend(self, "robot")
-        yield robot
-        robot.close()
 
     @pytest.mark.render
     def test_table_plane_depth_matches_ray_casting(self, robot: RobotBackend) -> None:

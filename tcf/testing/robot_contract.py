@@ -81,10 +81,10 @@ def _assert_pose_near(pose: Pose, spec: ObjectSpec, tol: float) -> None:
     assert float(pose.rotation[:, 2] @ spec_z) > 0.995, f"{spec.name}: tipped over"
 
 
-class RobotContract:
-    """Backend-agnostic tests of the RobotBackend contract; needs a fixture ``robot`` (or ``backend = "NAME"``)."""
+class RegisteredRobot:
+    """The ``robot`` fixture of the robot suites: the backend named by ``backend`` (:mod:`tcf.testing`)."""
 
-    #: The registered backend to test (``backend = "NAME"``; :mod:`tcf.testing`) instead of a ``robot`` fixture.
+    #: The registered backend to test (``backend = "NAME"``) instead of a ``robot`` fixture of one's own.
     backend: str | None = None
     backend_config: dict = {}
 
@@ -96,6 +96,10 @@ class RobotContract:
         robot = contract_backend(self, "robot")
         yield robot
         robot.close()
+
+
+class RobotContract(RegisteredRobot):
+    """Backend-agnostic tests of the RobotBackend contract; needs a fixture ``robot`` (or ``backend = "NAME"``)."""
 
     deterministic: bool = True
     determinism_reason: str = ""

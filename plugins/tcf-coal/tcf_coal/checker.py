@@ -40,7 +40,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_coal.config import CoalConfig
-from tcf.convex import HullMesh, InvalidShapeError, build_hull, remap_hull
+from tcf.convex import InvalidShapeError, build_hull, hull_like
 
 # coal reports an EPA failure as -DBL_MAX; anything below this is such a failure.
 _EPA_FAILED = -1e300
@@ -121,14 +121,9 @@ class CoalChecker:
         affine map with a positive determinant (e.g. sides eroded about the centre); the hull
         is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
         Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
-        cannot be reused (a padded or degenerate set).
+        cannot be reused (a padded or degenerate set): :func:`tcf.convex.hull_like`.
         """
-        mesh = None
-        if isinstance(shape, CoalShape) and shape.source is not None:
-            mesh = remap_hull(HullMesh(shape.vertices, shape.triangles, 0, shape.source), vertices,
-                              self.cfg.min_thickness)
-        if mesh is None:
-            return self.convex(vertices)
+        mesh = hull_like(shape if isinstance(shape, CoalShape) else None, vertices, self.cfg.min_thickness)
         return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
 
     # errors --------------------------------------------------------------------------

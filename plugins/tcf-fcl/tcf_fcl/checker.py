@@ -45,7 +45,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_fcl.config import GJK_SOLVERS, FclConfig
-from tcf.convex import HullMesh, InvalidShapeError, build_hull, remap_hull
+from tcf.convex import InvalidShapeError, build_hull, hull_like
 
 _SOLVER_TYPES = {"libccd": fcl.GJKSolverType.GST_LIBCCD, "indep": fcl.GJKSolverType.GST_INDEP}
 
@@ -120,14 +120,9 @@ class FclChecker:
         affine map with a positive determinant (e.g. sides eroded about the centre); the hull
         is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
         Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
-        cannot be reused (a padded or degenerate set).
+        cannot be reused (a padded or degenerate set): :func:`tcf.convex.hull_like`.
         """
-        mesh = None
-        if isinstance(shape, FclShape) and shape.source is not None:
-            mesh = remap_hull(HullMesh(shape.vertices, shape.triangles, 0, shape.source), vertices,
-                              self.cfg.min_thickness)
-        if mesh is None:
-            return self.convex(vertices)
+        mesh = hull_like(shape if isinstance(shape, FclShape) else None, vertices, self.cfg.min_thickness)
         return FclShape(mesh.vertices, mesh.triangles, mesh.source)
 
     # errors --------------------------------------------------------------------------

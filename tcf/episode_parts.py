@@ -21,6 +21,7 @@ from omegaconf import DictConfig
 from tcf.config import LoopConfig
 from tcf.decision.checks import PhysicalChecks
 from tcf.decision.last_resorts import LastResort, build_last_resorts
+from tcf.errors import ConfigError
 from tcf.execution import ExecutionParams, Executor
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionStrategy
@@ -80,12 +81,20 @@ def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir
     # The look-ahead gets no robot: it predicts from perception only, never from the simulator's truth.
     predictor = (build("predictor", cfg, BuildContext(seed=int(cfg.seed), run_dir=run_dir), registry)
                  if cfg.get("predictor") is not None else None)
-    checks = PhysicalChecks.from_config(decision_reach, robot.arm.gripper, lcfg, kinds, predictor)
     tool = state_config(cfg, robot.arm.gripper).gripper
+    robot_opening = float(robot.arm.gripper.opening_width)
+    if tool.opening_width > robot_opening + 1e-6:
+        raise ConfigError(f"state.gripper.opening_width ({tool.opening_width} m) is wider than robot {cfg.robot.name} "
+                          f"opens ({robot_opening} m)",
+                          f"give state.gripper.opening_width <= {robot_opening} or null (the robot's opening)")
+    # The checks and the executor open the gripper as wide as the state's model of it, no wider.
+    checks = PhysicalChecks.from_config(decision_reach, dataclasses.replace(robot.arm.gripper, opening_width=tool.opening_width),
+                                        lcfg, kinds, predictor)
     meta["state_gripper"] = dict(tool.__dict__)
-    log.info("state: the tool frame's closing point is %.2f cm above the fingertips (%s; state.tool_from_robot)",
-             100 * tool.closing_point_to_tip, f"robot {cfg.robot.name}" if cfg.state.tool_from_robot else "state.gripper")
+    log.info("state: the tool frame's closing point is %.2f cm above the fingertips (%s; state.tool_from_robot); "
+             "the gripper opens %.1f cm", 100 * tool.closing_point_to_tip,
+             f"robot {cfg.robot.name}" if cfg.state.tool_from_robot else "state.gripper", 100 * tool.opening_width)
     params = ExecutionParams(**{f.name: getattr(lcfg, f.name) for f in dataclasses.fields(ExecutionParams)})
-    executor = Executor(robot, reach, params, faults, Workspace.around(world.scene), kinds)
+    executor = Executor(robot, reach, params, faults, Workspace.around(world.scene), kinds, tool.opening_width)
     return EpisodeParts(cfg, lcfg, world, run_dir, sensor, segmenter, checker, planner, strategy, checks,
                         build_last_resorts(lcfg.last_resorts), executor, faults)

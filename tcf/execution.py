@@ -103,15 +103,18 @@ class Executor:
 
     def __init__(self, robot: RobotBackend, reachability: ReachabilityChecker, params: ExecutionParams | None = None,
                  faults: FaultInjector | None = None, workspace: Workspace | None = None,
-                 kinds: ActionKinds | None = None) -> None:
+                 kinds: ActionKinds | None = None, opening: float | None = None) -> None:
         """``faults``: injected execution faults (:mod:`tcf.faults`); ``workspace``: checked after every segment;
-        ``kinds``: the action kinds whose execution scripts run (the thesis's grasp and push when None)."""
+        ``kinds``: the action kinds whose execution scripts run (the thesis's grasp and push when None);
+        ``opening``: how wide the fingers open (m), the state's gripper model's (the robot's full opening
+        when None)."""
         self.robot = robot
         self.reachability = reachability
         self.params = params or ExecutionParams()
         self.faults = faults
         self.workspace = workspace
         self.kinds = kinds or thesis_kinds()
+        self.opening = float(robot.arm.gripper.opening_width if opening is None else opening)
         self._drop_q: np.ndarray | None = None
         self._action = ""
         self._bin_points = np.zeros((0, 3))
@@ -259,7 +262,7 @@ class Executor:
         and check again, up to ``release_retries`` times.
         """
         p, robot = self.params, self.robot
-        opening = robot.arm.gripper.opening_width
+        opening = self.opening
         for attempt in range(p.release_retries + 1):
             robot.set_gripper(opening)
             robot.step(p.release_time)

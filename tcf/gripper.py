@@ -11,13 +11,16 @@ is where the robot's tool frame sits on its fingers (``state.tool_from_robot``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 
 @dataclass
 class GripperParams:
     """The thesis gripper: opening width 7 cm, closing width 3 cm, finger height 4.5 cm."""
 
-    opening_width: float = 0.07  # distance between the fingers when open (m)
+    # Distance between the fingers when open (m). In the state's config only, None: the robot's
+    # opening (StateConfig.with_robot_tool fills it in before anything reads it).
+    opening_width: Optional[float] = 0.07
     closing_width: float = 0.03  # distance between the fingers when closed (m)
     finger_width: float = 0.02  # finger extent across the closing direction (m)
     finger_thickness: float = 0.01  # finger extent along the closing direction (m)
@@ -33,7 +36,7 @@ class GripperParams:
                 f"gripper closing_point_to_tip ({self.closing_point_to_tip} m) must lie on the finger "
                 f"(0..finger_height={self.finger_height} m)"
             )
-        if not 0.0 <= self.closing_width < self.opening_width:
+        if self.opening_width is not None and not 0.0 <= self.closing_width < self.opening_width:
             raise ValueError(
                 f"gripper closing_width ({self.closing_width} m) must be below opening_width ({self.opening_width} m)"
             )

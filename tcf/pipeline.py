@@ -122,11 +122,15 @@ class SceneState:
 
 def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
     """The run's :class:`~tcf.state.config.StateConfig` (``cfg.state``), with the robot's tool frame
-    when ``robot_gripper`` (the robot backend's measured ``GripperParams``) is given."""
+    when ``robot_gripper`` (the robot backend's measured ``GripperParams``) is given, and the robot's
+    opening (m) where ``state.gripper.opening_width`` is null (without a robot at hand: the
+    configured ``robot.opening_width``)."""
     from tcf.registry import to_dataclass
     from tcf.state.config import StateConfig
 
-    return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper)
+    robot = cfg.get("robot")
+    opening = robot.get("opening_width") if robot is not None else None
+    return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper, opening)
 
 
 _KINDS: dict[tuple[tuple[str, ...], str], Any] = {}

@@ -131,7 +131,7 @@ class PushKind(ActionKind):
             if executor.workspace is not None:
                 check_world(robot, executor.workspace, f"after the injected push faults of {action.pddl}")
         executor.move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
-        robot.set_gripper(robot.arm.gripper.opening_width)
+        robot.set_gripper(executor.opening)
         return {}
 
     def judge(self, action: Action, outcome: Outcome, moved: np.ndarray, place: str) -> None:

@@ -104,7 +104,7 @@ class StateConfig:
     gripper: GripperParams = field(default_factory=GripperParams)
     # Not a rule, the robot's fact (docs/rules.md): with a robot at hand, gripper.closing_point_to_tip is the
     # robot's tool frame (the Panda's pads: 0.89 cm; the thesis's 2.25 cm put every fingertip 1.4 cm off).
-    # false: gripper.* as configured.
+    # false: gripper.* as configured. (gripper.opening_width null: the robot's opening, whatever this says.)
     tool_from_robot: bool = True
 
     def __post_init__(self) -> None:
@@ -134,13 +134,25 @@ class StateConfig:
         if problems:
             raise ConfigError("; ".join(problems), "fix the state.* values named (SI units)")
 
-    def with_robot_tool(self, robot_gripper: GripperParams | None) -> StateConfig:
-        """This config with the robot's ``closing_point_to_tip`` (m) when ``tool_from_robot``
-        and a robot gripper is given (its measured :class:`~tcf.gripper.GripperParams`), else itself."""
-        if not self.tool_from_robot or robot_gripper is None:
-            return self
-        tool = replace(self.gripper, closing_point_to_tip=float(robot_gripper.closing_point_to_tip))
-        return replace(self, gripper=tool)
+    def with_robot_tool(self, robot_gripper: GripperParams | None, robot_opening: float | None = None) -> StateConfig:
+        """This config with the robot's gripper facts filled in.
+
+        ``robot_gripper``: the robot backend's measured :class:`~tcf.gripper.GripperParams`, or None
+        without a robot at hand. With ``tool_from_robot`` its ``closing_point_to_tip`` (m) is taken.
+        ``gripper.opening_width`` null means the robot's opening (m): the measured gripper's, else
+        ``robot_opening`` (the configured robot's ``opening_width``, for a run that builds no robot,
+        e.g. ``tcf-perceive``); with neither it is a :class:`~tcf.errors.ConfigError`.
+        """
+        tool = self.gripper
+        if self.tool_from_robot and robot_gripper is not None:
+            tool = replace(tool, closing_point_to_tip=float(robot_gripper.closing_point_to_tip))
+        if tool.opening_width is None:
+            opening = robot_gripper.opening_width if robot_gripper is not None else robot_opening
+            if opening is None:
+                raise ConfigError("state.gripper.opening_width is null (the robot's opening), but the run has no robot",
+                                  "give it in metres, e.g. state.gripper.opening_width=0.08 (the Panda's)")
+            tool = replace(tool, opening_width=float(opening))
+        return self if tool is self.gripper else replace(self, gripper=tool)
 
     @property
     def max_push_steps(self) -> int:

@@ -790,36 +790,53 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
             queries += 1
             d_min = min(d_min, distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]))
     blockers.extend(b for b in hit if b not in blockers)
-    shoved, approach_queries = _approach_blockers(ws, a, geom, blockers)
+    shoved, approach_queries = _approach_blockers(ws, a, geom, blockers, length)
     ws.queries["block_push"] += queries + approach_queries
     return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)
 
 
-def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:
-    """(objects not in ``blockers`` that the closed gripper hits on its way from the pushing pose to ``a``, queries).
+def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int],
+                       length: float = 0.0) -> tuple[list[int], int]:
+    """(objects not in ``blockers`` that the closed gripper hits on its path, queries).
 
-    The gripper is tested every ``state.push_approach_step`` (m) over the gap it closes before
-    touching ``a`` (``pushing_distance`` minus the fingers' front extent), against the objects
-    near its pushing pose (the pushing-pose candidates); ``a``'s supports are skipped.
+    The path: from the pushing pose to ``a`` (``pushing_distance`` minus the fingers' front
+    extent) and on along the push's ``length`` (m), the gripper tested every
+    ``state.push_approach_step`` (m) and at the end. Along the push the palm, 12 cm wide and
+    just above ``a``'s top, sweeps past taller neighbours beside ``a``: they were shoved, and
+    tall ones toppled and rolled off the table. Skipped: ``a``'s supports and the objects
+    standing on ``a`` (they ride along).
     """
     step = ws.cfg.push_approach_step
-    gap = ws.cfg.pushing_distance - geom.front_extent
-    cands = ws.pp_cands.get((a, DIRECTIONS.index(geom.direction)), [])
-    if step <= 0 or gap <= 0 or not cands:
+    gap = max(ws.cfg.pushing_distance - geom.front_extent, 0.0)
+    travel = gap + max(length, 0.0)
+    if step <= 0 or travel <= 0:
         return [], 0
+    offsets = np.unique(np.append(np.arange(step, travel + 1e-9, step), travel).round(9))
     pp = geom.pushing_pose
-    offsets = np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])
     poses = [fast_pose(pp.rotation, pp.translation + o * geom.vector) for o in offsets]
+    skip = set(ws.supports[a]) | set(blockers) | {a}
+    skip |= {b for b in range(len(ws.objects)) if a in ws.supports[b]}
+    # Candidates: objects whose hull box meets the box of every closed piece over the whole path.
+    corners = np.concatenate([pc.vertices for pc in ws.gripper.closed]) @ pp.rotation.T + pp.translation
+    swept = np.concatenate([corners, corners + travel * np.asarray(geom.vector)])
+    lo, hi = swept.min(axis=0) - _TIE, swept.max(axis=0) + _TIE
     collide = ws.checker.collide
-    skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
     queries = 0
-    for b, p, _ in cands:
-        if b in skip or b in shoved:
+    for b, obj in enumerate(ws.objects):
+        if b in skip:
+            continue
+        verts = np.asarray(obj.hull_vertices, float)
+        if np.any(verts.max(axis=0) < lo) or np.any(verts.min(axis=0) > hi):
             continue
         for pose in poses:
-            queries += 1
-            if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
+            hit = False
+            for shape in ws.closed_shapes:
+                queries += 1
+                if collide(shape, pose, ws.obj_shapes[b], ws.obj_poses[b]):
+                    hit = True
+                    break
+            if hit:
                 shoved.append(b)
                 break
     return shoved, queries

@@ -11,7 +11,10 @@ square prism, a single point a cube of side ``min_thickness``. Distances to such
 are therefore at most ``min_thickness``/2 shorter than to the ideal flat set.
 
 The hull is scipy's Qhull (triangulated facets); triangles are oriented counter-clockwise
-seen from outside (outward normals), and only the hull's own vertices are kept.
+seen from outside (outward normals), and only the hull's own vertices are kept. A caller that
+already has the hull's triangles (perception keeps those of its own Qhull on the object model)
+skips the Qhull: :func:`mesh_from_triangles` checks that they are the closed convex hull of the
+vertices and :func:`hull_from_triangles` builds the hull anew when they are not.
 """
 
 from __future__ import annotations
@@ -111,6 +114,25 @@ def _qhull(v: np.ndarray) -> ConvexHull:
             ) from None
 
 
+def outward_triangles(hull: ConvexHull) -> np.ndarray:
+    """(F, 3) int64 triangles of a 3D scipy ``hull``, indexing ``hull.vertices`` (row k of the
+    result's vertices is input point ``hull.vertices[k]``), counter-clockwise seen from outside.
+
+    Qhull's simplices have arbitrary winding: those whose normal opposes their facet's outward
+    normal (``hull.equations[:, :3]``) are flipped; the facet's normal, not the triangle's own,
+    also orients the zero-area triangles Qhull's triangulation (``Qt``) can emit.
+    """
+    keep = hull.vertices
+    remap = np.empty(len(hull.points), dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    tris = remap[hull.simplices]
+    pts = hull.points[keep]
+    a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
+    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), hull.equations[:, :3]) < 0.0
+    tris[inward] = tris[inward][:, ::-1]
+    return np.ascontiguousarray(tris)
+
+
 def build_hull(vertices: object, min_thickness: float) -> HullMesh:
     """Validate ``vertices`` ((N, 3), m), pad degenerate sets and triangulate their convex hull."""
     v = validate_vertices(vertices)
@@ -119,16 +141,69 @@ def build_hull(vertices: object, min_thickness: float) -> HullMesh:
         log.debug("convex shape: padded %d degenerate axis/axes to %.3g m", padded, min_thickness)
     hull = _qhull(v)
     keep = hull.vertices
-    remap = np.empty(len(v), dtype=np.int64)
-    remap[keep] = np.arange(len(keep))
-    tris = remap[hull.simplices]
-    pts = np.ascontiguousarray(v[keep])
-    # Qhull's simplices have arbitrary winding: flip those whose normal opposes the facet's
-    # outward normal (hull.equations[:, :3]).
-    a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
-    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), hull.equations[:, :3]) < 0.0
-    tris[inward] = tris[inward][:, ::-1]
-    return HullMesh(pts, np.ascontiguousarray(tris), padded, None if padded else np.asarray(keep, dtype=np.int64))
+    return HullMesh(np.ascontiguousarray(v[keep]), outward_triangles(hull), padded,
+                    None if padded else np.asarray(keep, dtype=np.int64))
+
+
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of two (F, 3) arrays (np.cross costs ~5x more on arrays this small)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def mesh_from_triangles(vertices: object, triangles: object, min_thickness: float, tol: float = 1e-9) -> HullMesh | None:
+    """``vertices`` ((K, 3), m, own frame) with known hull ``triangles`` ((F, 3) indices) as a
+    :class:`HullMesh` without a Qhull, or None when they are not exactly a hull mesh.
+
+    Accepted only when the triangles are the closed convex hull of all the vertices: every
+    vertex is used, every directed edge appears once and its reverse once (a closed, consistently
+    oriented surface), F = 2K - 4 (a sphere), no vertex lies more than ``tol`` (m) outside any
+    triangle's plane (convex, outward), and :func:`pad_degenerate` would pad no axis. That is what :func:`build_hull` would return for these
+    vertices up to the triangulation of coplanar facets; triangles that no longer fit their
+    vertices (a model whose vertices were moved, a stale mesh) give None, and the caller builds
+    the hull anew. Non-finite or mis-shaped vertices raise :class:`InvalidShapeError`.
+    """
+    v = validate_vertices(vertices)
+    tris = np.asarray(triangles)
+    k = len(v)
+    if tris.ndim != 2 or tris.shape[1] != 3 or len(tris) != 2 * k - 4 or not np.issubdtype(tris.dtype, np.integer):
+        return None
+    tris = np.ascontiguousarray(tris, dtype=np.int64)
+    if tris.min() < 0 or tris.max() >= k or not np.bincount(tris.ravel(), minlength=k).all():
+        return None
+    start, end = tris.ravel(), tris[:, [1, 2, 0]].ravel()
+    forward, backward = np.sort(start * k + end), np.sort(end * k + start)
+    if np.any(forward[1:] == forward[:-1]) or not np.array_equal(forward, backward):
+        return None
+    corners = v[tris]  # (F, 3, 3)
+    a = corners[:, 0]
+    normals = _cross_rows(corners[:, 1] - a, corners[:, 2] - a)  # (F, 3), |n| = twice the area
+    offsets = np.einsum("ij,ij->i", normals, a)
+    # every vertex's height over every triangle's plane, times |n| ((K, F)); zero-area triangles pass
+    if np.any(v @ normals.T > offsets + tol * np.sqrt(np.einsum("ij,ij->i", normals, normals))):
+        return None
+    # No padding: surely not, when the volume V and the bounding box's diagonal D give a width of at
+    # least 4 V / (pi D^2) along every direction (V <= width x shadow area <= width x pi D^2 / 4);
+    # otherwise pad_degenerate decides. 6 V = sum of a . (b - a) x (c - a) over outward triangles.
+    span = v.max(axis=0) - v.min(axis=0)
+    if 4.0 * offsets.sum() / 6.0 < np.pi * float(span @ span) * min_thickness and pad_degenerate(v, min_thickness)[1]:
+        return None
+    return HullMesh(np.ascontiguousarray(v), tris, 0, np.arange(k, dtype=np.int64))
+
+
+def hull_from_triangles(vertices: object, triangles: object | None, min_thickness: float) -> HullMesh:
+    """The hull of ``vertices`` ((N, 3), m, own frame), from ``triangles`` when they are its hull
+    mesh (:func:`mesh_from_triangles`), else (or for None) built anew (:func:`build_hull`)."""
+    if triangles is not None:
+        mesh = mesh_from_triangles(vertices, triangles, min_thickness)
+        if mesh is not None:
+            return mesh
+        log.debug("convex shape: the given triangles are not the hull of the %d vertices: hull rebuilt",
+                  len(np.asarray(vertices)))
+    return build_hull(vertices, min_thickness)
 
 
 def remap_hull(mesh: HullMesh, vertices: object, min_thickness: float) -> HullMesh | None:

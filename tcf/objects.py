@@ -36,6 +36,13 @@ class ObjectModel:
         box_dims: (3,) oriented box extents along dir1, dir3 and the normal.
         top_height: height of the highest point above the table.
         frame: the frame of every array (``world``).
+        extra: perception's notes (``top_refined``, ``top_plane``, a scene's ``spec``).
+        hull_triangles: (F, 3) int64 triangles of that hull, indexing ``hull_vertices``,
+            counter-clockwise seen from outside (perception's own Qhull), or None when not
+            known (older pickles, models built elsewhere): state generation then triangulates
+            the hull itself. It skips its own Qhull only when the triangles are still the
+            closed convex hull of ``hull_vertices`` (:func:`tcf.convex.mesh_from_triangles`), so
+            a model whose vertices were replaced and its triangles not is still correct.
     """
 
     name: str
@@ -51,6 +58,8 @@ class ObjectModel:
     top_height: float
     frame: str = "world"
     extra: dict = field(default_factory=dict)
+    # A class-level default: a model pickled before this field existed unpickles with None.
+    hull_triangles: np.ndarray | None = None
 
     def top_level(self, table: Plane) -> float:
         """Median height (m) of ``top_points`` above ``table``: a low, robust estimate of the top

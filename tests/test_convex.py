@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from tcf.errors import TcfError
-from tcf.convex import InvalidShapeError, build_hull, pad_degenerate, validate_vertices
+from tcf.convex import (InvalidShapeError, build_hull, hull_from_triangles, mesh_from_triangles, pad_degenerate,
+                        validate_vertices)
 
 
 
@@ -47,3 +48,67 @@ def test_flat_set_becomes_a_slab_on_its_plane() -> None:
     mesh = build_hull(pts, 1e-5)
     assert mesh.padded_axes == 1
     np.testing.assert_allclose(np.sort(np.unique(np.round(mesh.vertices[:, 2], 9))), [0.2 - 5e-6, 0.2 + 5e-6])
+
+
+# --- hulls whose triangles are known (perception's own Qhull) ----------------------------------
+
+
+def _box_cloud(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-1.0, 1.0, (400, 3)) * [0.05, 0.03, 0.04]
+
+
+def test_perception_hull_triangles_are_build_hulls_polytope() -> None:
+    from tcf.perception.geometry import convex_hull_3d
+
+    pts = _box_cloud(0)
+    vertices, triangles = convex_hull_3d(pts, triangles=True)
+    assert np.array_equal(vertices, convex_hull_3d(pts))  # the same vertices as without triangles
+    mesh = mesh_from_triangles(vertices, triangles, 1e-5)
+    assert mesh is not None and mesh.padded_axes == 0
+    assert np.array_equal(mesh.vertices, vertices) and np.array_equal(mesh.source, np.arange(len(vertices)))
+    fresh = build_hull(vertices, 1e-5)  # what a checker's convex() triangulates anew
+    assert sorted(map(tuple, fresh.vertices)) == sorted(map(tuple, mesh.vertices))
+    # the same solid: equal volumes and every vertex on or inside the other mesh's facets
+    assert _volume(mesh) == pytest.approx(_volume(fresh), rel=1e-12)
+    flat = np.column_stack([pts[:, :2], np.zeros(len(pts))])  # coplanar: Qhull joggles, no triangles
+    assert convex_hull_3d(flat, triangles=True)[1] is None
+
+
+def _volume(mesh) -> float:
+    a, b, c = (mesh.vertices[mesh.triangles[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->", a, np.cross(b, c))) / 6.0
+
+
+def test_triangles_that_are_not_the_hull_are_refused() -> None:
+    from tcf.perception.geometry import convex_hull_3d
+
+    vertices, triangles = convex_hull_3d(_box_cloud(1), triangles=True)
+    assert mesh_from_triangles(vertices, triangles, 1e-5) is not None
+    rng = np.random.default_rng(2)
+    moved = vertices + rng.normal(scale=0.002, size=vertices.shape)  # vertices replaced, triangles stale
+    assert mesh_from_triangles(moved, triangles, 1e-5) is None
+    assert mesh_from_triangles(vertices, triangles[:, ::-1], 1e-5) is None  # inward
+    assert mesh_from_triangles(vertices, triangles[1:], 1e-5) is None  # a hole
+    holed = triangles.copy()
+    holed[0] = holed[1]  # a triangle twice, another missing: the counts still match
+    assert mesh_from_triangles(vertices, holed, 1e-5) is None
+    assert mesh_from_triangles(vertices, triangles.astype(float), 1e-5) is None
+    assert mesh_from_triangles(vertices[:-1], triangles, 1e-5) is None  # indices past the vertices
+    # a set thinner than min_thickness along one axis must be padded: not taken as is
+    thin = vertices * [1.0, 1.0, 1e-6]
+    assert mesh_from_triangles(thin, triangles, 1e-5) is None
+    assert hull_from_triangles(thin, triangles, 1e-5).padded_axes == 1
+    with pytest.raises(InvalidShapeError, match="NaN"):
+        mesh_from_triangles(np.where(np.arange(len(vertices))[:, None] == 0, np.nan, vertices), triangles, 1e-5)
+
+
+def test_hull_from_triangles_falls_back_to_a_fresh_hull() -> None:
+    from tcf.perception.geometry import convex_hull_3d
+
+    vertices, triangles = convex_hull_3d(_box_cloud(3), triangles=True)
+    rng = np.random.default_rng(4)
+    moved = vertices + rng.normal(scale=0.002, size=vertices.shape)
+    for given in (None, triangles):
+        got, fresh = hull_from_triangles(moved, given, 1e-5), build_hull(moved, 1e-5)
+        assert np.array_equal(got.vertices, fresh.vertices) and np.array_equal(got.triangles, fresh.triangles)

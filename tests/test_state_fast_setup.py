@@ -125,3 +125,74 @@ def test_unique_axes_index_maps_every_row_to_its_axis() -> None:
     assert index.tolist() == [0, 1, 2, 1, 0, 3]
     unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
     assert np.allclose(np.abs(np.einsum("ij,ij->i", axes[index], unit)), 1.0)
+
+
+def without_triangles(objs):
+    """The same models as if perception had not kept its hull's triangles."""
+    return [replace(o, hull_triangles=None) for o in objs]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_perception_triangles_give_the_facts_of_a_fresh_hull(checker, seed) -> None:
+    objs = object_models_from_specs(generate_clutter(5 + seed, seed, ClutterSpec(min_stacks=1), TableSpec()), 0.0,
+                                    40_000.0)
+    assert all(o.hull_triangles is not None for o in objs)  # perception keeps them
+    plain = generate_state(objs, TABLE, checker, StateConfig(fast_setup=False))
+    clear_shape_cache(checker)
+    with_faces = generate_state(objs, TABLE, checker, StateConfig())
+    clear_shape_cache(checker)
+    without = generate_state(without_triangles(objs), TABLE, checker, StateConfig())
+    assert summary(without) == summary(plain)
+    assert same_up_to_solver_bits(summary(with_faces), summary(plain))
+
+
+def same_up_to_solver_bits(got: dict, want: dict) -> bool:
+    """Every decision equal; the clearances d_min (m) equal to 1e-12 m. Perception's Qhull and a
+    fresh one triangulate coplanar facets differently: the same polytope, but the solvers walk
+    another vertex graph and may end in another last bit (seen: 1.6e-19 m)."""
+    rest = {k: v for k, v in got.items() if k != "d_min"} == {k: v for k, v in want.items() if k != "d_min"}
+    return rest and got["d_min"].keys() == want["d_min"].keys() and all(
+        got["d_min"][k] == pytest.approx(want["d_min"][k], abs=1e-12) for k in want["d_min"])
+
+
+def test_perception_triangles_spare_the_qhull(checker, monkeypatch) -> None:
+    import tcf.convex
+
+    objs = object_models_from_specs(generate_clutter(6, 1, ClutterSpec(min_stacks=1), TableSpec()), 0.0, 40_000.0)
+    generate_state(objs, TABLE, checker, StateConfig())  # the gripper's shapes are now cached per checker
+    calls = []
+    qhull = tcf.convex._qhull
+    monkeypatch.setattr(tcf.convex, "_qhull", lambda v: calls.append(len(v)) or qhull(v))
+    clear_shape_cache(checker)
+    generate_state(objs, TABLE, checker, StateConfig())
+    assert calls == []
+    clear_shape_cache(checker)
+    generate_state(without_triangles(objs), TABLE, checker, StateConfig())
+    assert len(calls) == len(objs)  # one per object; the eroded copy reuses its triangles
+    clear_shape_cache(checker)
+    calls.clear()
+    rng = np.random.default_rng(5)
+    stale = [replace(o, hull_vertices=o.hull_vertices + rng.normal(scale=0.001, size=o.hull_vertices.shape))
+             for o in objs]  # vertices moved, their triangles kept: no longer the hull, so not used
+    fast = summary(generate_state(stale, TABLE, checker, StateConfig()))
+    assert len(calls) == len(objs)  # every stale mesh refused, its hull built anew
+    assert fast == summary(generate_state(stale, TABLE, checker, StateConfig(fast_setup=False)))
+
+
+def test_models_pickled_before_the_triangles_existed_still_work(checker) -> None:
+    import pickle
+
+    objs = object_models_from_specs(generate_clutter(5, 3, ClutterSpec(min_stacks=1), TableSpec()), 0.0, 40_000.0)
+    again = pickle.loads(pickle.dumps(objs))
+    assert all(np.array_equal(a.hull_triangles, o.hull_triangles) for a, o in zip(again, objs))
+    old = []
+    for o in pickle.loads(pickle.dumps(objs)):
+        del o.__dict__["hull_triangles"]  # as unpickled from a model written before the field
+        old.append(pickle.loads(pickle.dumps(o)))
+    assert all(o.hull_triangles is None for o in old)
+    assert old[0].to_dict() == objs[0].to_dict()
+    clear_shape_cache(checker)
+    plain = summary(generate_state(objs, TABLE, checker, StateConfig(fast_setup=False)))
+    assert summary(generate_state(old, TABLE, checker, StateConfig())) == plain
+    clear_shape_cache(checker)
+    assert same_up_to_solver_bits(summary(generate_state(again, TABLE, checker, StateConfig())), plain)

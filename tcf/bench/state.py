@@ -76,8 +76,9 @@ class RecordingChecker:
     def __init__(self, inner: Any) -> None:
         self.inner = inner
         self.calls: list[tuple[str, Any, Any, Any, Any]] = []
-        if hasattr(inner, "convex_like"):
-            self.convex_like = inner.convex_like
+        for optional in ("convex_like", "convex_mesh"):  # shape builders the state generator uses when present
+            if hasattr(inner, optional):
+                setattr(self, optional, getattr(inner, optional))
 
     def convex(self, vertices: np.ndarray) -> Any:
         """The inner checker's shape of (N, 3) vertices (m, own frame)."""

@@ -185,18 +185,28 @@ def convex_hull_2d(points2d: np.ndarray) -> np.ndarray:
     return pts[ConvexHull(pts).vertices]  # scipy orders 2D hull vertices counter-clockwise
 
 
-def convex_hull_3d(points: np.ndarray) -> np.ndarray:
+def convex_hull_3d(points: np.ndarray, triangles: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
     """(K, 3) vertices of the 3D convex hull of (N, 3) points, N >= 4.
 
     Flat inputs (all points coplanar) are joggled (Qhull ``QJ``) rather than rejected: the
     vertices are then the input points on the flat hull's border.
+
+    With ``triangles``: the vertices and the hull's (F, 3) int64 triangles indexing them,
+    counter-clockwise seen from outside (:func:`tcf.convex.outward_triangles`), from the same
+    Qhull; None for a joggled input (its triangles are those of the perturbed points).
     """
     from scipy.spatial import ConvexHull, QhullError
 
     try:
-        return points[ConvexHull(points).vertices]
+        hull = ConvexHull(points)
     except QhullError:
-        return points[ConvexHull(points, qhull_options="QJ").vertices]
+        vertices = points[ConvexHull(points, qhull_options="QJ").vertices]
+        return (vertices, None) if triangles else vertices
+    if not triangles:
+        return points[hull.vertices]
+    from tcf.convex import outward_triangles
+
+    return points[hull.vertices], outward_triangles(hull)
 
 
 def largest_patch_hull(

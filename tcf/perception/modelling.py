@@ -168,7 +168,7 @@ def model_object(
     top = pts[top_mask]
     projected = plane.project(pts)
     solid = np.vstack([pts, projected])  # the seen surface plus its shadow on the table
-    hull_vertices = convex_hull_3d(solid)
+    hull_vertices, hull_triangles = convex_hull_3d(solid, triangles=True)  # state generation reuses the triangles
     directions = pushing_directions(top, plane, cfg.directions_from_outline)
     along = solid @ np.stack([directions[0], directions[2], normal]).T
     box_dims = along.max(axis=0) - along.min(axis=0)
@@ -190,6 +190,7 @@ def model_object(
             "top_refined": top_plane is not None,
             "top_plane": None if top_plane is None else [float(c) for c in top_plane],
         },
+        hull_triangles=hull_triangles,
     )
 
 

@@ -285,10 +285,12 @@ def object_shapes(
     """Each object's hull vertices (world, m), shape origin (its mean vertex, world, m), backend
     shape (vertices relative to the origin) and eroded shape (:func:`eroded_sides` by ``tol``).
 
-    ``fast``: one Qhull per object (the eroded copy reuses its triangles through the checker's
-    ``convex_like`` when it has one), and the shapes of a hull seen before -- the same vertices,
-    directions and ``tol``, bit for bit -- are taken from a per-checker cache of the last
-    ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
+    ``fast``: no Qhull for an object whose model carries its hull's triangles
+    (``ObjectModel.hull_triangles``, perception's own Qhull) and a checker with
+    ``convex_mesh``, else one Qhull per object; the eroded copy reuses the triangles through the
+    checker's ``convex_like`` when it has one; and the shapes of a hull seen before -- the same
+    vertices, directions and ``tol``, bit for bit -- are taken from a per-checker cache of the
+    last ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
     """
     verts = [np.asarray(o.hull_vertices, float) for o in objects]
     origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
@@ -302,12 +304,14 @@ def object_shapes(
     except TypeError:  # a checker that cannot be weakly referenced: no cache
         cache = OrderedDict()
     like = getattr(checker, "convex_like", None)  # optional: the coal and fcl plugins have it
+    with_mesh = getattr(checker, "convex_mesh", None)  # optional too
     shapes, slides = [], []
     for v, o, c in zip(verts, objects, origins):
         key = (v.shape, v.tobytes(), np.asarray(o.directions, float)[[0, 2]].tobytes(), float(tol))
         hit = cache.get(key)
         if hit is None:
-            shape = checker.convex(v - c)
+            tris = getattr(o, "hull_triangles", None)  # duck-typed models may not have the field
+            shape = checker.convex(v - c) if tris is None or with_mesh is None else with_mesh(v - c, tris)
             slide = shape
             if tol > 0:
                 eroded = eroded_sides(v, o, tol) - c

@@ -40,7 +40,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_coal.config import CoalConfig
-from tcf.convex import InvalidShapeError, build_hull, hull_like
+from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like
 
 # coal reports an EPA failure as -DBL_MAX; anything below this is such a failure.
 _EPA_FAILED = -1e300
@@ -112,6 +112,17 @@ class CoalChecker:
         (see :mod:`tcf.convex`); non-finite or mis-shaped input raises InvalidShapeError.
         """
         mesh = build_hull(vertices, self.cfg.min_thickness)
+        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex_mesh(self, vertices: np.ndarray, triangles: np.ndarray | None) -> CoalShape:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame) whose (F, 3) outward ``triangles``
+        are already known (perception's own Qhull, ``ObjectModel.hull_triangles``).
+
+        The same polytope as :meth:`convex` without its Qhull when the triangles are the closed
+        convex hull of all the vertices (:func:`tcf.convex.mesh_from_triangles`); otherwise, or
+        for None, the hull is built anew by :meth:`convex`.
+        """
+        mesh = hull_from_triangles(vertices, triangles, self.cfg.min_thickness)
         return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
 
     def convex_like(self, shape: CoalShape, vertices: np.ndarray) -> CoalShape:

@@ -55,10 +55,8 @@ def fast_pose(rotation: np.ndarray, translation: np.ndarray, frame: str = "world
     ``translation`` a float (3,) vector. State generation makes a few hundred poses per call.
     """
     pose = object.__new__(Pose)
-    object.__setattr__(pose, "rotation", rotation)
-    object.__setattr__(pose, "translation", translation)
-    object.__setattr__(pose, "frame", frame)
-    object.__setattr__(pose, "child", child)
+    # one dict update instead of four frozen-dataclass setattrs (Pose has no __slots__)
+    pose.__dict__.update(rotation=rotation, translation=translation, frame=frame, child=child)
     return pose
 
 
@@ -91,15 +89,17 @@ def approach_axis(obj: ObjectModel, normal: np.ndarray, cfg: StateConfig) -> np.
     return -third
 
 
-def grasp_pose(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float = 0.0) -> Pose:
+def grasp_pose(obj: ObjectModel, table: Plane, cfg: StateConfig, support: float = 0.0,
+               approach: np.ndarray | None = None) -> Pose:
     """The grasp pose (tool in ``world``) of ``obj`` where it is.
 
     ``support`` is the height (m, above the table) of the surface ``obj`` stands on: the
     table (0) or the top of the object it is on. With ``cfg.tip_clearance`` > 0, the closing
-    depth shrinks so the fingertips stay that far above it.
+    depth shrinks so the fingertips stay that far above it. ``approach``: the object's
+    :func:`approach_axis` (unit, world) when the caller has it already.
     """
     g = cfg.gripper
-    z = approach_axis(obj, table.normal, cfg)
+    z = approach_axis(obj, table.normal, cfg) if approach is None else approach
     d1 = np.asarray(obj.directions[0], float)
     x = d1 - (d1 @ z) * z  # principal axis, orthogonal to the approach
     if np.linalg.norm(x) < 1e-6:  # principal axis along the approach: any orthogonal axis
@@ -191,16 +191,19 @@ def all_push_geometries(
         base_h = max(base_h, support + cfg.tip_clearance + g.finger_height)
     closing_h = base_h - g.finger_height + g.closing_point_to_tip
     ground = centroid - (centroid @ n + table.offset) * n
+    points = ground + closing_h * n - (rears + cfg.pushing_distance)[:, None] * dirs  # (4, 3) closing points
+    # push_rotation for all four at once: columns (-d, n x d, -n) wide, (n x d, d, -n) thin
+    thin = widths < cfg.thin_object_width
+    rots = np.empty((4, 3, 3))
+    rots[:, :, 0] = np.where(thin[:, None], sides, -dirs)
+    rots[:, :, 1] = np.where(thin[:, None], dirs, sides)
+    rots[:, :, 2] = -n
     out = {}
     for k, name in enumerate(DIRECTIONS):
-        d = dirs[k]
-        thin = bool(widths[k] < cfg.thin_object_width)
-        rot = push_rotation(d, n, thin)
-        point = ground + closing_h * n - (rears[k] + cfg.pushing_distance) * d
-        front = gripper.front_thin if thin else gripper.front_wide
-        out[name] = PushGeometry(
-            name, d, thin, float(widths[k]), _tool_pose(rot, point, obj.frame), float(rears[k]), front
-        )
+        is_thin = bool(thin[k])
+        front = gripper.front_thin if is_thin else gripper.front_wide
+        out[name] = PushGeometry(name, dirs[k], is_thin, float(widths[k]), _tool_pose(rots[k], points[k], obj.frame),
+                                 float(rears[k]), front)
     return out
 
 

@@ -26,6 +26,7 @@ every predicate is computed for every object.
 
 from __future__ import annotations
 
+import bisect
 import math
 import weakref
 from collections import OrderedDict
@@ -42,7 +43,7 @@ from tcf.pose import Pose
 from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
-from tcf.state.poses import PushGeometry, all_push_geometries, fast_pose, grasp_pose
+from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
 
 Fact = tuple[str, ...]
 _EYE = np.eye(3)
@@ -51,6 +52,9 @@ _TIE = 1e-9  # slack (m) on broad-phase intervals: never cull a pair the narrow 
 # not below it: scenes built on a grid put faces exactly 2 or 5 cm apart, and coal and fcl
 # disagree in the last bits there (0.04999999999999998 vs 0.05).
 DIST_TOL = 1e-7
+# Gaps below this count as contact for every backend's collide (coal: ~gjk_tolerance, 1e-8 m; fcl: below
+# 1e-7 m): a broad-phase bound must exceed it before a collide query can be skipped as surely False.
+_CONTACT_SLACK = 1e-6
 
 
 # --- on (Eq. 4.4.1) ---------------------------------------------------------------------------
@@ -146,9 +150,8 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         u, v = cols[i]
         box = (u > lo[j, 0] + m) & (u < hi[j, 0] - m) & (v > lo[j, 1] + m) & (v < hi[j, 1] - m)
         qu, qv = u[box], v[box]
-        inside = np.ones(len(qu), dtype=bool)
-        for a, b, c in eq:  # one half-plane per hull edge: a u + b v + c <= -margin inside
-            inside &= a * qu + b * qv + c <= -m
+        # one half-plane per hull edge, all edges at once ((points, edges)): a u + b v + c <= -margin inside
+        inside = (qu[:, None] * eq[:, 0] + qv[:, None] * eq[:, 1] + eq[:, 2] <= -m).all(axis=1)
         counts[i, j] = int(np.count_nonzero(inside))
     areas = counts / density[:, None]
     th = cfg.on_threshold_area
@@ -221,6 +224,7 @@ class Workspace:
     open_shapes: list[Any] = field(default_factory=list)
     closed_shapes: list[Any] = field(default_factory=list)
     grasps: list[Pose] = field(default_factory=list)
+    approaches: list[np.ndarray] = field(default_factory=list)  # each object's grasp approach axis (unit, world)
     clearances: list[float] = field(default_factory=list)  # per open gripper piece: its grasp clearance (m)
     pushes: dict[tuple[int, str], PushGeometry] = field(default_factory=dict)
     queries: dict[str, int] = field(default_factory=lambda: {"block_grasp": 0, "block_push": 0})
@@ -341,7 +345,8 @@ def build_workspace(
     ws.clearances = piece_clearances(gripper, cfg)
     for i, obj in enumerate(objects):
         support = ws.support_height(i)
-        ws.grasps.append(grasp_pose(obj, table, cfg, support))
+        ws.approaches.append(approach_axis(obj, table.normal, cfg))  # a PCA of the top: once per object
+        ws.grasps.append(grasp_pose(obj, table, cfg, support, ws.approaches[i]))
         for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
             ws.pushes[(i, d)] = geom
     if cfg.fast_setup:
@@ -415,7 +420,7 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
             continue
         floor = max(float(ws.objects[b].top_height) for b in blockers) + cfg.grasp_clearance
         support = max(ws.support_height(a), floor - cfg.tip_clearance)
-        pose = grasp_pose(obj, ws.table, cfg, support)
+        pose = grasp_pose(obj, ws.table, cfg, support, ws.approaches[a] if ws.approaches else None)
         tip = pose.translation + cfg.gripper.closing_point_to_tip * pose.rotation[:, 2]
         hold = obj.top_level(ws.table) - float(ws.table.signed_distance(tip[None])[0])
         if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose, bounded=True):
@@ -634,11 +639,24 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
 
 
 def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[np.ndarray]) -> None:
-    """:func:`_group` of entries given as index and value columns (in index order)."""
-    cols = [i.tolist() for i in index] + [v.tolist() for v in values]
-    for row in zip(*cols):
-        key = row[0] if key_dims == 1 else row[:key_dims]
-        out.setdefault(key, []).append(row[key_dims:])
+    """:func:`_group` of entries given as index and value columns (in index order).
+
+    The rows come sorted by key, so each key's rows are one slice: one list per key, not one
+    dict lookup per row (a few thousand rows at 8 objects).
+    """
+    if not len(index[0]):
+        return
+    keys = index[:key_dims]
+    change = np.zeros(len(keys[0]), dtype=bool)
+    change[0] = True
+    for k in keys:
+        change[1:] |= k[1:] != k[:-1]
+    starts = np.flatnonzero(change).tolist() + [len(change)]
+    rest = [c.tolist() for c in index[key_dims:]] + [v.tolist() for v in values]
+    heads = [k[starts[:-1]].tolist() for k in keys]
+    for g, (lo, hi) in enumerate(zip(starts[:-1], starts[1:])):
+        key = heads[0][g] if key_dims == 1 else tuple(h[g] for h in heads)
+        out.setdefault(key, []).extend(zip(*(c[lo:hi] for c in rest)))
 
 
 def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:
@@ -805,6 +823,10 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     The gripper is tested every ``state.push_approach_step`` (m) over the gap it closes before
     touching ``a`` (``pushing_distance`` minus the fingers' front extent), against the objects
     near its pushing pose (the pushing-pose candidates); ``a``'s supports are skipped.
+
+    With ``cfg.fast_setup`` a candidate is tested only from the first offset that reaches its
+    broad-phase bound: a translation by ``o`` (m) brings two shapes at most ``o`` closer, so
+    a piece farther than ``o`` (less the solvers' contact tolerance) cannot touch B there.
     """
     step = ws.cfg.push_approach_step
     gap = ws.cfg.pushing_distance - geom.front_extent
@@ -812,16 +834,18 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     if step <= 0 or gap <= 0 or not cands:
         return [], 0
     pp = geom.pushing_pose
-    offsets = np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])
+    offsets = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
     poses = [fast_pose(pp.rotation, pp.translation + o * geom.vector) for o in offsets]
     collide = ws.checker.collide
     skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
     queries = 0
-    for b, p, _ in cands:
+    fast = ws.cfg.fast_setup
+    for b, p, bound in cands:
         if b in skip or b in shoved:
             continue
-        for pose in poses:
+        first = bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0
+        for pose in poses[first:]:
             queries += 1
             if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
                 shoved.append(b)

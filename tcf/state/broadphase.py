@@ -50,10 +50,36 @@ def project_sets(vertex_sets: list[np.ndarray], axes: np.ndarray) -> tuple[np.nd
     return np.minimum.reduceat(proj, starts, axis=0), np.maximum.reduceat(proj, starts, axis=0)
 
 
+# Elementwise work on arrays above this many elements runs in slices of leading rows: every
+# temporary of a large array is fresh memory the kernel must fault in (measured: a (616, 73)
+# sweep, 16 objects' open-gripper candidates, took 1.6 ms whole and ~0.4 ms in slices).
+CHUNK = 8192
+
+
+def _in_row_slices(fn, arrays: tuple, *scalars: float) -> tuple[np.ndarray, ...]:
+    """``fn(*arrays, *scalars)`` (elementwise over broadcast leading dims, reduced over the last)
+    computed on slices of the leading axis when the broadcast is large; the same values."""
+    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
+    size = int(np.prod(shape))
+    if size <= CHUNK or len(shape) < 2 or shape[0] < 2:
+        return fn(*arrays, *scalars)
+    step = max(1, CHUNK * shape[0] // size)
+    nd, n = len(shape), shape[0]
+    parts = []
+    for start in range(0, n, step):
+        rows = slice(start, start + step)
+        parts.append(fn(*(a[rows] if np.ndim(a) == nd and np.shape(a)[0] == n else a for a in arrays), *scalars))
+    return tuple(np.concatenate(p) for p in zip(*parts))
+
+
 def separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> np.ndarray:
     """Lower bound (m) of the distance between sets with projections ``a`` and ``b`` (broadcast over
     leading dims, axes last); <= 0 when no axis separates them."""
-    return np.max(np.maximum(blo - ahi, alo - bhi), axis=-1)
+    return _in_row_slices(_separation, (alo, ahi, blo, bhi))[0]
+
+
+def _separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> tuple[np.ndarray]:
+    return (np.max(np.maximum(blo - ahi, alo - bhi), axis=-1),)
 
 
 def sweep_interval(
@@ -64,14 +90,22 @@ def sweep_interval(
     ``margin`` of the fixed set ``b``. Broadcasts over leading dims (axes last); empty when
     ``t_lo > t_hi``.
     """
+    return _in_row_slices(_sweep_interval, (mlo, mhi, s, blo, bhi), margin)
+
+
+def _sweep_interval(
+    mlo: np.ndarray, mhi: np.ndarray, s: np.ndarray, blo: np.ndarray, bhi: np.ndarray, margin: float
+) -> tuple[np.ndarray, np.ndarray]:
     upper_gap = bhi + margin - mlo  # need  t * s <= upper_gap
     lower_gap = blo - margin - mhi  # need  t * s >= lower_gap
     moving = np.abs(s) > _PARALLEL
     safe = np.where(moving, s, 1.0)
     a, b = upper_gap / safe, lower_gap / safe
-    pos = s > 0.0
-    t_hi_ax = np.where(moving, np.where(pos, a, b), np.inf)
-    t_lo_ax = np.where(moving, np.where(pos, b, a), -np.inf)
+    # upper_gap >= lower_gap (also in floating point: every rounding here is monotone), so the
+    # axis's interval is [b, a] for s > 0 and [a, b] for s < 0: its ends are min and max. Not a
+    # select on the sign of s: np.where on a mask that random costs ~15x an add.
+    t_hi_ax = np.where(moving, np.maximum(a, b), np.inf)
+    t_lo_ax = np.where(moving, np.minimum(a, b), -np.inf)
     # An axis the translation does not see either always overlaps or never does.
     static_ok = (upper_gap >= 0.0) & (lower_gap <= 0.0)
     never = ~moving & ~static_ok

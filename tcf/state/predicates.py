@@ -40,7 +40,7 @@ from tcf.objects import DIRECTIONS, ObjectModel
 from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
 from tcf.pose import Pose
-from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes_index
+from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
 from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
@@ -451,7 +451,7 @@ def _grasp_blockers_now(ws: Workspace) -> list[list[int]]:
     b_sel = n_idx[None, :, None]
     pre = separation(g_lo, g_hi, ws.olo[b_sel, sel][:, :, None], ws.ohi[b_sel, sel][:, :, None])  # (A, B, p)
     a_, b_, p_ = np.nonzero((pre <= clear) & not_support[:, :, None])
-    near = separation(glo[a_, p_], ghi[a_, p_], ws.olo[b_], ws.ohi[b_]) <= clear[p_]
+    near = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (ws.olo, (b_,)), (ws.ohi, (b_,))])[0] <= clear[p_]
     distance = ws.checker.distance
     found: list[list[int]] = [[] for _ in range(n_obj)]
     queries = 0
@@ -606,14 +606,14 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     # open gripper at the grasp pose vs objects, as (A, B, p)
     pre = separation(g_lo, g_hi, ob_lo[:, :, None], ob_hi[:, :, None])
     a_, b_, p_ = np.nonzero((pre <= grip_margin + _TIE) & not_support[:, :, None])
-    sep = separation(glo[a_, p_], ghi[a_, p_], olo[b_], ohi[b_])
+    sep = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]
     keep = sep <= grip_margin + _TIE
     _group_rows(ws.grasp_cands, 1, [a_[keep], b_[keep], p_[keep]], [sep[keep]])
     # moved object vs objects, as (A, d, B)
     first = max(t_first, c.push_step)
     mlo, mhi = sweep_interval(oa_lo[:, None], oa_hi[:, None], s_sel, ob_lo[:, None], ob_hi[:, None], _TIE)
     a_, d_, b_ = np.nonzero((mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :])
-    mlo, mhi = sweep_interval(olo[a_], ohi[a_], s[a_, d_], olo[b_], ohi[b_], _TIE)
+    mlo, mhi = _gathered(sweep_interval, [(olo, (a_,)), (ohi, (a_,)), (s, (a_, d_)), (olo, (b_,)), (ohi, (b_,))], _TIE)
     keep = (mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi)
     _group_rows(ws.move_cands, 2, [a_[keep], d_[keep], b_[keep]], [mlo[keep], mhi[keep]])
     # moved open gripper vs objects, as (A, d, B, p)
@@ -622,7 +622,8 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
                               ob_hi[:, None, :, None], margin)
     a_, d_, b_, p_ = np.nonzero((thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
                                 & not_support[:, None, :, None])
-    tlo, thi = sweep_interval(glo[a_, p_], ghi[a_, p_], s[a_, d_], olo[b_], ohi[b_], margin)
+    tlo, thi = _gathered(sweep_interval, [(glo, (a_, p_)), (ghi, (a_, p_)), (s, (a_, d_)), (olo, (b_,)), (ohi, (b_,))],
+                         margin)
     keep = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
     _group_rows(ws.grip_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [tlo[keep], thi[keep]])
     # closed gripper at each pushing pose vs objects, as (A, d, B, p)
@@ -633,9 +634,26 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
                p_idx[None, None, None, :, None], sel_c]
     pre = separation(c_lo, c_hi, ob_lo[:, None, :, None], ob_hi[:, None, :, None])
     a_, d_, b_, p_ = np.nonzero((pre < c.cost_n + _TIE) & other[:, None, :, None])
-    sep = separation(clo[a_, d_, p_], chi[a_, d_, p_], olo[b_], ohi[b_])
+    sep = _gathered(separation, [(clo, (a_, d_, p_)), (chi, (a_, d_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]
     keep = sep < c.cost_n + _TIE
     _group_rows(ws.pp_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [sep[keep]])
+
+
+
+
+def _gathered(fn: Any, sources: list[tuple[np.ndarray, tuple[np.ndarray, ...]]], *scalars: float) -> tuple[np.ndarray, ...]:
+    """``fn(*(array[index] for array, index in sources), *scalars)`` for (R,) candidate rows, made
+    about ``broadphase.CHUNK`` elements at a time: the (R, K) gathers are then never whole arrays
+    (fresh memory is the cost of large temporaries here). ``fn`` is elementwise over rows; the
+    same values."""
+    rows = len(sources[0][1][0])
+    step = max(1, CHUNK // max(sources[0][0].shape[-1], 1))
+    parts = []
+    for start in range(0, max(rows, 1), step):
+        sl = slice(start, start + step)
+        out = fn(*(array[tuple(i[sl] for i in index)] for array, index in sources), *scalars)
+        parts.append(out if isinstance(out, tuple) else (out,))
+    return tuple(np.concatenate(p) for p in zip(*parts))
 
 
 def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[np.ndarray]) -> None:
@@ -835,7 +853,7 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
         return [], 0
     pp = geom.pushing_pose
     offsets = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
-    poses = [fast_pose(pp.rotation, pp.translation + o * geom.vector) for o in offsets]
+    poses: list[Pose | None] = [None] * len(offsets)  # made when first needed
     collide = ws.checker.collide
     skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
@@ -844,8 +862,10 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     for b, p, bound in cands:
         if b in skip or b in shoved:
             continue
-        first = bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0
-        for pose in poses[first:]:
+        for i in range(bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0, len(offsets)):
+            pose = poses[i]
+            if pose is None:
+                pose = poses[i] = fast_pose(pp.rotation, pp.translation + offsets[i] * geom.vector)
             queries += 1
             if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
                 shoved.append(b)

@@ -542,10 +542,10 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     corners = len(ws.gripper.open[0].vertices)
     if fast:
         # the same reduction as project_sets, per piece (every piece has `corners` vertices)
-        gproj = open_w.reshape(n_obj * n_p, corners, 3) @ axes_arr.T
-        cproj = closed_w.reshape(n_obj * 4 * n_p, corners, 3) @ axes_arr.T
-        glo, ghi = gproj.min(axis=1).reshape(n_obj, n_p, k), gproj.max(axis=1).reshape(n_obj, n_p, k)
-        clo, chi = cproj.min(axis=1).reshape(n_obj, 4, n_p, k), cproj.max(axis=1).reshape(n_obj, 4, n_p, k)
+        glo, ghi = _piece_intervals(open_w.reshape(n_obj * n_p, corners, 3), axes_arr)
+        clo, chi = _piece_intervals(closed_w.reshape(n_obj * 4 * n_p, corners, 3), axes_arr)
+        glo, ghi = glo.reshape(n_obj, n_p, k), ghi.reshape(n_obj, n_p, k)
+        clo, chi = clo.reshape(n_obj, 4, n_p, k), chi.reshape(n_obj, 4, n_p, k)
     else:
         open_v = list(open_w.reshape(n_obj * n_p, corners, 3))
         closed_v = list(closed_w.reshape(n_obj * 4 * n_p, corners, 3))
@@ -639,6 +639,18 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     _group_rows(ws.pp_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [sep[keep]])
 
 
+
+
+def _piece_intervals(pieces: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(M, K) min and max projections (m) of M placed pieces' corners ((M, C, 3), world) on the
+    (K, 3) axes, a slice of pieces at a time (the (M, C, K) products are never one large array)."""
+    step = max(1, CHUNK // max(pieces.shape[1] * len(axes), 1))
+    lo, hi = [], []
+    for start in range(0, len(pieces), step):
+        proj = pieces[start:start + step] @ axes.T
+        lo.append(proj.min(axis=1))
+        hi.append(proj.max(axis=1))
+    return np.concatenate(lo), np.concatenate(hi)
 
 
 def _gathered(fn: Any, sources: list[tuple[np.ndarray, tuple[np.ndarray, ...]]], *scalars: float) -> tuple[np.ndarray, ...]:

@@ -4,7 +4,8 @@ For each scene size and seed a clutter scene is captured with the configured sen
 perceived with the configured segmenter once (not timed). Then, per collision backend:
 
 * ``repetitions`` cold state generations (the per-checker shape cache emptied before each, so
-  every hull is built: what a fresh perception costs) give the median time of each family
+  every object's shapes are built, from the hull triangles perception keeps on the model: what
+  a fresh capture costs) give the median time of each family
   (``setup``, ``on``, ``block_grasp``, ``block_push``) and of the whole generation;
 * as many warm ones (the objects' shapes already cached: a hull seen before, bit for bit);
 * one generation through a recording proxy lists every narrow-phase query it made; replaying

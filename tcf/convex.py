@@ -114,6 +114,15 @@ def _qhull(v: np.ndarray) -> ConvexHull:
             ) from None
 
 
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of two (F, 3) arrays (np.cross costs ~5x more on arrays this small)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
 def outward_triangles(hull: ConvexHull) -> np.ndarray:
     """(F, 3) int64 triangles of a 3D scipy ``hull``, indexing ``hull.vertices`` (row k of the
     result's vertices is input point ``hull.vertices[k]``), counter-clockwise seen from outside.
@@ -123,14 +132,16 @@ def outward_triangles(hull: ConvexHull) -> np.ndarray:
     also orients the zero-area triangles Qhull's triangulation (``Qt``) can emit.
     """
     keep = hull.vertices
-    remap = np.empty(len(hull.points), dtype=np.int64)
+    simplices = hull.simplices
+    points = hull.points
+    remap = np.empty(len(points), dtype=np.int64)
     remap[keep] = np.arange(len(keep))
-    tris = remap[hull.simplices]
-    pts = hull.points[keep]
-    a, b, c = pts[tris[:, 0]], pts[tris[:, 1]], pts[tris[:, 2]]
-    inward = np.einsum("ij,ij->i", np.cross(b - a, c - a), hull.equations[:, :3]) < 0.0
+    tris = remap[simplices]
+    a = points[simplices[:, 0]]
+    inward = np.einsum("ij,ij->i", _cross_rows(points[simplices[:, 1]] - a, points[simplices[:, 2]] - a),
+                       hull.equations[:, :3]) < 0.0
     tris[inward] = tris[inward][:, ::-1]
-    return np.ascontiguousarray(tris)
+    return tris
 
 
 def build_hull(vertices: object, min_thickness: float) -> HullMesh:
@@ -143,15 +154,6 @@ def build_hull(vertices: object, min_thickness: float) -> HullMesh:
     keep = hull.vertices
     return HullMesh(np.ascontiguousarray(v[keep]), outward_triangles(hull), padded,
                     None if padded else np.asarray(keep, dtype=np.int64))
-
-
-def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of two (F, 3) arrays (np.cross costs ~5x more on arrays this small)."""
-    out = np.empty_like(a)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 def mesh_from_triangles(vertices: object, triangles: object, min_thickness: float, tol: float = 1e-9) -> HullMesh | None:

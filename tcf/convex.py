@@ -156,22 +156,27 @@ def build_hull(vertices: object, min_thickness: float) -> HullMesh:
                     None if padded else np.asarray(keep, dtype=np.int64))
 
 
-def mesh_from_triangles(vertices: object, triangles: object, min_thickness: float, tol: float = 1e-9) -> HullMesh | None:
+def mesh_from_triangles(
+    vertices: object, triangles: object, min_thickness: float, tol: float = 1e-9
+) -> HullMesh | None:
     """``vertices`` ((K, 3), m, own frame) with known hull ``triangles`` ((F, 3) indices) as a
     :class:`HullMesh` without a Qhull, or None when they are not exactly a hull mesh.
 
     Accepted only when the triangles are the closed convex hull of all the vertices: every
     vertex is used, every directed edge appears once and its reverse once (a closed, consistently
     oriented surface), F = 2K - 4 (a sphere), no vertex lies more than ``tol`` (m) outside any
-    triangle's plane (convex, outward), and :func:`pad_degenerate` would pad no axis. That is what :func:`build_hull` would return for these
-    vertices up to the triangulation of coplanar facets; triangles that no longer fit their
-    vertices (a model whose vertices were moved, a stale mesh) give None, and the caller builds
-    the hull anew. Non-finite or mis-shaped vertices raise :class:`InvalidShapeError`.
+    triangle's plane (convex, outward), and :func:`pad_degenerate` would pad no axis. That is
+    what :func:`build_hull` would return for these vertices up to the triangulation of coplanar
+    facets. Triangles that no longer fit their vertices (a model whose vertices were moved, a
+    stale mesh) give None, and the caller builds the hull anew. Non-finite or mis-shaped
+    vertices raise :class:`InvalidShapeError`.
     """
     v = validate_vertices(vertices)
     tris = np.asarray(triangles)
     k = len(v)
-    if tris.ndim != 2 or tris.shape[1] != 3 or len(tris) != 2 * k - 4 or not np.issubdtype(tris.dtype, np.integer):
+    if k < 4 or tris.ndim != 2 or tris.shape[1] != 3 or len(tris) != 2 * k - 4:
+        return None
+    if not np.issubdtype(tris.dtype, np.integer):
         return None
     tris = np.ascontiguousarray(tris, dtype=np.int64)
     if tris.min() < 0 or tris.max() >= k or not np.bincount(tris.ravel(), minlength=k).all():

@@ -95,6 +95,8 @@ def test_triangles_that_are_not_the_hull_are_refused() -> None:
     assert mesh_from_triangles(vertices, holed, 1e-5) is None
     assert mesh_from_triangles(vertices, triangles.astype(float), 1e-5) is None
     assert mesh_from_triangles(vertices[:-1], triangles, 1e-5) is None  # indices past the vertices
+    assert mesh_from_triangles(vertices[:2], np.zeros((0, 3), dtype=np.int64), 1e-5) is None  # no solid
+    assert hull_from_triangles(vertices[:2], np.zeros((0, 3), dtype=np.int64), 1e-5).padded_axes == 2
     # a set thinner than min_thickness along one axis must be padded: not taken as is
     thin = vertices * [1.0, 1.0, 1e-6]
     assert mesh_from_triangles(thin, triangles, 1e-5) is None

@@ -653,7 +653,9 @@ def _piece_intervals(pieces: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, 
     return np.concatenate(lo), np.concatenate(hi)
 
 
-def _gathered(fn: Any, sources: list[tuple[np.ndarray, tuple[np.ndarray, ...]]], *scalars: float) -> tuple[np.ndarray, ...]:
+def _gathered(
+    fn: Any, sources: list[tuple[np.ndarray, tuple[np.ndarray, ...]]], *scalars: float
+) -> tuple[np.ndarray, ...]:
     """``fn(*(array[index] for array, index in sources), *scalars)`` for (R,) candidate rows, made
     about ``broadphase.CHUNK`` elements at a time: the (R, K) gathers are then never whole arrays
     (fresh memory is the cost of large temporaries here). ``fn`` is elementwise over rows; the

@@ -26,6 +26,7 @@ every predicate is computed for every object.
 
 from __future__ import annotations
 
+import bisect
 import math
 import weakref
 from collections import OrderedDict
@@ -39,10 +40,10 @@ from tcf.objects import DIRECTIONS, ObjectModel
 from tcf.perception.geometry import plane_basis
 from tcf.plane import Plane
 from tcf.pose import Pose
-from tcf.state.broadphase import project_sets, separation, sweep_interval, unique_axes_index
+from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
-from tcf.state.poses import PushGeometry, all_push_geometries, fast_pose, grasp_pose
+from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
 
 Fact = tuple[str, ...]
 _EYE = np.eye(3)
@@ -146,9 +147,8 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         u, v = cols[i]
         box = (u > lo[j, 0] + m) & (u < hi[j, 0] - m) & (v > lo[j, 1] + m) & (v < hi[j, 1] - m)
         qu, qv = u[box], v[box]
-        inside = np.ones(len(qu), dtype=bool)
-        for a, b, c in eq:  # one half-plane per hull edge: a u + b v + c <= -margin inside
-            inside &= a * qu + b * qv + c <= -m
+        # one half-plane per hull edge, all edges at once ((points, edges)): a u + b v + c <= -margin inside
+        inside = (qu[:, None] * eq[:, 0] + qv[:, None] * eq[:, 1] + eq[:, 2] <= -m).all(axis=1)
         counts[i, j] = int(np.count_nonzero(inside))
     areas = counts / density[:, None]
     th = cfg.on_threshold_area
@@ -221,6 +221,7 @@ class Workspace:
     open_shapes: list[Any] = field(default_factory=list)
     closed_shapes: list[Any] = field(default_factory=list)
     grasps: list[Pose] = field(default_factory=list)
+    approaches: list[np.ndarray] = field(default_factory=list)  # each object's grasp approach axis (unit, world)
     clearances: list[float] = field(default_factory=list)  # per open gripper piece: its grasp clearance (m)
     pushes: dict[tuple[int, str], PushGeometry] = field(default_factory=dict)
     queries: dict[str, int] = field(default_factory=lambda: {"block_grasp": 0, "block_push": 0})
@@ -285,10 +286,12 @@ def object_shapes(
     """Each object's hull vertices (world, m), shape origin (its mean vertex, world, m), backend
     shape (vertices relative to the origin) and eroded shape (:func:`eroded_sides` by ``tol``).
 
-    ``fast``: one Qhull per object (the eroded copy reuses its triangles through the checker's
-    ``convex_like`` when it has one), and the shapes of a hull seen before -- the same vertices,
-    directions and ``tol``, bit for bit -- are taken from a per-checker cache of the last
-    ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
+    ``fast``: no Qhull for an object whose model carries its hull's triangles
+    (``ObjectModel.hull_triangles``, perception's own Qhull) and a checker with
+    ``convex_mesh``, else one Qhull per object; the eroded copy reuses the triangles through the
+    checker's ``convex_like`` when it has one; and the shapes of a hull seen before -- the same
+    vertices, directions and ``tol``, bit for bit -- are taken from a per-checker cache of the
+    last ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
     """
     verts = [np.asarray(o.hull_vertices, float) for o in objects]
     origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
@@ -302,12 +305,14 @@ def object_shapes(
     except TypeError:  # a checker that cannot be weakly referenced: no cache
         cache = OrderedDict()
     like = getattr(checker, "convex_like", None)  # optional: the coal and fcl plugins have it
+    with_mesh = getattr(checker, "convex_mesh", None)  # optional too
     shapes, slides = [], []
     for v, o, c in zip(verts, objects, origins):
         key = (v.shape, v.tobytes(), np.asarray(o.directions, float)[[0, 2]].tobytes(), float(tol))
         hit = cache.get(key)
         if hit is None:
-            shape = checker.convex(v - c)
+            tris = getattr(o, "hull_triangles", None)  # duck-typed models may not have the field
+            shape = checker.convex(v - c) if tris is None or with_mesh is None else with_mesh(v - c, tris)
             slide = shape
             if tol > 0:
                 eroded = eroded_sides(v, o, tol) - c
@@ -337,7 +342,8 @@ def build_workspace(
     ws.clearances = piece_clearances(gripper, cfg)
     for i, obj in enumerate(objects):
         support = ws.support_height(i)
-        ws.grasps.append(grasp_pose(obj, table, cfg, support))
+        ws.approaches.append(approach_axis(obj, table.normal, cfg))  # a PCA of the top: once per object
+        ws.grasps.append(grasp_pose(obj, table, cfg, support, ws.approaches[i]))
         for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
             ws.pushes[(i, d)] = geom
     if cfg.fast_setup:
@@ -411,7 +417,7 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
             continue
         floor = max(float(ws.objects[b].top_height) for b in blockers) + cfg.grasp_clearance
         support = max(ws.support_height(a), floor - cfg.tip_clearance)
-        pose = grasp_pose(obj, ws.table, cfg, support)
+        pose = grasp_pose(obj, ws.table, cfg, support, ws.approaches[a] if ws.approaches else None)
         tip = pose.translation + cfg.gripper.closing_point_to_tip * pose.rotation[:, 2]
         hold = obj.top_level(ws.table) - float(ws.table.signed_distance(tip[None])[0])
         if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose, bounded=True):
@@ -442,7 +448,7 @@ def _grasp_blockers_now(ws: Workspace) -> list[list[int]]:
     b_sel = n_idx[None, :, None]
     pre = separation(g_lo, g_hi, ws.olo[b_sel, sel][:, :, None], ws.ohi[b_sel, sel][:, :, None])  # (A, B, p)
     a_, b_, p_ = np.nonzero((pre <= clear) & not_support[:, :, None])
-    near = separation(glo[a_, p_], ghi[a_, p_], ws.olo[b_], ws.ohi[b_]) <= clear[p_]
+    near = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (ws.olo, (b_,)), (ws.ohi, (b_,))])[0] <= clear[p_]
     distance = ws.checker.distance
     found: list[list[int]] = [[] for _ in range(n_obj)]
     queries = 0
@@ -533,10 +539,10 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     corners = len(ws.gripper.open[0].vertices)
     if fast:
         # the same reduction as project_sets, per piece (every piece has `corners` vertices)
-        gproj = open_w.reshape(n_obj * n_p, corners, 3) @ axes_arr.T
-        cproj = closed_w.reshape(n_obj * 4 * n_p, corners, 3) @ axes_arr.T
-        glo, ghi = gproj.min(axis=1).reshape(n_obj, n_p, k), gproj.max(axis=1).reshape(n_obj, n_p, k)
-        clo, chi = cproj.min(axis=1).reshape(n_obj, 4, n_p, k), cproj.max(axis=1).reshape(n_obj, 4, n_p, k)
+        glo, ghi = _piece_intervals(open_w.reshape(n_obj * n_p, corners, 3), axes_arr)
+        clo, chi = _piece_intervals(closed_w.reshape(n_obj * 4 * n_p, corners, 3), axes_arr)
+        glo, ghi = glo.reshape(n_obj, n_p, k), ghi.reshape(n_obj, n_p, k)
+        clo, chi = clo.reshape(n_obj, 4, n_p, k), chi.reshape(n_obj, 4, n_p, k)
     else:
         open_v = list(open_w.reshape(n_obj * n_p, corners, 3))
         closed_v = list(closed_w.reshape(n_obj * 4 * n_p, corners, 3))
@@ -597,14 +603,14 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     # open gripper at the grasp pose vs objects, as (A, B, p)
     pre = separation(g_lo, g_hi, ob_lo[:, :, None], ob_hi[:, :, None])
     a_, b_, p_ = np.nonzero((pre <= grip_margin + _TIE) & not_support[:, :, None])
-    sep = separation(glo[a_, p_], ghi[a_, p_], olo[b_], ohi[b_])
+    sep = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]
     keep = sep <= grip_margin + _TIE
     _group_rows(ws.grasp_cands, 1, [a_[keep], b_[keep], p_[keep]], [sep[keep]])
     # moved object vs objects, as (A, d, B)
     first = max(t_first, c.push_step)
     mlo, mhi = sweep_interval(oa_lo[:, None], oa_hi[:, None], s_sel, ob_lo[:, None], ob_hi[:, None], _TIE)
     a_, d_, b_ = np.nonzero((mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi) & other[:, None, :])
-    mlo, mhi = sweep_interval(olo[a_], ohi[a_], s[a_, d_], olo[b_], ohi[b_], _TIE)
+    mlo, mhi = _gathered(sweep_interval, [(olo, (a_,)), (ohi, (a_,)), (s, (a_, d_)), (olo, (b_,)), (ohi, (b_,))], _TIE)
     keep = (mhi >= first - _TIE) & (mlo <= t_last + _TIE) & (mlo <= mhi)
     _group_rows(ws.move_cands, 2, [a_[keep], d_[keep], b_[keep]], [mlo[keep], mhi[keep]])
     # moved open gripper vs objects, as (A, d, B, p)
@@ -613,7 +619,8 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
                               ob_hi[:, None, :, None], margin)
     a_, d_, b_, p_ = np.nonzero((thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
                                 & not_support[:, None, :, None])
-    tlo, thi = sweep_interval(glo[a_, p_], ghi[a_, p_], s[a_, d_], olo[b_], ohi[b_], margin)
+    tlo, thi = _gathered(sweep_interval, [(glo, (a_, p_)), (ghi, (a_, p_)), (s, (a_, d_)), (olo, (b_,)), (ohi, (b_,))],
+                         margin)
     keep = (thi >= t_first - _TIE) & (tlo <= t_last + _TIE) & (tlo <= thi)
     _group_rows(ws.grip_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [tlo[keep], thi[keep]])
     # closed gripper at each pushing pose vs objects, as (A, d, B, p)
@@ -624,17 +631,61 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
                p_idx[None, None, None, :, None], sel_c]
     pre = separation(c_lo, c_hi, ob_lo[:, None, :, None], ob_hi[:, None, :, None])
     a_, d_, b_, p_ = np.nonzero((pre < c.cost_n + _TIE) & other[:, None, :, None])
-    sep = separation(clo[a_, d_, p_], chi[a_, d_, p_], olo[b_], ohi[b_])
+    sep = _gathered(separation, [(clo, (a_, d_, p_)), (chi, (a_, d_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]
     keep = sep < c.cost_n + _TIE
     _group_rows(ws.pp_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [sep[keep]])
 
 
+
+
+def _piece_intervals(pieces: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(M, K) min and max projections (m) of M placed pieces' corners ((M, C, 3), world) on the
+    (K, 3) axes, a slice of pieces at a time (the (M, C, K) products are never one large array)."""
+    step = max(1, CHUNK // max(pieces.shape[1] * len(axes), 1))
+    lo, hi = [], []
+    for start in range(0, len(pieces), step):
+        proj = pieces[start:start + step] @ axes.T
+        lo.append(proj.min(axis=1))
+        hi.append(proj.max(axis=1))
+    return np.concatenate(lo), np.concatenate(hi)
+
+
+def _gathered(
+    fn: Any, sources: list[tuple[np.ndarray, tuple[np.ndarray, ...]]], *scalars: float
+) -> tuple[np.ndarray, ...]:
+    """``fn(*(array[index] for array, index in sources), *scalars)`` for (R,) candidate rows, made
+    about ``broadphase.CHUNK`` elements at a time: the (R, K) gathers are then never whole arrays
+    (fresh memory is the cost of large temporaries here). ``fn`` is elementwise over rows; the
+    same values."""
+    rows = len(sources[0][1][0])
+    step = max(1, CHUNK // max(sources[0][0].shape[-1], 1))
+    parts = []
+    for start in range(0, max(rows, 1), step):
+        sl = slice(start, start + step)
+        out = fn(*(array[tuple(i[sl] for i in index)] for array, index in sources), *scalars)
+        parts.append(out if isinstance(out, tuple) else (out,))
+    return tuple(np.concatenate(p) for p in zip(*parts))
+
+
 def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[np.ndarray]) -> None:
-    """:func:`_group` of entries given as index and value columns (in index order)."""
-    cols = [i.tolist() for i in index] + [v.tolist() for v in values]
-    for row in zip(*cols):
-        key = row[0] if key_dims == 1 else row[:key_dims]
-        out.setdefault(key, []).append(row[key_dims:])
+    """:func:`_group` of entries given as index and value columns (in index order).
+
+    The rows come sorted by key, so each key's rows are one slice: one list per key, not one
+    dict lookup per row (a few thousand rows at 8 objects).
+    """
+    if not len(index[0]):
+        return
+    keys = index[:key_dims]
+    change = np.zeros(len(keys[0]), dtype=bool)
+    change[0] = True
+    for k in keys:
+        change[1:] |= k[1:] != k[:-1]
+    starts = np.flatnonzero(change).tolist() + [len(change)]
+    rest = [c.tolist() for c in index[key_dims:]] + [v.tolist() for v in values]
+    heads = [k[starts[:-1]].tolist() for k in keys]
+    for g, (lo, hi) in enumerate(zip(starts[:-1], starts[1:])):
+        key = heads[0][g] if key_dims == 1 else tuple(h[g] for h in heads)
+        out.setdefault(key, []).extend(zip(*(c[lo:hi] for c in rest)))
 
 
 def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:
@@ -804,22 +855,27 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     ``state.push_approach_step`` (m) and at the end. Along the push the palm, 12 cm wide and
     just above ``a``'s top, sweeps past taller neighbours beside ``a``: they were shoved, and
     tall ones toppled and rolled off the table. Skipped: ``a``'s supports and the objects
-    standing on ``a`` (they ride along).
+    standing on ``a`` (they ride along). Candidates: the objects whose hull's box meets the box
+    the closed pieces sweep; with ``cfg.fast_setup`` each is tested only from the first offset
+    that reaches the gap between its box and the pieces' at the pushing pose (a translation by
+    ``o`` brings two shapes at most ``o`` closer).
     """
     step = ws.cfg.push_approach_step
     gap = max(ws.cfg.pushing_distance - geom.front_extent, 0.0)
     travel = gap + max(length, 0.0)
     if step <= 0 or travel <= 0:
         return [], 0
-    offsets = np.unique(np.append(np.arange(step, travel + 1e-9, step), travel).round(9))
+    offsets = np.unique(np.append(np.arange(step, travel + 1e-9, step), travel).round(9)).tolist()
     pp = geom.pushing_pose
-    poses = [fast_pose(pp.rotation, pp.translation + o * geom.vector) for o in offsets]
+    poses: list[Pose | None] = [None] * len(offsets)  # made when first needed
     skip = set(ws.supports[a]) | set(blockers) | {a}
     skip |= {b for b in range(len(ws.objects)) if a in ws.supports[b]}
     # Candidates: objects whose hull box meets the box of every closed piece over the whole path.
     corners = np.concatenate([pc.vertices for pc in ws.gripper.closed]) @ pp.rotation.T + pp.translation
+    start_lo, start_hi = corners.min(axis=0), corners.max(axis=0)
     swept = np.concatenate([corners, corners + travel * np.asarray(geom.vector)])
     lo, hi = swept.min(axis=0) - _TIE, swept.max(axis=0) + _TIE
+    fast = ws.cfg.fast_setup
     collide = ws.checker.collide
     shoved: list[int] = []
     queries = 0
@@ -829,7 +885,14 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
         verts = np.asarray(obj.hull_vertices, float)
         if np.any(verts.max(axis=0) < lo) or np.any(verts.min(axis=0) > hi):
             continue
-        for pose in poses:
+        # A move by o brings the gripper at most o closer: no offset below the boxes' gap can touch.
+        gap_b = float(np.maximum(verts.min(axis=0) - start_hi, start_lo - verts.max(axis=0)).max())
+        first = bisect.bisect_left(offsets, gap_b - 1e-6) if fast else 0
+        for i in range(first, len(offsets)):
+            o = offsets[i]
+            pose = poses[i]
+            if pose is None:
+                pose = poses[i] = fast_pose(pp.rotation, pp.translation + o * geom.vector)
             hit = False
             for shape in ws.closed_shapes:
                 queries += 1

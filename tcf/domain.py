@@ -32,6 +32,7 @@ out of grounding. No engine and no numpy here.
 from __future__ import annotations
 
 import itertools
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cached_property
@@ -348,26 +349,41 @@ class Domain:
         """The constants of type ``t``."""
         return tuple(objects) if t == "obj" else self.directions
 
-    def ground_atoms(self, pred: Predicate, objects: list[str] | tuple[str, ...]) -> list[Fact]:
-        """Every ground fact of ``pred`` over ``objects`` (self-relations left out)."""
-        out = []
-        for args in itertools.product(*(self.values(t, objects) for t in pred.types)):
-            if pred.self_relation and args[0] == args[1]:
-                continue
-            out.append((pred.name, *args))
+    def ground_atoms(self, pred: Predicate, objects: list[str] | tuple[str, ...],
+                     tick: Callable[[], None] | None = None) -> list[Fact]:
+        """Every ground fact of ``pred`` over ``objects`` (self-relations left out), in
+        ``itertools.product`` order; ``tick`` is called before each value of the first argument
+        (a caller's deadline check, as in :meth:`ground`)."""
+        if not pred.types:
+            return [(pred.name,)]
+        first, *rest = (self.values(t, objects) for t in pred.types)
+        name, self_relation = pred.name, pred.self_relation
+        out: list[Fact] = []
+        for a in first:
+            if tick is not None:
+                tick()
+            if self_relation:
+                out += [(name, a, *args) for args in itertools.product(*rest) if args[0] != a]
+            else:
+                out += [(name, a, *args) for args in itertools.product(*rest)]
         return out
 
     def _expand(self, atom: Atom, binding: dict[str, str], types: dict[str, str],
                 objects: tuple[str, ...]) -> list[Fact]:
+        """Every fact matching ``atom`` under ``binding``, its other variables over their types' constants."""
         free = [v for v in atom.variables() if v not in binding]
-        pred = self.predicates[atom.predicate]
-        out = []
-        for values in itertools.product(*(self.values(types[v], objects) for v in free)):
-            fact = atom.ground({**binding, **dict(zip(free, values))})
-            if pred.self_relation and fact[1] == fact[2]:
-                continue
-            out.append(fact)
-        return out
+        fixed = atom.ground(binding)  # the predicate, then each argument: its value, or the free variable's name
+        if not free:
+            facts = [fixed]
+        else:
+            # fact = pick(fixed + values): each place takes its fixed value or its free variable's value
+            pick = operator.itemgetter(*(len(fixed) + free.index(a) if a in free else i
+                                         for i, a in enumerate(fixed)))
+            facts = [pick(fixed + values)
+                     for values in itertools.product(*(self.values(types[v], objects) for v in free))]
+        if self.predicates[atom.predicate].self_relation:
+            return [f for f in facts if f[1] != f[2]]
+        return facts
 
     @cached_property
     def _structures(self) -> dict[tuple[str, ...], list[GroundAction]]:
@@ -382,9 +398,21 @@ class Domain:
         if hit is not None:
             return hit
         out: list[GroundAction] = []
-        typed = [(a, self.variable_types(a)) for a in self.actions]
+        typed = [(a, self.variable_types(a), self.deletes(a)) for a in self.actions]
+        # An atom's facts depend only on the values of its bound variables: (ik_unfeasible_dir ?x ?d)
+        # is the same n x 4 facts in every action's deletes. Expanding each (atom, values) once, and
+        # sharing its fact tuples, makes grounding 7x faster at 60 objects and ~15x at 200 (13 s before).
+        expanded: dict[tuple[str, Atom, tuple[str | None, ...]], list[Fact]] = {}
+
+        def expand(schema: ActionSchema, atom: Atom, binding: dict[str, str], types: dict[str, str]) -> list[Fact]:
+            key = (schema.name, atom, tuple(binding.get(a) for a in atom.args))
+            facts = expanded.get(key)
+            if facts is None:
+                facts = expanded[key] = self._expand(atom, binding, types, objects)
+            return facts
+
         for obj in objects:
-            for schema, types in typed:
+            for schema, types, deletes in typed:
                 rest = schema.params[1:]
                 for values in itertools.product(*(self.values(t, objects) for _, t in rest)):
                     if tick is not None:
@@ -394,14 +422,14 @@ class Domain:
                     if any(binding[v] == binding[w] for (v, tv), (w, tw) in itertools.combinations(schema.params, 2)
                            if tv == tw == "obj"):
                         continue  # one object twice (a pair of an object with itself)
-                    forbidden = {f for atom in schema.forbidden for f in self._expand(atom, binding, types, objects)}
+                    forbidden = {f for atom in schema.forbidden for f in expand(schema, atom, binding, types)}
                     if schema.unreachable_atom is not None:
                         forbidden.add(schema.unreachable_atom.ground(binding))
                     out.append(GroundAction(
                         schema, args, frozenset(forbidden),
                         frozenset(atom.ground(binding) for atom in schema.required),
                         frozenset(atom.ground(binding) for atom in schema.adds),
-                        frozenset(f for atom in self.deletes(schema) for f in self._expand(atom, binding, types, objects)),
+                        frozenset(f for atom in deletes for f in expand(schema, atom, binding, types)),
                         schema.cost if schema.cost is not None else 1,
                     ))
         if len(self._structures) > 32:

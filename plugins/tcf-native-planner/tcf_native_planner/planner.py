@@ -127,6 +127,7 @@ PLANNER_NAME = "native"
 _SKELETONS: dict[tuple, tuple] = {}  # (domain, objects, usable actions) -> Encoding._skeleton
 
 
+_CHUNK = 8192  # atoms entered into the bit index between two clock reads
 _BIG = 4096  # bits: above, iterate via the binary string (each ``mask ^= low`` copies the whole int)
 
 
@@ -244,20 +245,22 @@ class Encoding:
     def _skeleton(self, domain, ground) -> tuple:  # type: ignore[no-untyped-def]
         """Everything that depends on the objects and the usable actions only (not on facts or costs)."""
         n, idx = self.n, self.index
+        tick = self.clock.tick
         atoms: list[tuple[str, ...]] = [("removed", o) for o in self.objects]
         for pred in domain.predicates.values():
             if pred.name != "removed":
-                atoms += domain.ground_atoms(pred, self.objects)
+                atoms += domain.ground_atoms(pred, self.objects, tick=tick)
         self.atoms = atoms
-        self.bit = {a: i for i, a in enumerate(atoms)}
+        # 240k atoms at 200 objects: built in chunks, so the clock is read every few milliseconds
+        self.bit = bit = {}
+        for start in range(0, len(atoms), _CHUNK):
+            tick()
+            bit.update(zip(atoms[start:start + _CHUNK], range(start, start + _CHUNK)))
         unreachable = set(domain.unreachable_predicates)
-        ik_all = 0
-        for i, a in enumerate(atoms):
-            if a[0] in unreachable:
-                ik_all |= 1 << i
+        ik_all = self._mask(a for a in atoms if a[0] in unreachable)
+        tick()
         everything = (1 << len(atoms)) - 1
         masks = []
-        tick = self.clock.tick
         for g in ground:
             tick()
             keep = everything & ~(self._mask(g.deletes) | ik_all)
@@ -291,13 +294,19 @@ class Encoding:
                 deleters, sole_deleter, commutative, sole_pre)
 
     def _mask(self, facts) -> int:  # type: ignore[no-untyped-def]
-        m = 0
-        bit = self.bit
-        for f in facts:
-            b = bit.get(f)
-            if b is not None:
+        """The state bits of ``facts`` (facts without a bit are left out)."""
+        bits = [b for b in map(self.bit.get, facts) if b is not None]
+        if len(bits) <= 8:
+            m = 0
+            for b in bits:
                 m |= 1 << b
-        return m
+            return m
+        # Many bits of a large state (200 objects: ~240k atoms): ``m |= 1 << b`` copies the whole
+        # int every time (seconds per encoding); a byte buffer is set in place and converted once.
+        buf = bytearray((max(bits) >> 3) + 1)
+        for b in bits:
+            buf[b >> 3] |= 1 << (b & 7)
+        return int.from_bytes(buf, "little")
 
     def _effect_groups(self) -> list[int]:
         """An id per action; actions with the same effect masks share it."""

@@ -88,3 +88,35 @@ def test_twenty_objects_solved_optimally_fast() -> None:
     unpruned = create(NativeConfig(prune=False, time_limit=60)).plan(random_state(10, 3))
     pruned = create(NativeConfig()).plan(random_state(10, 3))
     assert (pruned.status, pruned.cost) == (unpruned.status, unpruned.cost)
+
+
+def test_the_clock_is_read_while_the_atoms_are_indexed() -> None:
+    """A dense state's encoding builds ~n^2 atoms before its first mask (240k at 200 objects,
+    most of a second): the clock is read once per first argument of every predicate and once
+    per chunk of the bit index, not only per ground action (issue 21: ``time_limit`` overshot)."""
+    from tcf_native_planner import planner as native
+
+    class Counting(native._Clock):
+        __slots__ = ("reads",)
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.reads = 0
+
+        def tick(self) -> None:
+            self.reads += 1
+
+    state = random_state(30, 0, clutter=3.0)
+    domain = state.planning_domain
+    objects = list(state.objects)
+    native._SKELETONS.clear()
+    ground = domain.ground(objects)  # cached: the encoding's own grounding reads no clock below
+    clock = Counting()
+    enc = native.Encoding(state, clock)
+    first_args = sum(len(domain.values(p.types[0], objects)) for p in domain.predicates.values() if p.name != "removed")
+    chunks = -(-len(enc.atoms) // native._CHUNK)
+    masks = len(ground) + len(ground)  # the masks and the deleters: one read per ground action each
+    assert clock.reads >= first_args + chunks + masks, (clock.reads, first_args, chunks, masks)
+    reads = []
+    domain.ground_atoms(domain.predicates["on"], objects, tick=lambda: reads.append(1))
+    assert len(reads) == len(objects)

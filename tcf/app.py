@@ -195,7 +195,7 @@ def _is_multirun() -> bool:
 
 #: Folder (in the sweep folder) where a sweep's jobs report how they ended, one file per job.
 SWEEP_REPORT_DIR = ".tcf_sweep"
-#: The Hydra callback every tcf app adds to its command line: it tells the launching process the sweep folder.
+#: The Hydra callback every tcf app adds to a sweep's command line: it tells the launching process the sweep folder.
 SWEEP_CALLBACK_OVERRIDE = "++hydra.callbacks.tcf_sweep_report._target_=tcf.app.SweepReport"
 
 class SweepReport(HydraCallback):  # type: ignore[misc]
@@ -376,6 +376,77 @@ def _mode_from_the_command_line() -> None:
     Hydra.get_mode = get_mode  # type: ignore[method-assign]
 
 
+#: Command-line words after which Hydra's third-party plugins (``hydra_plugins.*``: the joblib, Ray and
+#: submitit launchers, sweepers, search-path plugins) are scanned before composing: a sweep, Hydra's
+#: own help and plugin listing, shell completion, and any override of a launcher, sweeper or run mode.
+_HYDRA_PLUGIN_WORDS = ("hydra/launcher", "hydra/sweeper", "hydra.launcher", "hydra.sweeper", "hydra.mode")
+_HYDRA_PLUGIN_FLAGS = ("-m", "--multirun", "--info", "-i", "--hydra-help", "-sc", "--shell-completion")
+_PLUGIN_SCAN: dict[str, Any] = {"narrowed": False}
+
+
+def _may_sweep(argv: list[str]) -> bool:
+    """Whether ``argv`` asks for a sweep: ``-m``/``--multirun`` or a ``hydra.mode`` override
+    (the only ways a tcf command sweeps: :func:`_mode_from_the_command_line`)."""
+    return any(word in ("-m", "--multirun") or "hydra.mode" in word for word in argv[1:])
+
+
+def _wants_hydra_plugins(argv: list[str]) -> bool:
+    """Whether the command line ``argv`` may need Hydra's third-party plugins before composing."""
+    for word in argv[1:]:
+        if word in _HYDRA_PLUGIN_FLAGS or word.startswith(("--info=", "--shell-completion=")):
+            return True
+        if any(name in word for name in _HYDRA_PLUGIN_WORDS):
+            return True
+    return False
+
+
+def _scan_hydra_plugins(full: bool) -> None:
+    """Let Hydra scan all its plugins (``full``) or only its own (``hydra._internal.core_plugins``).
+
+    Hydra imports every module of every installed ``hydra_plugins`` package when it starts (the
+    Ray launcher's config alone is 20-35 ms of ``tcf-plan``'s start-up), only to know the
+    launchers and sweepers a sweep may name. A single run that names none uses Hydra's basic
+    ones; when its composition fails all the same (a config file of its own selects a launcher,
+    a search-path plugin adds a config folder) :func:`hydra_app` scans everything and composes
+    again, so the run behaves exactly as with the full scan. A scan already done narrowly is
+    redone when ``full`` is asked for (a test process, or an in-process sweep after a run).
+    """
+    from hydra.core.plugins import Plugins
+    from hydra.core.singleton import Singleton
+
+    original = getattr(Plugins._scan_all_plugins, "tcf_original", Plugins._scan_all_plugins)
+    if full:
+        if _PLUGIN_SCAN["narrowed"]:
+            Singleton._instances.pop(Plugins, None)  # the next Plugins.instance() scans everything
+            _PLUGIN_SCAN["narrowed"] = False
+        Plugins._scan_all_plugins = staticmethod(original)  # type: ignore[method-assign]
+        return
+    if Plugins in Singleton._instances:  # scanned already (fully or not): nothing to save
+        return
+
+    def core_only(modules: list[Any]) -> Any:
+        _PLUGIN_SCAN["narrowed"] = True
+        return original([m for m in modules if m.__name__ != "hydra_plugins"])
+
+    core_only.tcf_original = original  # type: ignore[attr-defined]
+    Plugins._scan_all_plugins = staticmethod(core_only)  # type: ignore[method-assign]
+
+
+def _run_app(app: Callable[[], Any]) -> None:
+    """``app()``; a composition that fails after a narrowed plugin scan is retried after the full scan."""
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.errors import ConfigCompositionException, MissingConfigException
+
+    try:
+        app()
+    except (MissingConfigException, ConfigCompositionException):
+        if not _PLUGIN_SCAN["narrowed"]:
+            raise
+        _scan_hydra_plugins(full=True)
+        GlobalHydra.instance().clear()
+        app()
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
     """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``.
 
@@ -420,7 +491,9 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         # The jobs get it in the task function's closure, which every launcher ships to them.
         sweep_id = f"{os.getpid()}-{uuid.uuid4().hex[:12]}"
         SweepReport.sweep_id = sweep_id
-        sys.argv[:] = _with_sweep_callback(sys.argv)
+        if _may_sweep(sys.argv):  # a single run has no use for the sweep's callback (nor for parsing it)
+            sys.argv[:] = _with_sweep_callback(sys.argv)
+        _scan_hydra_plugins(full=_wants_hydra_plugins(sys.argv))
 
         def job(cfg: DictConfig) -> Any:
             configure()  # a launcher's worker process (joblib, Ray, SLURM) did not run main()
@@ -447,7 +520,7 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
         job.__module__ = task.__module__
         app = hydra.main(version_base=None, config_path=str(CONF_DIR), config_name=config_name)(job)
         try:
-            app()
+            _run_app(app)
             jobs, failed = _sweep_outcome(sweep_id)
             if failed:
                 sys.stderr.write(_sweep_failure_line(prog, jobs, failed) + "\n")

@@ -103,6 +103,62 @@ def test_hydra_mode_from_an_override_still_sweeps(tmp_path: Path, tcf_cli) -> No
     assert sorted(p.name for p in (tmp_path / "sweep").iterdir() if p.is_dir() and p.name.isdigit()) == ["0", "1"]
 
 
+#: Runs a console script's main as PROBE does; reports the ``hydra_plugins.*`` modules it imported.
+PLUGIN_PROBE = """
+import json, sys
+module, *args = sys.argv[1:]
+sys.argv = [module, *args]
+import importlib
+code = 0
+try:
+    importlib.import_module(module).main()
+except SystemExit as exc:
+    code = exc.code or 0
+plugins = sorted(m for m in sys.modules if m.startswith("hydra_plugins."))
+sys.stderr.write("\\nPROBE " + json.dumps({"plugins": plugins, "code": code}) + "\\n")
+"""
+
+
+def plugin_probe(*args: str, cwd: Path) -> dict:
+    """``tcf-plan ARGS`` in a fresh interpreter: its exit code and the ``hydra_plugins.*`` modules it imported."""
+    full = {k: v for k, v in os.environ.items() if k != "HYDRA_FULL_ERROR"}
+    proc = subprocess.run([sys.executable, "-c", PLUGIN_PROBE, "tcf.cli.plan", *args], capture_output=True,
+                          text=True, env=full, cwd=cwd, timeout=300)
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("PROBE ")]
+    assert lines, proc.stderr[-3000:]
+    return json.loads(lines[-1][len("PROBE "):])
+
+
+def test_a_single_run_scans_only_hydras_own_plugins(tmp_path: Path) -> None:
+    """Hydra imports every ``hydra_plugins`` module (the Ray launcher's config: 20-35 ms) to know the
+    launchers a sweep may name; a single run naming none composes without them (tcf.app)."""
+    out = plugin_probe(f"state={STATE}", f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
+    assert out["code"] == 0 and out["plugins"] == [], out
+    assert json.loads((tmp_path / "run" / "plan.json").read_text())["status"] == "solved"
+
+
+def test_a_launcher_named_in_a_single_run_still_composes(tmp_path: Path) -> None:
+    """On the command line (the full scan, up front) or in a config file of the user's (the narrowed
+    composition fails, tcf.app scans everything and composes again): as with Hydra's own scan."""
+    out = plugin_probe(f"state={STATE}", "hydra/launcher=joblib", f"hydra.run.dir={tmp_path / 'a'}", cwd=tmp_path)
+    assert out["code"] == 0 and "hydra_plugins.hydra_joblib_launcher.config" in out["plugins"], out
+    assert "JoblibLauncher" in (tmp_path / "a" / ".hydra" / "hydra.yaml").read_text()
+    (tmp_path / "conf" / "exp").mkdir(parents=True)
+    (tmp_path / "conf" / "exp" / "joblib.yaml").write_text(
+        "# @package _global_\ndefaults:\n  - override /hydra/launcher: joblib\n")
+    out = plugin_probe("-cd", str(tmp_path / "conf"), f"state={STATE}", "+exp=joblib",
+                       f"hydra.run.dir={tmp_path / 'b'}", cwd=tmp_path)
+    assert out["code"] == 0, out
+    assert "JoblibLauncher" in (tmp_path / "b" / ".hydra" / "hydra.yaml").read_text()
+
+
+def test_hydra_help_lists_the_installed_launchers(tcf_cli) -> None:
+    out = tcf_cli("tcf-plan", "--hydra-help")
+    assert out.returncode == 0
+    line = next(line for line in out.stdout.splitlines() if line.startswith("hydra/launcher:"))
+    assert "joblib" in line and "submitit_local" in line, line
+
+
 def test_lazy_package_exports() -> None:
     """``from tcf.perception import perceive`` still works; the submodule loads on that first access."""
     code = ("import sys, tcf.perception as p, tcf.state as s\n"

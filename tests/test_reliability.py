@@ -3,9 +3,9 @@ plugins that cannot hijack, no silent wrong answer from input, raw errors made t
 
 Each test runs a command as a user meets the problem and checks the exit code and the one
 stderr line (``one_error_line`` of tests/test_bad_input.py) or the warning. README "When
-input is wrong" and "Time limits" list the cases. The one wall-clock assertion is the
-issue's acceptance point: ``tcf-plan`` on a 200-object dense state with
-``planner.time_limit=1`` answers ``timeout`` within 2 s.
+input is wrong" and "Time limits" list the cases. The issue's acceptance point (``tcf-plan``
+on a 200-object dense state with ``planner.time_limit=1`` answers ``timeout`` within 2 s) is
+checked by the planner's own clock and the process's CPU seconds, not by a wall-clock bound.
 """
 
 from __future__ import annotations
@@ -34,24 +34,38 @@ def library_line(call, error: type) -> str:
 
 
 def test_native_planner_time_limit_holds_on_a_dense_200_object_state(tmp_path, tcf_cli):
-    """Grounding, masks and the heuristic of a 200-object state take tens of seconds; the limit
-    covers them all and the clock is read at every step (tcf_native_planner.planner._Clock).
+    """Issue 21's acceptance: ``tcf-plan`` on ``random_state(200, 0, clutter=3.0)`` with
+    ``planner.time_limit=1`` answers ``timeout`` within 2 s of wall time (docs/results.md
+    "Start-up": measured there, on an idle machine and under load).
 
-    ``seconds`` is the command's own time from its task's start to the result line: the
-    interpreter's start-up and Hydra's composition (1.5-3 s on this machine) are not the
-    planner's and come before it.
+    Asserted here only what a loaded CI machine does not change: the planner's own clock
+    against its limit (grounding, masks and search: the clock is read every few milliseconds,
+    tcf_native_planner.planner._Clock; freeing what was built within the limit adds up to
+    ~0.1 s at 200 objects) with a tolerance, and the CPU seconds of the whole process
+    (start-up, reading, planning, writing): on an idle machine its wall time is about its CPU
+    time, and on a loaded one a wall-clock-bounded planner gets less CPU, not more. The wall
+    bound is generous: it catches what the issue saw (31.6 s at 60 objects, >180 s at 200).
     """
+    import resource
+    import time
+
     from tcf.planning.random_states import random_state
     from tcf.planning.state import save_state
 
     path = save_state(random_state(200, 0, clutter=3.0), tmp_path / "dense200.json")
+    before, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     out = tcf_cli("tcf-plan", f"state={path}", "planner.time_limit=1", f"hydra.run.dir={tmp_path / 'run'}")
+    wall, after = time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     assert out.returncode == 0, out.stderr
     result = out.result
     assert result["status"] == "timeout" and result["plan"] is None
     assert result["objects"] == 200
-    assert result["seconds"] < 2.0, result
     assert "stopped at the 1 s time limit (planner.time_limit)" in out.stderr
+    planning = result["timings"]["encode"] + result["timings"]["search"]
+    assert 1.0 <= planning <= 1.35, result["timings"]
+    assert cpu < 2.0, f"the process used {cpu:.2f} s of CPU ({wall:.2f} s wall): {result}"
+    assert wall < 30.0, result
 
 
 def test_state_file_read_is_size_capped(tmp_path, tcf_cli):

@@ -920,6 +920,7 @@ class NativePlanner:
         elif res.status == "unsolvable":
             note = "no plan: the reachable state space was exhausted"
         output = "" if status == "solved" else f"{note}\n{summary}"
+        t_planned = time.perf_counter()  # the time limit bounds the call up to here; the record's files follow
         if workdir is not None:  # the same problem as PDDL, for the run's record and other planners
             task = to_pddl(state)
             task.write(workdir)
@@ -929,6 +930,7 @@ class NativePlanner:
         timings = {
             "encode": t_encode,
             "search": t_search,
+            "write": total - (t_planned - t0),  # domain.pddl, problem.pddl, planner.log (after the limit)
             "total": total,
             "expanded": float(res.expanded),
             "generated": float(res.generated),

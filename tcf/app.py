@@ -447,6 +447,37 @@ def _run_app(app: Callable[[], Any]) -> None:
         app()
 
 
+def _exit_without_teardown(prog: str, code: Any) -> None:
+    """End the console script ``prog`` now with ``code``, skipping only the interpreter's teardown.
+
+    After a command's last line Python frees every module and object it loaded (numpy, Hydra,
+    OmegaConf, the registry): 0.1-0.15 s of CPU, a fifth of ``tcf-plan``'s start-up on a small
+    state, that nobody waits for. The atexit handlers (logging's flush and close, temporary
+    folders, multiprocessing) run as usual, and stdout/stderr are flushed; then ``os._exit``.
+    Done only in the console script's own process (never when ``main()`` is called in-process,
+    e.g. by a test) with no other thread alive and an integer (or no) exit code; otherwise it
+    returns and Python exits as usual.
+    """
+    import threading
+
+    main_file = getattr(sys.modules.get("__main__"), "__file__", None) or ""
+    if os.path.basename(main_file) != prog or threading.active_count() > 1:
+        return
+    if code is None:
+        code = 0
+    if not isinstance(code, int):
+        return
+    import atexit
+
+    atexit._run_exitfuncs()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # a closed pipe (`| head`): let Python report it as it would
+        return
+    os._exit(code)
+
+
 def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) -> Callable[[], None]:
     """A console-script entry point running ``task`` as a Hydra app on tcf's ``conf/``.
 
@@ -455,6 +486,14 @@ def hydra_app(task: Callable[[DictConfig], Any], config_name: str, prog: str) ->
     """
 
     def main() -> None:
+        try:
+            run()
+        except SystemExit as exc:
+            _exit_without_teardown(prog, exc.code)
+            raise
+        _exit_without_teardown(prog, 0)
+
+    def run() -> None:
         from tcf.cli.help import answer, register_help_resolvers
 
         if answer(prog, config_name):  # --help, --version: printed before any config is composed

@@ -159,6 +159,17 @@ def test_hydra_help_lists_the_installed_launchers(tcf_cli) -> None:
     assert "joblib" in line and "submitit_local" in line, line
 
 
+def test_a_command_ends_without_the_interpreters_teardown_and_loses_nothing(tmp_path: Path, tcf_cli) -> None:
+    """The console script exits with ``os._exit`` after the atexit handlers (tcf.app): its exit
+    code, its last stdout line and its log file (flushed by logging's atexit handler) are whole.
+    (In-process calls of ``main()``, as PROBE makes above, return as before.)"""
+    out = tcf_cli("tcf-plan", f"state={STATE}", f"hydra.run.dir={tmp_path / 'run'}")
+    assert out.returncode == 0 and out.result["status"] == "solved"
+    assert "planning 3 objects" in (tmp_path / "run" / "tcf-plan.log").read_text()
+    bad = tcf_cli("tcf-plan", f"state={tmp_path / 'missing.json'}", f"hydra.run.dir={tmp_path / 'bad'}")
+    assert bad.returncode == 2 and bad.stderr.strip().startswith("tcf-plan: error: state file")
+
+
 def test_lazy_package_exports() -> None:
     """``from tcf.perception import perceive`` still works; the submodule loads on that first access."""
     code = ("import sys, tcf.perception as p, tcf.state as s\n"

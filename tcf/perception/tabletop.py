@@ -209,6 +209,9 @@ class _Candidate:
     found: int = 0  # points of the table patches
     coverage: float = 0.0  # share of the hull's grid cells holding table points
     above: int = 0  # prism points that are no other large plane's inliers
+    band_rows: np.ndarray | None = None  # rows (of the finite points) in the prism's height band
+    uv_band: np.ndarray | None = None  # (band, 2) their plane coordinates (m)
+    in_prism: np.ndarray | None = None  # (band,) bool: inside the hull
 
     def to_dict(self, chosen: bool) -> dict[str, Any]:
         return {"coefficients": [round(float(v), 6) for v in self.coefficients], "inliers": self.count,
@@ -281,12 +284,16 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     on_table[other] = points_in_convex_polygon(uv[other], hull)
     c.on_table, c.hull, c.found = on_table, hull, int(on_table.sum())
     c.coverage = _coverage(uv, hull, cfg.table_component_cell, on_table)
-    band = _band(c.height, cfg)
+    # The prism of this candidate (kept: the chosen one's is the result, not computed twice), then its points
+    # that are no other candidate's inliers. The hull test is per point: the same verdicts on the whole band.
+    c.band_rows = np.flatnonzero(_band(c.height, cfg))
+    c.uv_band = dot_rows(p[c.band_rows], c.basis) - c.basis @ c.origin
+    c.in_prism = points_in_convex_polygon(c.uv_band, hull)
+    counted = c.in_prism.copy()
     for o in others:
         if o is not c:
-            band &= ~o.inliers
-    rows = np.flatnonzero(band)
-    c.above = int(points_in_convex_polygon(dot_rows(p[rows], c.basis) - c.basis @ c.origin, hull).sum())
+            counted &= ~o.inliers[c.band_rows]
+    c.above = int(counted.sum())
 
 
 def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float, mask: np.ndarray | None = None) -> float:
@@ -511,10 +518,7 @@ def extract_tabletop(
     inlier_rows = np.flatnonzero(inliers)
     lap("hull")
 
-    in_band = _band(height, cfg)
-    band_rows = np.flatnonzero(in_band)
-    uv_band = dot_rows(p[band_rows], basis) - basis @ origin
-    in_prism = points_in_convex_polygon(uv_band, hull)
+    band_rows, uv_band, in_prism = chosen.band_rows, chosen.uv_band, chosen.in_prism
     warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), p[band_rows], height[band_rows],
                          uv_band, in_prism, hull)
 

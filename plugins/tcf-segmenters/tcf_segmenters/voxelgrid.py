@@ -20,6 +20,12 @@ OFFSETS_26 = np.array(
 _HALF_COLUMNS = np.array([c for c, off in enumerate(OFFSETS_26) if tuple(off) > (0, 0, 0)])
 
 
+# neighbours() uses a dense table while the grid has at most this many cells per voxel (plus a floor): a
+# tabletop's prism at 6 mm (8-object bench frames) has ~2.5k voxels in ~60k cells, ~24 per voxel.
+_DENSE_CELLS_PER_VOXEL = 400
+_DENSE_CELLS_MIN = 4_000_000
+
+
 @dataclass
 class VoxelGrid:
     """The occupied voxels of a cloud.
@@ -66,7 +72,15 @@ class VoxelGrid:
         """
         if len(self) == 0:
             return np.empty((0, 26), np.int64)
-        return np.stack([self.lookup(self.ijk + off) for off in OFFSETS_26], axis=1)
+        cells = int(np.prod(self.dims))
+        if cells > _DENSE_CELLS_PER_VOXEL * len(self) + _DENSE_CELLS_MIN:  # sparse: binary search per offset
+            return np.stack([self.lookup(self.ijk + off) for off in OFFSETS_26], axis=1)
+        # A dense key -> voxel table: one gather per offset instead of a binary search (the same indices; the
+        # one-voxel border keeps every neighbour key inside the grid): 0.2 ms instead of 4 on the bench frames.
+        table = np.full(cells, -1, dtype=np.int64)
+        table[self.keys] = np.arange(len(self), dtype=np.int64)
+        steps = (OFFSETS_26[:, 0] * self.dims[1] + OFFSETS_26[:, 1]) * self.dims[2] + OFFSETS_26[:, 2]
+        return table[self.keys[:, None] + steps[None, :]]
 
     def adjacency(self, neighbours: np.ndarray | None = None) -> np.ndarray:
         """(E, 2) int64 undirected edges between 26-adjacent occupied voxels, each edge once.

@@ -255,6 +255,11 @@ def largest_patch_hull(
     return in_patch, convex_hull_2d(np.compress(border, points2d, axis=0))
 
 
+# voxel_centroids' cube -> slot table is used up to this many cubes in the points' bounding box (int32 keys;
+# a 640x480 tabletop frame at 5 mm spans ~2.5 M, 20 MB of table); beyond it np.unique sorts the keys.
+_DENSE_VOXEL_CELLS = 32_000_000
+
+
 def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     """(M, 3) centroids of the (N, 3) points (m) in each occupied ``voxel``-sized cube, cubes anchored at the
     points' minimum corner, in the order of their linear cube index (deterministic)."""
@@ -263,12 +268,25 @@ def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     # One column at a time (no strided (N, 3) passes): the same keys, ~1.5x faster on a 250k-point frame.
     keys = [np.floor((pts[:, j] - lo[j]) / voxel).astype(np.int64) for j in range(3)]
     dims = [int(k.max()) + 1 for k in keys]
+    cells = dims[0] * dims[1] * dims[2]
     linear = keys[0] * dims[1]
     linear += keys[1]
     linear *= dims[2]
     linear += keys[2]
-    _, inverse, counts = np.unique(linear, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
+    if cells <= _DENSE_VOXEL_CELLS:
+        # np.unique's argsort of 250k int64 keys was most of this step: sorted int32 keys give the occupied cubes
+        # in the same (ascending) order, and a cube -> slot table (allocated, only the occupied cells written)
+        # gives every point's slot. The same slots, so the same centroids, ~3x faster.
+        linear = linear.astype(np.int32)
+        ordered = np.sort(linear)
+        occupied = ordered[np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])]
+        slot = np.empty(cells, dtype=np.intp)
+        slot[occupied] = np.arange(len(occupied))
+        inverse = slot[linear]
+        counts = np.bincount(inverse, minlength=len(occupied))
+    else:
+        _, inverse, counts = np.unique(linear, return_inverse=True, return_counts=True)
+        inverse = inverse.reshape(-1)
     sums = np.stack([np.bincount(inverse, pts[:, j], len(counts)) for j in range(3)], axis=1)
     return sums / counts[:, None]
 

@@ -267,12 +267,17 @@ def _band(height: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     return (height >= cfg.min_height) & (height <= cfg.max_height)
 
 
+def _take_rows(p: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``p[rows]`` keeping the column layout of ``p`` (the (N, 3) view of a (3, N) array)."""
+    return np.take(p.T, rows, axis=1).T
+
+
 def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: list[_Candidate]) -> None:
     """The candidate's table patches (:func:`largest_patch_hull`), hull and the points above it that are
     no other candidate's inliers (a table's points are not objects standing on the floor)."""
     rows = np.flatnonzero(c.inliers)
     c.basis = plane_basis(c.plane.normal)
-    q = np.take(p, rows, axis=0)
+    q = _take_rows(p, rows)
     c.origin = c.plane.project(column_mean(q)[None])[0]
     uv = dot_rows(q, c.basis) - c.basis @ c.origin  # no centred (N, 3) copy
     try:
@@ -287,7 +292,7 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     # The prism of this candidate (kept: the chosen one's is the result, not computed twice), then its points
     # that are no other candidate's inliers. The hull test is per point: the same verdicts on the whole band.
     c.band_rows = np.flatnonzero(_band(c.height, cfg))
-    c.uv_band = dot_rows(p[c.band_rows], c.basis) - c.basis @ c.origin
+    c.uv_band = dot_rows(_take_rows(p, c.band_rows), c.basis) - c.basis @ c.origin
     c.in_prism = points_in_convex_polygon(c.uv_band, hull)
     counted = c.in_prism.copy()
     for o in others:
@@ -469,7 +474,13 @@ def extract_tabletop(
             f"all {len(pts)} points of the cloud are NaN or infinite",
             "check that the sensor sees something within its working range (depth image all invalid?)",
         )
-    p = np.compress(finite, pts, axis=0)  # finite points; `index` maps them back to input rows
+    # The finite points (`index` maps them back to input rows), stored column by column: p is the (N, 3) view
+    # of a (3, N) array, so every per-column pass of the steps below (plane distances, voxel keys, minima) reads
+    # contiguous memory instead of every third double (the same values, ~2x faster passes on 250k points).
+    columns = np.empty((3, len(index)))
+    for j in range(3):
+        np.compress(finite, pts[:, j], out=columns[j])
+    p = columns.T
     valid = len(p)
     _check_spread(p, cfg)
     if valid < max(cfg.ransac_points, 3):

@@ -16,7 +16,8 @@ import numpy as np
 #   (median). Elementwise multiply-adds run in the calling thread: 0.6 ms for 250k points, steady
 #   (einsum, also BLAS-free, took 1.6 ms: its (N, 3) loops are short and strided).
 def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
-    """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors."""
+    """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors (stored column by
+    column)."""
     pts = np.asarray(points)
     vectors = np.asarray(vectors, dtype=pts.dtype)
     if vectors.ndim == 1:
@@ -24,7 +25,9 @@ def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
         for j in range(1, pts.shape[1]):
             out += pts[:, j] * vectors[j]
         return out
-    out = np.empty((len(pts), len(vectors)), dtype=np.result_type(pts, vectors))
+    # Column-major storage (the (N, K) view of a (K, N) array): each product is written, and later read per
+    # column (the table's 2D coordinates), as contiguous memory.
+    out = np.empty((len(vectors), len(pts)), dtype=np.result_type(pts, vectors)).T
     for k, v in enumerate(vectors):
         out[:, k] = dot_rows(pts, v)
     return out
@@ -142,14 +145,35 @@ def ransac_plane(
     return best, best_mask
 
 
+# _inlier_counts works on this many float32 distances at a time: its three (rows, N) buffers stay in the cache
+# (a (64, 40k) batch as one array went to main memory and back for each of its six passes: ~3x slower).
+_INLIER_BLOCK = 1 << 18
+
+
 def _inlier_counts(coords: np.ndarray, normals: np.ndarray, offsets: np.ndarray, threshold: float) -> np.ndarray:
-    """(B,) points within ``threshold`` (m) of each plane ``normals[b] . x + offsets[b] = 0``; ``coords`` (3, N)."""
-    dist = normals[:, 0:1] * coords[0]
-    dist += normals[:, 1:2] * coords[1]
-    dist += normals[:, 2:3] * coords[2]
-    dist += offsets[:, None]
-    np.abs(dist, out=dist)
-    return np.count_nonzero(dist <= threshold, axis=1)
+    """(B,) points within ``threshold`` (m) of each plane ``normals[b] . x + offsets[b] = 0``; ``coords`` (3, N).
+
+    The distances are the same float32 products and sums whatever the block size (one row per hypothesis).
+    """
+    n, count = coords.shape[1], len(normals)
+    rows = int(np.clip(_INLIER_BLOCK // max(n, 1), 1, max(count, 1)))
+    dist = np.empty((rows, n), dtype=np.float32)
+    term = np.empty((rows, n), dtype=np.float32)
+    near = np.empty((rows, n), dtype=bool)
+    out = np.empty(count, dtype=np.intp)
+    for a in range(0, count, rows):
+        b = min(a + rows, count)
+        d, t, m = dist[: b - a], term[: b - a], near[: b - a]
+        np.multiply(normals[a:b, 0:1], coords[0], out=d)
+        np.multiply(normals[a:b, 1:2], coords[1], out=t)
+        d += t
+        np.multiply(normals[a:b, 2:3], coords[2], out=t)
+        d += t
+        d += offsets[a:b, None]
+        np.abs(d, out=d)
+        np.less_equal(d, threshold, out=m)
+        out[a:b] = np.count_nonzero(m, axis=1)
+    return out
 
 
 def points_in_convex_polygon(points2d: np.ndarray, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:

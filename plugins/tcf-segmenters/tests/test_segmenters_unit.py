@@ -15,7 +15,8 @@ from tcf_segmenters.config import EuclideanConfig, LccpConfig
 from tcf_segmenters.euclidean import EuclideanSegmenter
 from tcf_segmenters.lccp import LccpSegmenter, edge_criteria, k_convexity, merge_small_segments
 from tcf_segmenters.supervoxels import fit_sensor_position
-from tcf_segmenters.voxelgrid import compact_labels, voxelize
+from tcf_segmenters import voxelgrid
+from tcf_segmenters.voxelgrid import OFFSETS_26, compact_labels, voxelize
 
 TABLE = Plane([0.0, 0.0, 1.0, 0.0])
 VIEW = np.array([0.9, -0.06, 0.72])  # the thesis Kinect position (m, world)
@@ -64,6 +65,19 @@ def test_voxelize_maps_points_and_finds_26_neighbours() -> None:
     centre = int(np.nonzero(np.all(np.isclose(grid.centroid, 0.015), axis=1))[0][0])
     assert degree[centre] == 26
     assert len(edges) == len(np.unique(np.sort(edges, axis=1), axis=0))  # each edge once
+
+
+@pytest.mark.parametrize("spread", [0.0, 3.0])
+def test_neighbours_match_the_binary_search(spread: float) -> None:
+    """A compact cloud takes the dense key table, one with far points (a sparse grid) the binary search."""
+    rng = np.random.default_rng(2)
+    pts = np.vstack([rng.random((2000, 3)) * 0.05, rng.random((5, 3)) * spread])
+    grid = voxelize(pts, 0.004)
+    dense = np.prod(grid.dims) <= voxelgrid._DENSE_CELLS_PER_VOXEL * len(grid) + voxelgrid._DENSE_CELLS_MIN
+    assert dense == (spread == 0.0)
+    searched = np.stack([grid.lookup(grid.ijk + off) for off in OFFSETS_26], axis=1)
+    assert (searched >= 0).any() and (searched < 0).any()
+    assert np.array_equal(grid.neighbours(), searched)
 
 
 def test_compact_labels_orders_by_size_and_drops_small() -> None:

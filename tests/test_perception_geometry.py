@@ -71,3 +71,30 @@ def test_dot_rows_is_the_matrix_product() -> None:
     np.testing.assert_allclose(dot_rows(points, vectors[0]), points @ vectors[0], rtol=1e-12, atol=1e-12)
     # the columns are what later passes read: each one contiguous
     assert out[:, 0].flags.c_contiguous
+
+
+@pytest.mark.parametrize("shape", ["disc", "square_grid", "line", "few"])
+def test_hull_candidates_keep_every_hull_vertex(shape: str) -> None:
+    from scipy.spatial import ConvexHull
+
+    from tcf.perception.geometry import _maybe_hull_vertices
+
+    rng = np.random.default_rng(7)
+    if shape == "disc":
+        r, a = np.sqrt(rng.random(5000)), rng.random(5000) * 2 * np.pi
+        pts = np.column_stack([r * np.cos(a), r * np.sin(a)])
+    elif shape == "square_grid":  # many collinear border points and repeated extremes
+        g = np.arange(40) * 0.02
+        pts = np.array([(x, y) for x in g for y in g])
+    elif shape == "line":
+        pts = np.column_stack([np.linspace(0, 1, 50), np.linspace(0, 1, 50) * 0.5])
+    else:
+        pts = rng.random((6, 2))
+    keep = _maybe_hull_vertices(pts)
+    if shape in ("line", "few"):
+        assert keep.all()
+        return
+    assert keep.sum() < len(pts) / 3  # the interior goes
+    full = set(map(tuple, pts[ConvexHull(pts).vertices]))
+    kept = set(map(tuple, pts[keep][ConvexHull(pts[keep]).vertices]))
+    assert kept == full

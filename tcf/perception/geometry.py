@@ -276,7 +276,39 @@ def largest_patch_hull(
     pad = np.pad(patch, 1)
     interior = pad[:-2, :-2] & pad[2:, 2:] & pad[:-2, 2:] & pad[2:, :-2]
     border = in_patch & ~np.take(interior.ravel(), cell_of)
-    return in_patch, convex_hull_2d(np.compress(border, points2d, axis=0))
+    candidates = np.compress(border, points2d, axis=0)
+    return in_patch, convex_hull_2d(candidates[_maybe_hull_vertices(candidates)])
+
+
+# A point this far (m) inside the extreme points' octagon is dropped before Qhull; nearer ones go on (rounding).
+_OCTAGON_MARGIN = 1e-9
+
+
+def _maybe_hull_vertices(points2d: np.ndarray) -> np.ndarray:
+    """(N,) bool: the points that can be vertices of the 2D convex hull (m, any 2D frame).
+
+    Akl-Toussaint: the extreme points along x, y, x + y and x - y (both ways) are hull vertices in
+    counter-clockwise order; a point strictly inside their octagon is inside the hull, so not a vertex.
+    The octagon's corners stay, so the hull of what is kept is the hull of all points (a table's border
+    cells: ~5x fewer points for Qhull).
+    """
+    keep = np.ones(len(points2d), dtype=bool)
+    if len(points2d) < 9:
+        return keep
+    x, y = points2d[:, 0], points2d[:, 1]
+    plus, minus = x + y, x - y
+    corners = points2d[[int(np.argmin(y)), int(np.argmax(minus)), int(np.argmax(x)), int(np.argmax(plus)),
+                        int(np.argmax(y)), int(np.argmin(minus)), int(np.argmin(x)), int(np.argmin(plus))]]
+    inside = np.ones(len(points2d), dtype=bool)
+    edges = 0
+    for (ax, ay), (bx, by) in zip(corners, np.roll(corners, -1, axis=0)):
+        ex, ey = bx - ax, by - ay
+        length = np.hypot(ex, ey)
+        if length == 0.0:  # two directions share an extreme point
+            continue
+        edges += 1
+        inside &= (ex * (y - ay) - ey * (x - ax)) > _OCTAGON_MARGIN * length
+    return keep if edges < 3 else ~inside
 
 
 # voxel_centroids' cube -> slot table is used up to this many cubes in the points' bounding box (int32 keys;

@@ -58,21 +58,24 @@ def merge_slivers(xyz: np.ndarray, ids: np.ndarray, plane: Plane, max_thickness:
     if not thin:
         return ids, merges
     pts = np.asarray(xyz, float)
-    tree = cKDTree(pts[ids >= 0])
-    owner = ids[ids >= 0]
+    segmented = np.flatnonzero(ids >= 0)
+    box = pts[segmented]
+    reach = gap * (1.0 + 1e-9) + 1e-12  # the box test must not miss a pair at exactly gap (rounding)
     for _, s in sorted(thin):
         rows = np.flatnonzero(ids == s)
         if len(rows) == 0:
             continue
-        # Every (sliver point, segmented point) pair within gap, as arrays: the same pairs as one
-        # query_ball_point per point, without a Python list per point (~2x less CPU per frame).
-        pairs = cKDTree(pts[rows]).sparse_distance_matrix(tree, gap, output_type="ndarray")
-        hits = owner[pairs["j"]]
+        # Only segmented points in the sliver's bounding box grown by gap can be within gap of it: the k-d
+        # tree is built on those (a few hundred) instead of the whole cloud. Every (sliver point, point)
+        # pair within gap comes as arrays: the same pairs as one query_ball_point per point on every point.
+        lo, hi = pts[rows].min(axis=0) - reach, pts[rows].max(axis=0) + reach
+        near = segmented[np.all((box >= lo) & (box <= hi), axis=1)]
+        pairs = cKDTree(pts[rows]).sparse_distance_matrix(cKDTree(pts[near]), gap, output_type="ndarray")
+        hits = ids[near[pairs["j"]]]
         hits = hits[hits != s]
         if len(hits) == 0:
             continue
         target = int(np.bincount(hits).argmax())
         ids[ids == s] = target
-        owner[owner == s] = target
         merges.append((s, target))
     return ids, merges

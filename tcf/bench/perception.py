@@ -8,8 +8,9 @@ seeds x repetitions:
   prism; ``filter``: outlier removal; ``segment``; the post-steps ``merge_slivers``,
   ``split_color``, ``merge_color``, ``merge_occluded``; ``model``; ``total``), wall-clock;
 - ``cpu``: the process CPU seconds of one call (every thread), which a loaded machine inflates
-  less than the wall-clock;
-- the tabletop's own steps (``validate``, ``downsample``, ``ransac``, ``hull``, ``prism``);
+  less than the wall-clock, and the same per stage (``cpu_median_s``, a second table);
+- the tabletop's own steps (``validate``, ``downsample``, ``ransac``, ``hull``, ``prism``), wall-clock
+  and CPU;
 - quality against the renderer's ground truth, over the whole pipeline: per object with at
   least 30 visible points, the IoU of its best segment among the final labels
   (:func:`tcf.evaluation.segmentation.object_ious`); ``iou_ge_0.5`` counts the objects at IoU >= 0.5;
@@ -66,12 +67,14 @@ def run(cfg: DictConfig, bench: PerceptionBenchConfig) -> dict[str, Any]:
     pcfg = to_dataclass(cfg.perception, PerceptionConfig)
     frames = [capture_clutter(cfg, bench.num_objects, seed) for seed in bench.seeds]
     truths = [_truth(frame) for frame in frames]
-    rows, figures, first_call = [], [], None
+    rows, cpu_rows, figures, first_call = [], [], [], None
     for name in progress(bench.segmenters, total=len(bench.segmenters), desc="tcf-bench perception", unit="segmenter",
                          cfg=cfg, work=True):
         segmenter = registry.create("segmenter", {"name": name}, BuildContext(seed=int(cfg.seed)))
         times: dict[str, list[float]] = defaultdict(list)
+        cpu: dict[str, list[float]] = defaultdict(list)
         steps: dict[str, list[float]] = defaultdict(list)
+        cpu_steps: dict[str, list[float]] = defaultdict(list)
         found, ious = [], []
         for frame, truth in zip(frames, truths):
             for rep in range(bench.repetitions):
@@ -82,8 +85,10 @@ def run(cfg: DictConfig, bench: PerceptionBenchConfig) -> dict[str, Any]:
                     first_call = result.timings["total"]
                 for stage in STAGES:
                     times[stage].append(result.timings.get(stage, 0.0))
+                    cpu[stage].append(result.cpu_timings.get(stage, 0.0))
                 for step in TABLETOP_STEPS:
                     steps[step].append(result.tabletop.timings.get(step, 0.0))
+                    cpu_steps[step].append(result.tabletop.cpu_timings.get(step, 0.0))
                 if rep == 0:  # the same seed gives the same segments: score once
                     labels = np.where(result.labels > 0, result.labels, -1)
                     ious += [s.iou for s in object_ious(labels, truth)]
@@ -93,20 +98,27 @@ def run(cfg: DictConfig, bench: PerceptionBenchConfig) -> dict[str, Any]:
         quality = {"objects": len(ious), "iou_ge_0.5": passed,
                    "fraction_iou_ge_0.5": round(passed / max(len(ious), 1), 4),
                    "mean_iou": round(float(np.mean(ious)), 4) if ious else None}
-        figures.append({"segmenter": name, "median_s": med,
+        cpu_med = {stage: statistics.median(v) for stage, v in cpu.items()}
+        figures.append({"segmenter": name, "median_s": med, "cpu_median_s": cpu_med,
                         "tabletop_median_s": {s: statistics.median(v) for s, v in steps.items()},
+                        "tabletop_cpu_median_s": {s: statistics.median(v) for s, v in cpu_steps.items()},
                         "quality": quality, "objects_found": found,
                         "points": len(frames[0].capture.cloud), "samples": len(times["total"])})
         rows.append([name, *[med[s] * 1000 for s in (*STAGES, "cpu")], f"{passed}/{len(ious)}",
                      quality["mean_iou"], found])
+        cpu_rows.append([name, *[cpu_med[s] * 1000 for s in STAGES],
+                         *[statistics.median(cpu_steps[s]) * 1000 for s in TABLETOP_STEPS]])
         log.info("bench perception: %s total %.1f ms (cpu %.1f ms), %d/%d objects at IoU >= 0.5", name,
                  med["total"] * 1000, med["cpu"] * 1000, passed, len(ious))
     header = ["segmenter", *[f"{s} ms" for s in (*STAGES, "cpu")], "IoU>=0.5", "mean IoU", "objects found"]
     table = format_table(header, rows)
     step_rows = [[f["segmenter"], *[f["tabletop_median_s"][s] * 1000 for s in TABLETOP_STEPS]] for f in figures]
     step_table = format_table(["segmenter", *[f"{s} ms" for s in TABLETOP_STEPS]], step_rows)
+    cpu_table = format_table(["segmenter", *[f"{s} ms" for s in STAGES], *[f"tabletop {s} ms" for s in TABLETOP_STEPS]],
+                             cpu_rows)
     head = (f"{bench.num_objects}-object clutter, 640x480 frames, seeds {list(bench.seeds)}, "
             f"{bench.repetitions} repetitions (medians; cpu: process CPU time per call)")
-    return {"table": f"{head}\n{table}\n\ntabletop steps\n{step_table}",
+    return {"table": f"{head}\n{table}\n\ntabletop steps\n{step_table}\n\nprocess CPU per stage (every thread)\n"
+                     f"{cpu_table}",
             "figures": {"perception": figures, "scene_objects": bench.num_objects,
                         "first_call_s": first_call}}

@@ -1,6 +1,7 @@
 """One perception pass (thesis Sec. 4.3-4.4.1): cloud -> table, segments, object models.
 
-Stages (the keys of ``PerceptionResult.timings``, seconds):
+Stages (the keys of ``PerceptionResult.timings``, wall-clock seconds, and of ``cpu_timings``, process
+CPU seconds: :mod:`tcf.perception.timing`):
 
 ``input_downsample`` only when the cloud has more than ``max_input_points`` finite points
               (logged): one point per ``max_points_voxel`` voxel goes on, labels are mapped back;
@@ -23,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,6 +41,7 @@ from tcf.perception.filtering import statistical_outlier_mask
 from tcf.perception.geometry import voxel_representatives
 from tcf.perception.modelling import model_objects
 from tcf.perception.tabletop import Tabletop, extract_tabletop
+from tcf.perception.timing import StageClock
 from tcf.plane import Plane
 
 log = logging.getLogger("tcf.perception")
@@ -55,9 +56,10 @@ class PerceptionResult:
         tabletop: the table and prism masks, the hull and the tabletop step timings.
         labels: (N,) int32 per input point: -1 unassigned, 0 table, k >= 1 object ``o{k-1}``.
         objects: the object models ``o0..oK-1``.
-        timings: seconds per stage (module docstring).
+        timings: wall-clock seconds per stage (module docstring).
         segment_indices: (M,) input rows handed to the segmenter (prism points kept by the filter).
         segment_ids: (M,) the segmenter's ids for them.
+        cpu_timings: process CPU seconds per stage (every thread; the keys of ``timings``).
     """
 
     plane: Plane
@@ -67,6 +69,7 @@ class PerceptionResult:
     timings: dict[str, float] = field(default_factory=dict)
     segment_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     segment_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+    cpu_timings: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """JSON-friendly summary (no per-point arrays)."""
@@ -142,8 +145,8 @@ def perceive(
         :class:`SegmenterOutputError` when the segmenter breaks its contract.
     """
     cfg = cfg or PerceptionConfig()
-    timings: dict[str, float] = {}
-    t_start = time.perf_counter()
+    clock = StageClock()
+    timings, t_start = clock.wall, clock.start
     xyz, rgb_all = cloud.xyz, cloud.rgb
     n_input = len(xyz)
     # A huge cloud goes on as one point per voxel; `rows` are their input rows and `slot` maps
@@ -162,12 +165,12 @@ def perceive(
             )
             xyz = xyz[rows]
             rgb_all = None if rgb_all is None else rgb_all[rows]
-            timings["input_downsample"] = time.perf_counter() - t_start
+            clock.record("input_downsample", t_start)
 
     top = extract_tabletop(xyz, cfg, seed=seed, frame=cloud.frame)
-    timings["tabletop"] = time.perf_counter() - t_start
+    clock.record("tabletop", t_start)
 
-    t = time.perf_counter()
+    t = clock.now()
     prism = np.flatnonzero(top.object_mask)
     work, prism_slot = prism, None  # `prism_slot` maps each prism point to its representative in `work`
     if len(prism) > cfg.max_points:
@@ -180,49 +183,49 @@ def perceive(
             cfg.max_points_voxel,
             len(work),
         )
-        timings["downsample"] = time.perf_counter() - t
-        t = time.perf_counter()
+        clock.record("downsample", t)
+        t = clock.now()
 
     keep = statistical_outlier_mask(xyz[work], cfg.mean_k, cfg.std_ratio)
     kept = work[keep]
-    timings["filter"] = time.perf_counter() - t
+    clock.record("filter", t)
 
-    t = time.perf_counter()
+    t = clock.now()
     if len(kept):
         rgb = None if rgb_all is None else rgb_all[kept]
         raw = segmenter.segment(PointCloud(xyz[kept], cloud.frame, rgb), top.plane)
         ids = _check_segment_ids(raw, len(kept), segmenter)
     else:  # a bare table: nothing to segment
         ids = np.zeros(0, np.int32)
-    timings["segment"] = time.perf_counter() - t
+    clock.record("segment", t)
 
     if cfg.merge_sliver_thickness > 0 and len(ids):
-        t = time.perf_counter()
+        t = clock.now()
         ids, merges = merge_slivers(xyz[kept], ids, top.plane, cfg.merge_sliver_thickness, cfg.merge_sliver_gap,
                                     cfg.min_object_points)
         if merges:
             log.info("perception: merged %d sliver segment(s) into their neighbours %s", len(merges), merges)
-        timings["merge_slivers"] = time.perf_counter() - t
+        clock.record("merge_slivers", t)
 
     if cfg.split_color_delta > 0 and len(ids):
-        t = time.perf_counter()
+        t = clock.now()
         ids, splits = split_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids, top.plane,
                                      cfg.split_color_delta, cfg.split_color_gap, cfg.merge_sliver_thickness,
                                      cfg.min_object_points, cfg.split_color_max_parts, seed)
         if splits:
             log.info("perception: split %d segment(s) by colour (segment, parts) %s", len(splits), splits)
-        timings["split_color"] = time.perf_counter() - t
+        clock.record("split_color", t)
 
     if cfg.merge_color_delta > 0 and len(ids):
-        t = time.perf_counter()
+        t = clock.now()
         ids, joined = merge_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids,
                                      cfg.merge_color_delta, cfg.merge_color_gap)
         if joined:
             log.info("perception: merged %d touching segment(s) of one colour (kept, absorbed) %s", len(joined), joined)
-        timings["merge_color"] = time.perf_counter() - t
+        clock.record("merge_color", t)
 
     if cfg.merge_occluded_delta > 0 and len(ids):
-        t = time.perf_counter()
+        t = clock.now()
         if cloud.shape is None or rows is not None or cloud.sensor_position is None or rgb_all is None:
             log.debug("perception: merge_occluded needs an organized, coloured cloud with a known sensor: skipped")
         else:
@@ -231,11 +234,11 @@ def perceive(
             if joined:
                 log.info("perception: joined %d segment pair(s) across an occluder (kept, absorbed) %s", len(joined),
                          joined)
-        timings["merge_occluded"] = time.perf_counter() - t
+        clock.record("merge_occluded", t)
 
-    t = time.perf_counter()
+    t = clock.now()
     objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)
-    timings["model"] = time.perf_counter() - t
+    clock.record("model", t)
 
     labels = np.full(len(xyz), -1, dtype=np.int32)
     labels[top.table_mask] = 0
@@ -251,7 +254,7 @@ def perceive(
     labels[prism] = work_labels if prism_slot is None else work_labels[prism_slot]
     if rows is not None:  # back from the voxels of a huge cloud to every input row
         labels, top, kept = _to_input_rows(labels, top, kept, rows, slot, finite_rows, n_input)
-    timings["total"] = time.perf_counter() - t_start
+    clock.record("total", t_start)
     log.info(
         "perception: %d objects, %d table points, %.1f ms (%s)",
         len(objects),
@@ -259,4 +262,4 @@ def perceive(
         1e3 * timings["total"],
         ", ".join(f"{k} {1e3 * v:.1f}" for k, v in timings.items() if k != "total"),
     )
-    return PerceptionResult(top.plane, top, labels, objects, timings, kept, ids)
+    return PerceptionResult(top.plane, top, labels, objects, timings, kept, ids, clock.cpu)

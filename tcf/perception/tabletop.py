@@ -48,7 +48,6 @@ outlier within 1 cm of the plane could widen the hull (step 3 drops isolated one
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -73,6 +72,7 @@ from tcf.perception.geometry import (
     ransac_plane,
     voxel_centroids,
 )
+from tcf.perception.timing import StageClock
 from tcf.plane import Plane
 
 log = logging.getLogger("tcf.perception")
@@ -96,6 +96,7 @@ class Tabletop:
             their least-squares refits and inlier counts, ``hull``, ``prism``, ``total``).
         warnings: ``{"code", "message"}`` per doubt about the table (:data:`WARNINGS`), also logged.
         candidates: per large plane found: coefficients, inliers, tilt, prism points, ``chosen``.
+        cpu_timings: process CPU seconds of the same steps (:mod:`tcf.perception.timing`).
     """
 
     plane: Plane
@@ -108,6 +109,7 @@ class Tabletop:
     timings: dict[str, float] = field(default_factory=dict)
     warnings: list[dict[str, str]] = field(default_factory=list)
     candidates: list[dict[str, Any]] = field(default_factory=list)
+    cpu_timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def frame(self) -> str:
@@ -451,14 +453,8 @@ def extract_tabletop(
         TableNotDominantError: the largest plane is tilted from up (``world`` frame or ``up`` given).
     """
     cfg = cfg or PerceptionConfig()
-    timings: dict[str, float] = {}
-    t_start = t = time.perf_counter()
-
-    def lap(name: str) -> None:
-        nonlocal t
-        now = time.perf_counter()
-        timings[name] = now - t
-        t = now
+    clock = StageClock()
+    timings, lap = clock.wall, clock.mark
 
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     if len(pts) == 0:
@@ -541,7 +537,7 @@ def extract_tabletop(
     lap("prism")
     for w in warnings:
         log.warning("perception: %s", w["message"])
-    timings["total"] = time.perf_counter() - t_start
+    clock.record("total", clock.start)
     log.debug(
         "tabletop: plane %s, %d table and %d object points of %d valid (%.1f ms)",
         np.round(plane.coefficients, 4).tolist(),
@@ -551,4 +547,5 @@ def extract_tabletop(
         1e3 * timings["total"],
     )
     summary = [c.to_dict(c is chosen) for c in candidates]
-    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings, warnings, summary)
+    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings, warnings, summary,
+                    clock.cpu)

@@ -311,9 +311,9 @@ def _maybe_hull_vertices(points2d: np.ndarray) -> np.ndarray:
     return keep if edges < 3 else ~inside
 
 
-# voxel_centroids' cube -> slot table is used up to this many cubes in the points' bounding box (int32 keys;
-# a 640x480 tabletop frame at 5 mm spans ~2.5 M, 20 MB of table); beyond it np.unique sorts the keys.
-_DENSE_VOXEL_CELLS = 32_000_000
+# voxel_centroids' cube -> slot table (int32) is used up to this many cubes in the points' bounding box: a
+# 640x480 tabletop frame at 5 mm spans ~2.5 M (10 MB of table); beyond it np.unique sorts the keys.
+_DENSE_VOXEL_CELLS = 16_000_000
 
 
 def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
@@ -321,7 +321,7 @@ def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     points' minimum corner, in the order of their linear cube index (deterministic)."""
     pts = np.asarray(points, dtype=np.float64)
     lo = column_min(pts)
-    # One column at a time (no strided (N, 3) passes): the same keys, ~1.5x faster on a 250k-point frame.
+    # One column at a time (no (N, 3) temporaries): the same keys.
     keys = [np.floor((pts[:, j] - lo[j]) / voxel).astype(np.int64) for j in range(3)]
     dims = [int(k.max()) + 1 for k in keys]
     cells = dims[0] * dims[1] * dims[2]
@@ -332,11 +332,12 @@ def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     if cells <= _DENSE_VOXEL_CELLS:
         # np.unique's argsort of 250k int64 keys was most of this step: sorted int32 keys give the occupied cubes
         # in the same (ascending) order, and a cube -> slot table (allocated, only the occupied cells written)
-        # gives every point's slot. The same slots, so the same centroids, ~3x faster.
+        # gives every point's slot. The same slots, so the same centroids: 10 -> 6.5 ms on a frame's 250k
+        # points (5.5 ms when they are held column by column, as the tabletop holds them).
         linear = linear.astype(np.int32)
         ordered = np.sort(linear)
         occupied = ordered[np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])]
-        slot = np.empty(cells, dtype=np.intp)
+        slot = np.empty(cells, dtype=np.int32)
         slot[occupied] = np.arange(len(occupied))
         inverse = slot[linear]
         counts = np.bincount(inverse, minlength=len(occupied))

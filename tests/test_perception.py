@@ -372,6 +372,11 @@ def test_perceive_labels_objects_and_table() -> None:
         assert not np.isin(got, [lab for lab in (1, 2, 3) if lab != label]).any()
         assert len(obj.points) == (result.labels == label).sum()
     assert set(result.timings) >= {"tabletop", "filter", "segment", "model", "total"}
+    # the process CPU seconds of the same stages and tabletop steps, each within the call's total
+    assert set(result.cpu_timings) == set(result.timings)
+    assert set(result.tabletop.cpu_timings) == set(result.tabletop.timings)
+    assert all(0.0 <= v <= result.cpu_timings["total"] for v in result.cpu_timings.values())
+    assert result.cpu_timings["total"] > 0.0
     summary = result.to_dict()
     assert summary["num_objects"] == 3 and summary["plane"]["frame"] == "world"
 

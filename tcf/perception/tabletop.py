@@ -473,10 +473,7 @@ def extract_tabletop(
     # The finite points (`index` maps them back to input rows), stored column by column: p is the (N, 3) view
     # of a (3, N) array, so every per-column pass of the steps below (plane distances, voxel keys, minima) reads
     # contiguous memory instead of every third double (the same values; plane distances ~1.6x, minima ~3.5x faster).
-    columns = np.empty((3, len(index)))
-    for j in range(3):
-        np.compress(finite, pts[:, j], out=columns[j])
-    p = columns.T
+    p = np.ascontiguousarray(np.compress(finite, pts, axis=0).T).T  # rows, then one transposed copy: the fastest
     valid = len(p)
     _check_spread(p, cfg)
     if valid < max(cfg.ransac_points, 3):

@@ -16,7 +16,8 @@ import numpy as np
 #   (median). Elementwise multiply-adds run in the calling thread: 0.6 ms for 250k points, steady
 #   (einsum, also BLAS-free, took 1.6 ms: its (N, 3) loops are short and strided).
 def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
-    """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors."""
+    """``points @ vectors.T`` without BLAS: (N,) for one (3,) vector, (N, K) for (K, 3) vectors (stored column by
+    column)."""
     pts = np.asarray(points)
     vectors = np.asarray(vectors, dtype=pts.dtype)
     if vectors.ndim == 1:
@@ -24,7 +25,9 @@ def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
         for j in range(1, pts.shape[1]):
             out += pts[:, j] * vectors[j]
         return out
-    out = np.empty((len(pts), len(vectors)), dtype=np.result_type(pts, vectors))
+    # Column-major storage (the (N, K) view of a (K, N) array): each product is written, and later read per
+    # column (the table's 2D coordinates), as contiguous memory.
+    out = np.empty((len(vectors), len(pts)), dtype=np.result_type(pts, vectors)).T
     for k, v in enumerate(vectors):
         out[:, k] = dot_rows(pts, v)
     return out
@@ -142,14 +145,35 @@ def ransac_plane(
     return best, best_mask
 
 
+# _inlier_counts works on this many float32 distances at a time: its three (rows, N) buffers stay in the cache
+# (a (64, 40k) batch as one array went to main memory and back for each of its six passes: ~3x slower).
+_INLIER_BLOCK = 1 << 18
+
+
 def _inlier_counts(coords: np.ndarray, normals: np.ndarray, offsets: np.ndarray, threshold: float) -> np.ndarray:
-    """(B,) points within ``threshold`` (m) of each plane ``normals[b] . x + offsets[b] = 0``; ``coords`` (3, N)."""
-    dist = normals[:, 0:1] * coords[0]
-    dist += normals[:, 1:2] * coords[1]
-    dist += normals[:, 2:3] * coords[2]
-    dist += offsets[:, None]
-    np.abs(dist, out=dist)
-    return np.count_nonzero(dist <= threshold, axis=1)
+    """(B,) points within ``threshold`` (m) of each plane ``normals[b] . x + offsets[b] = 0``; ``coords`` (3, N).
+
+    The distances are the same float32 products and sums whatever the block size (one row per hypothesis).
+    """
+    n, count = coords.shape[1], len(normals)
+    rows = int(np.clip(_INLIER_BLOCK // max(n, 1), 1, max(count, 1)))
+    dist = np.empty((rows, n), dtype=np.float32)
+    term = np.empty((rows, n), dtype=np.float32)
+    near = np.empty((rows, n), dtype=bool)
+    out = np.empty(count, dtype=np.intp)
+    for a in range(0, count, rows):
+        b = min(a + rows, count)
+        d, t, m = dist[: b - a], term[: b - a], near[: b - a]
+        np.multiply(normals[a:b, 0:1], coords[0], out=d)
+        np.multiply(normals[a:b, 1:2], coords[1], out=t)
+        d += t
+        np.multiply(normals[a:b, 2:3], coords[2], out=t)
+        d += t
+        d += offsets[a:b, None]
+        np.abs(d, out=d)
+        np.less_equal(d, threshold, out=m)
+        out[a:b] = np.count_nonzero(m, axis=1)
+    return out
 
 
 def points_in_convex_polygon(points2d: np.ndarray, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:
@@ -262,18 +286,74 @@ def largest_patch_hull(
     pad = np.pad(patch, 1)
     interior = pad[:-2, :-2] & pad[2:, 2:] & pad[:-2, 2:] & pad[2:, :-2]
     border = in_patch & ~np.take(interior.ravel(), cell_of)
-    return in_patch, convex_hull_2d(np.compress(border, points2d, axis=0))
+    candidates = np.compress(border, points2d, axis=0)
+    return in_patch, convex_hull_2d(candidates[_maybe_hull_vertices(candidates)])
+
+
+# A point this far (m) inside the extreme points' octagon is dropped before Qhull; nearer ones go on (rounding).
+_OCTAGON_MARGIN = 1e-9
+
+
+def _maybe_hull_vertices(points2d: np.ndarray) -> np.ndarray:
+    """(N,) bool: the points that can be vertices of the 2D convex hull (m, any 2D frame).
+
+    Akl-Toussaint: the extreme points along x, y, x + y and x - y (both ways) are hull vertices in
+    counter-clockwise order; a point strictly inside their octagon is inside the hull, so not a vertex.
+    The octagon's corners stay, so the hull of what is kept is the hull of all points (a table's border
+    cells: ~5x fewer points for Qhull).
+    """
+    keep = np.ones(len(points2d), dtype=bool)
+    if len(points2d) < 9:
+        return keep
+    x, y = points2d[:, 0], points2d[:, 1]
+    plus, minus = x + y, x - y
+    corners = points2d[[int(np.argmin(y)), int(np.argmax(minus)), int(np.argmax(x)), int(np.argmax(plus)),
+                        int(np.argmax(y)), int(np.argmin(minus)), int(np.argmin(x)), int(np.argmin(plus))]]
+    inside = np.ones(len(points2d), dtype=bool)
+    edges = 0
+    for (ax, ay), (bx, by) in zip(corners, np.roll(corners, -1, axis=0)):
+        ex, ey = bx - ax, by - ay
+        length = np.hypot(ex, ey)
+        if length == 0.0:  # two directions share an extreme point
+            continue
+        edges += 1
+        inside &= (ex * (y - ay) - ey * (x - ax)) > _OCTAGON_MARGIN * length
+    return keep if edges < 3 else ~inside
+
+
+# voxel_centroids' cube -> slot table (int32) is used up to this many cubes in the points' bounding box: a
+# 640x480 tabletop frame at 5 mm spans ~2.5 M (10 MB of table); beyond it np.unique sorts the keys.
+_DENSE_VOXEL_CELLS = 16_000_000
 
 
 def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     """(M, 3) centroids of the (N, 3) points (m) in each occupied ``voxel``-sized cube, cubes anchored at the
     points' minimum corner, in the order of their linear cube index (deterministic)."""
     pts = np.asarray(points, dtype=np.float64)
-    keys = np.floor((pts - column_min(pts)) / voxel).astype(np.int64)
-    dims = column_max(keys) + 1
-    linear = (keys[:, 0] * dims[1] + keys[:, 1]) * dims[2] + keys[:, 2]
-    _, inverse, counts = np.unique(linear, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
+    lo = column_min(pts)
+    # One column at a time (no (N, 3) temporaries): the same keys.
+    keys = [np.floor((pts[:, j] - lo[j]) / voxel).astype(np.int64) for j in range(3)]
+    dims = [int(k.max()) + 1 for k in keys]
+    cells = dims[0] * dims[1] * dims[2]
+    linear = keys[0] * dims[1]
+    linear += keys[1]
+    linear *= dims[2]
+    linear += keys[2]
+    if cells <= _DENSE_VOXEL_CELLS:
+        # np.unique's argsort of 250k int64 keys was most of this step: sorted int32 keys give the occupied cubes
+        # in the same (ascending) order, and a cube -> slot table (allocated, only the occupied cells written)
+        # gives every point's slot. The same slots, so the same centroids: 10 -> 6.5 ms on a frame's 250k
+        # points (5.5 ms when they are held column by column, as the tabletop holds them).
+        linear = linear.astype(np.int32)
+        ordered = np.sort(linear)
+        occupied = ordered[np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])]
+        slot = np.empty(cells, dtype=np.int32)
+        slot[occupied] = np.arange(len(occupied))
+        inverse = slot[linear]
+        counts = np.bincount(inverse, minlength=len(occupied))
+    else:
+        _, inverse, counts = np.unique(linear, return_inverse=True, return_counts=True)
+        inverse = inverse.reshape(-1)
     sums = np.stack([np.bincount(inverse, pts[:, j], len(counts)) for j in range(3)], axis=1)
     return sums / counts[:, None]
 

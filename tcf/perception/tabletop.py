@@ -48,7 +48,6 @@ outlier within 1 cm of the plane could widen the hull (step 3 drops isolated one
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -73,6 +72,7 @@ from tcf.perception.geometry import (
     ransac_plane,
     voxel_centroids,
 )
+from tcf.perception.timing import StageClock
 from tcf.plane import Plane
 
 log = logging.getLogger("tcf.perception")
@@ -96,6 +96,7 @@ class Tabletop:
             their least-squares refits and inlier counts, ``hull``, ``prism``, ``total``).
         warnings: ``{"code", "message"}`` per doubt about the table (:data:`WARNINGS`), also logged.
         candidates: per large plane found: coefficients, inliers, tilt, prism points, ``chosen``.
+        cpu_timings: process CPU seconds of the same steps (:mod:`tcf.perception.timing`).
     """
 
     plane: Plane
@@ -108,6 +109,7 @@ class Tabletop:
     timings: dict[str, float] = field(default_factory=dict)
     warnings: list[dict[str, str]] = field(default_factory=list)
     candidates: list[dict[str, Any]] = field(default_factory=list)
+    cpu_timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def frame(self) -> str:
@@ -209,6 +211,9 @@ class _Candidate:
     found: int = 0  # points of the table patches
     coverage: float = 0.0  # share of the hull's grid cells holding table points
     above: int = 0  # prism points that are no other large plane's inliers
+    band_rows: np.ndarray | None = None  # rows (of the finite points) in the prism's height band
+    uv_band: np.ndarray | None = None  # (band, 2) their plane coordinates (m)
+    in_prism: np.ndarray | None = None  # (band,) bool: inside the hull
 
     def to_dict(self, chosen: bool) -> dict[str, Any]:
         return {"coefficients": [round(float(v), 6) for v in self.coefficients], "inliers": self.count,
@@ -264,12 +269,17 @@ def _band(height: np.ndarray, cfg: PerceptionConfig) -> np.ndarray:
     return (height >= cfg.min_height) & (height <= cfg.max_height)
 
 
+def _take_rows(p: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``p[rows]`` keeping the column layout of ``p`` (the (N, 3) view of a (3, N) array)."""
+    return np.take(p.T, rows, axis=1).T
+
+
 def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: list[_Candidate]) -> None:
     """The candidate's table patches (:func:`largest_patch_hull`), hull and the points above it that are
     no other candidate's inliers (a table's points are not objects standing on the floor)."""
     rows = np.flatnonzero(c.inliers)
     c.basis = plane_basis(c.plane.normal)
-    q = np.take(p, rows, axis=0)
+    q = _take_rows(p, rows)
     c.origin = c.plane.project(column_mean(q)[None])[0]
     uv = dot_rows(q, c.basis) - c.basis @ c.origin  # no centred (N, 3) copy
     try:
@@ -281,12 +291,16 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     on_table[other] = points_in_convex_polygon(uv[other], hull)
     c.on_table, c.hull, c.found = on_table, hull, int(on_table.sum())
     c.coverage = _coverage(uv, hull, cfg.table_component_cell, on_table)
-    band = _band(c.height, cfg)
+    # The prism of this candidate (kept: the chosen one's is the result, not computed twice), then its points
+    # that are no other candidate's inliers. The hull test is per point: the same verdicts on the whole band.
+    c.band_rows = np.flatnonzero(_band(c.height, cfg))
+    c.uv_band = dot_rows(_take_rows(p, c.band_rows), c.basis) - c.basis @ c.origin
+    c.in_prism = points_in_convex_polygon(c.uv_band, hull)
+    counted = c.in_prism.copy()
     for o in others:
         if o is not c:
-            band &= ~o.inliers
-    rows = np.flatnonzero(band)
-    c.above = int(points_in_convex_polygon(dot_rows(p[rows], c.basis) - c.basis @ c.origin, hull).sum())
+            counted &= ~o.inliers[c.band_rows]
+    c.above = int(counted.sum())
 
 
 def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float, mask: np.ndarray | None = None) -> float:
@@ -439,14 +453,8 @@ def extract_tabletop(
         TableNotDominantError: the largest plane is tilted from up (``world`` frame or ``up`` given).
     """
     cfg = cfg or PerceptionConfig()
-    timings: dict[str, float] = {}
-    t_start = t = time.perf_counter()
-
-    def lap(name: str) -> None:
-        nonlocal t
-        now = time.perf_counter()
-        timings[name] = now - t
-        t = now
+    clock = StageClock()
+    timings, lap = clock.wall, clock.mark
 
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     if len(pts) == 0:
@@ -462,7 +470,10 @@ def extract_tabletop(
             f"all {len(pts)} points of the cloud are NaN or infinite",
             "check that the sensor sees something within its working range (depth image all invalid?)",
         )
-    p = np.compress(finite, pts, axis=0)  # finite points; `index` maps them back to input rows
+    # The finite points (`index` maps them back to input rows), stored column by column: p is the (N, 3) view
+    # of a (3, N) array, so every per-column pass of the steps below (plane distances, voxel keys, minima) reads
+    # contiguous memory instead of every third double (the same values; plane distances ~1.6x, minima ~3.5x faster).
+    p = np.ascontiguousarray(np.compress(finite, pts, axis=0).T).T  # rows, then one transposed copy: the fastest
     valid = len(p)
     _check_spread(p, cfg)
     if valid < max(cfg.ransac_points, 3):
@@ -511,10 +522,7 @@ def extract_tabletop(
     inlier_rows = np.flatnonzero(inliers)
     lap("hull")
 
-    in_band = _band(height, cfg)
-    band_rows = np.flatnonzero(in_band)
-    uv_band = dot_rows(p[band_rows], basis) - basis @ origin
-    in_prism = points_in_convex_polygon(uv_band, hull)
+    band_rows, uv_band, in_prism = chosen.band_rows, chosen.uv_band, chosen.in_prism
     warnings = _warnings(chosen, candidates, cfg, valid, int(on_table.sum()), p[band_rows], height[band_rows],
                          uv_band, in_prism, hull)
 
@@ -526,7 +534,7 @@ def extract_tabletop(
     lap("prism")
     for w in warnings:
         log.warning("perception: %s", w["message"])
-    timings["total"] = time.perf_counter() - t_start
+    clock.record("total", clock.start)
     log.debug(
         "tabletop: plane %s, %d table and %d object points of %d valid (%.1f ms)",
         np.round(plane.coefficients, 4).tolist(),
@@ -536,4 +544,5 @@ def extract_tabletop(
         1e3 * timings["total"],
     )
     summary = [c.to_dict(c is chosen) for c in candidates]
-    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings, warnings, summary)
+    return Tabletop(plane, table_mask, object_mask, hull, origin, basis, finite, timings, warnings, summary,
+                    clock.cpu)

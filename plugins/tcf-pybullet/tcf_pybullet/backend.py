@@ -47,6 +47,7 @@ from tcf.sim.panda import ARM_JOINTS, FINGER_JOINTS, FINGER_LINKS, HAND_LINK, PA
 # every engine); procedural_texture and texture_size stay importable from here.
 from tcf.textures import body_texture, procedural_texture, texture_size  # noqa: F401
 from tcf_pybullet.config import PybulletConfig
+from tcf_pybullet.layers import LayeredRenderer
 
 log = logging.getLogger(__name__)
 
@@ -68,6 +69,7 @@ class PybulletRobot(SimulatedRobot):
     def __init__(self, cfg: PybulletConfig, ctx: BuildContext | None = None) -> None:
         self._cid: int | None = None
         self._grasp_constraint: int | None = None
+        self._renderer: LayeredRenderer | None = None
         super().__init__(cfg, ctx)
 
     # ------------------------------------------------------------------------------------
@@ -101,6 +103,7 @@ class PybulletRobot(SimulatedRobot):
         )
         p.setGravity(*self.cfg.gravity, **c)
         self._grasp_constraint = None
+        self._renderer = None  # its static layers and link boxes belong to the old world
 
     def _load_arm(self) -> tuple[int, dict[str, int], dict[str, int]]:
         c = self._c
@@ -429,35 +432,35 @@ class PybulletRobot(SimulatedRobot):
 
     def render(self, camera: CameraSpec) -> RenderedFrame:
         """Render RGB (H, W, 3) uint8, z-depth (H, W) float32 m (NaN on background) and body-id
-        segmentation (H, W) int32 with TinyRenderer for a pinhole OpenCV camera posed in ``world``."""
+        segmentation (H, W) int32 with TinyRenderer for a pinhole OpenCV camera posed in ``world``.
+
+        Drawn in layers (:mod:`tcf_pybullet.layers`: the table, the bin and the arm's base once per
+        camera, the rest per picture), which gives the same picture as one full render."""
         self._check_open()
         k = camera.intrinsics
         w, h = int(k.width), int(k.height)
         near, far = float(camera.near), float(camera.far)
         view = opengl_view_matrix(camera.pose)
         proj = opengl_projection_matrix(k.fx, k.fy, k.cx, k.cy, w, h, near, far)
-        kwargs: dict[str, Any] = {"shadow": int(self.cfg.render_shadow)}
-        if self.cfg.light_direction is not None:
-            kwargs["lightDirection"] = list(self.cfg.light_direction)
+        if self._renderer is None:
+            self._renderer = LayeredRenderer(int(self._cid), self._robot, self._static_bodies)  # type: ignore[arg-type]
         try:
-            _, _, rgba, zbuf, seg = p.getCameraImage(
-                w,
-                h,
-                viewMatrix=view.T.reshape(-1).tolist(),  # column-major
-                projectionMatrix=proj.T.reshape(-1).tolist(),
-                renderer=p.ER_TINY_RENDERER,
-                **kwargs,
-                **self._c,
-            )
+            picture = self._renderer.render(w, h, view, proj, self.cfg.render_shadow, self.cfg.light_direction)
         except p.error as exc:
             raise RobotError(f"pybullet robot: rendering camera {camera.name!r} failed: {exc}") from exc
-        rgb = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
-        zbuf = np.asarray(zbuf, dtype=np.float64).reshape(h, w)
-        seg = np.asarray(seg, dtype=np.int64).reshape(h, w).astype(np.int32)
+        rgb = picture.rgba[:, :, :3].copy()
+        zbuf = picture.zbuf.astype(np.float64)
+        seg = picture.seg
         depth = linearize_depth(zbuf, near, far)
         depth[(seg < 0) | (zbuf >= 1.0)] = np.nan
         names, materials = self._labels(seg)
         return RenderedFrame(rgb, depth.astype(np.float32), seg, names, camera, materials)
+
+    def _static_bodies(self) -> list[tuple[int, int]]:
+        """(body id, link index) of the bodies that never move while a scene is loaded: the arm's
+        fixed base, the table and the bin (static bodies, mass 0)."""
+        fixed = [(int(self._robot), -1)]
+        return fixed + [(int(b), -1) for b, name in self._body_names.items() if name in ("table", "bin")]
 
 
 # ----------------------------------------------------------------------------------------

@@ -24,7 +24,7 @@ from tcf.decision.last_resorts import LastResort, build_last_resorts
 from tcf.execution import ExecutionParams, Executor
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionStrategy
-from tcf.pipeline import World, action_kinds, build, state_config
+from tcf.pipeline import World, action_kinds, build, perception_configs
 from tcf.registry import BuildContext, to_dataclass
 from tcf.sanity import Workspace
 
@@ -44,6 +44,8 @@ class EpisodeParts:
         last_resorts: ``loop.last_resorts``, in order.
         executor: runs the chosen action on ``world.robot``.
         faults: the fault injector, or None without faults.
+        perception_configs: ``(PerceptionConfig, StateConfig)`` of ``cfg`` with the robot's tool
+            frame (:func:`tcf.pipeline.perception_configs`), converted once for every iteration.
     """
 
     cfg: DictConfig
@@ -59,6 +61,7 @@ class EpisodeParts:
     last_resorts: list[LastResort]
     executor: Executor
     faults: FaultInjector | None = None
+    perception_configs: tuple[Any, Any] | None = None
 
 
 def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir: Path, registry: Any = None,
@@ -81,11 +84,12 @@ def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir
     predictor = (build("predictor", cfg, BuildContext(seed=int(cfg.seed), run_dir=run_dir), registry)
                  if cfg.get("predictor") is not None else None)
     checks = PhysicalChecks.from_config(decision_reach, robot.arm.gripper, lcfg, kinds, predictor)
-    tool = state_config(cfg, robot.arm.gripper).gripper
+    configs = perception_configs(cfg, robot.arm.gripper)
+    tool = configs[1].gripper
     meta["state_gripper"] = dict(tool.__dict__)
     log.info("state: the tool frame's closing point is %.2f cm above the fingertips (%s; state.tool_from_robot)",
              100 * tool.closing_point_to_tip, f"robot {cfg.robot.name}" if cfg.state.tool_from_robot else "state.gripper")
     params = ExecutionParams(**{f.name: getattr(lcfg, f.name) for f in dataclasses.fields(ExecutionParams)})
     executor = Executor(robot, reach, params, faults, Workspace.around(world.scene), kinds)
     return EpisodeParts(cfg, lcfg, world, run_dir, sensor, segmenter, checker, planner, strategy, checks,
-                        build_last_resorts(lcfg.last_resorts), executor, faults)
+                        build_last_resorts(lcfg.last_resorts), executor, faults, configs)

@@ -225,7 +225,8 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     if it == 0:
         write_capture(capture, ep.run_dir, ep.cfg.output.images, ep.cfg.output.cloud)
     over_bin = partial(in_bin_footprint, robot)  # the robot knows where its bin is, as it knows the table
-    scene_state = perceive_state(capture.cloud, ep.segmenter, ep.checker, ep.cfg, robot.arm.gripper, exclude=over_bin)
+    scene_state = perceive_state(capture.cloud, ep.segmenter, ep.checker, ep.cfg, robot.arm.gripper, exclude=over_bin,
+                                 configs=ep.perception_configs)
     if scene_state.excluded:
         log.info("iter %02d: ignored %d segment(s) over the bin", it, len(scene_state.excluded))
     times["perception"] += scene_state.timings["perception"]

@@ -129,6 +129,14 @@ def state_config(cfg: DictConfig, robot_gripper: Any = None) -> Any:
     return to_dataclass(cfg.state, StateConfig).with_robot_tool(robot_gripper)
 
 
+def perception_configs(cfg: DictConfig, robot_gripper: Any = None) -> tuple[Any, Any]:
+    """``(PerceptionConfig, StateConfig)`` of the run (``cfg.perception``, :func:`state_config`)."""
+    from tcf.perception.config import PerceptionConfig
+    from tcf.registry import to_dataclass
+
+    return to_dataclass(cfg.perception, PerceptionConfig), state_config(cfg, robot_gripper)
+
+
 _KINDS: dict[tuple[tuple[str, ...], str], Any] = {}
 
 
@@ -154,7 +162,7 @@ def action_kinds(cfg: DictConfig) -> Any:
 
 
 def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, robot_gripper: Any = None,
-                   exclude: Any = None) -> SceneState:
+                   exclude: Any = None, configs: tuple[Any, Any] | None = None) -> SceneState:
     """Perceive ``cloud`` (segment, model) and generate the symbolic state with ``checker``.
 
     ``robot_gripper``: the robot backend's measured gripper (``robot.arm.gripper``), whose tool
@@ -162,15 +170,14 @@ def perceive_state(cloud: Any, segmenter: Any, checker: Any, cfg: DictConfig, ro
     ``exclude``: ``inside(points (N, 3), m) -> (N,) bool``, regions known not to be the table (the
     robot's bin): the objects whose centroid is inside are left out before state generation
     (:func:`tcf.perception.regions.exclude_regions`; they are ``SceneState.excluded``).
+    ``configs``: ``(PerceptionConfig, StateConfig)`` of ``cfg`` as :func:`perception_configs` makes
+    them, for a caller that perceives many clouds with one config (converting them costs ~10 ms).
     """
     from tcf.perception.pipeline import perceive
     from tcf.perception.regions import exclude_regions
-    from tcf.registry import to_dataclass
-    from tcf.perception.config import PerceptionConfig
     from tcf.state.generator import generate_state
 
-    pcfg = to_dataclass(cfg.perception, PerceptionConfig)
-    scfg = state_config(cfg, robot_gripper)
+    pcfg, scfg = configs if configs is not None else perception_configs(cfg, robot_gripper)
     t0 = time.perf_counter()
     perception = perceive(cloud, segmenter, pcfg, seed=int(cfg.seed))
     excluded = exclude_regions(perception, exclude) if exclude is not None else []

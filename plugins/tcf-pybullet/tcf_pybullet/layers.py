@@ -16,10 +16,10 @@ the table). With shadows off a fragment's colour depends only on its own triangl
 light, so the composite is the same picture, bit for bit; ``tests/test_pybullet_layers.py``
 compares the two over clutter, packed, mesh and material scenes and arm poses in view.
 
-:class:`LayeredRenderer` therefore renders the static layer of a camera once (the second time
-that camera is asked for: a camera asked for once, such as a transparent body's peel render of
-``tcf_kinect``, keeps the single full picture), keeps it while the fixed bodies keep their
-poses and colours, and per picture renders only the dynamic layer. A body is left out of a
+:class:`LayeredRenderer` therefore renders the static layer of a camera the first time it is
+asked for (that picture costs one extra fixed cost of a TinyRenderer call, about 7 ms), keeps
+it while the fixed bodies keep their poses and colours, and per picture renders only the
+dynamic layer. A body is left out of a
 picture by giving its visual shapes alpha 0 (TinyRenderer skips those) and its colour back
 after. An arm link whose visual mesh's bounding box lies outside the camera's view is left out
 of every picture: it would draw no pixel.
@@ -47,8 +47,8 @@ from tcf.scenes.geometry import mesh_vertices
 #: samples pixel centres at integer screen coordinates in float32, so a box that ends within a
 #: pixel of the border might still cover one.
 VIEW_MARGIN_PX = 4.0
-#: Static layers kept (one per camera: resolution, view, projection, light).
-MAX_CACHED_CAMERAS = 4
+#: Static layers kept (one per camera: resolution, view, projection, light); 3.7 MB each at 640x480.
+MAX_CACHED_CAMERAS = 8
 
 
 @functools.lru_cache(maxsize=64)
@@ -141,14 +141,12 @@ class LayeredRenderer:
         self.robot = robot
         self.static_bodies = static_bodies
         self._layers: OrderedDict[tuple, tuple[tuple, _Picture]] = OrderedDict()
-        self._asked: OrderedDict[tuple, None] = OrderedDict()
         self._link_corners: dict[int, np.ndarray | None] | None = None
         self.stats = {"full": 0, "static": 0, "dynamic": 0}  # pictures drawn, by kind
 
     def invalidate(self) -> None:
         """Forget the static layers and the arm's link boxes (the world was rebuilt)."""
         self._layers.clear()
-        self._asked.clear()
         self._link_corners = None
 
     # --- the bodies --------------------------------------------------------------------
@@ -244,12 +242,6 @@ class LayeredRenderer:
                           for b, links in static.items())
         cached = self._layers.get(key)
         if cached is None or cached[0] != signature:
-            if key not in self._asked:  # the first time: one full picture (it may never be asked again)
-                self._asked[key] = None
-                while len(self._asked) > 4 * MAX_CACHED_CAMERAS:
-                    self._asked.popitem(last=False)
-                self.stats["full"] += 1
-                return self._draw(width, height, view_list, proj_list, kwargs, {self.robot: out_of_view})
             self.stats["static"] += 1
             cached = (signature, self._draw(width, height, view_list, proj_list, kwargs, dynamic))
             self._layers[key] = cached

@@ -105,7 +105,7 @@ def test_layered_pictures_equal_one_full_render(world: PybulletRobot, scene_set:
     world.load_scene(scene_set[name])
     peel = dataclasses.replace(KINECT, near=0.75, name="peel")  # tcf_kinect's render behind a transparent body
     for camera in (KINECT, OVERVIEW, peel):
-        for _ in range(3):  # a full picture, then the static and the dynamic layer, then the dynamic one only
+        for _ in range(3):  # the static and the dynamic layer, then the dynamic one only
             assert_same_picture(world, camera)
     world.step(0.5)  # the objects settle a little further; the static layer stays
     assert_same_picture(world, KINECT)
@@ -117,7 +117,7 @@ def test_layered_pictures_equal_one_full_render(world: PybulletRobot, scene_set:
         assert_same_picture(world, KINECT)
         assert_same_picture(world, OVERVIEW)
     stats = world._renderer.stats
-    assert stats == {"full": 3, "static": 3, "dynamic": 13}, stats  # the layers were used
+    assert stats == {"full": 0, "static": 3, "dynamic": 16}, stats  # the layers were used
 
 
 def test_a_picture_leaves_every_colour_as_it_was(world: PybulletRobot, scene_set: dict[str, SceneSpec]) -> None:

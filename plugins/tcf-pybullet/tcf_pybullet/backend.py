@@ -448,7 +448,7 @@ class PybulletRobot(SimulatedRobot):
             picture = self._renderer.render(w, h, view, proj, self.cfg.render_shadow, self.cfg.light_direction)
         except p.error as exc:
             raise RobotError(f"pybullet robot: rendering camera {camera.name!r} failed: {exc}") from exc
-        rgb = picture.rgba[:, :, :3].copy()
+        rgb = picture.rgb
         zbuf = picture.zbuf.astype(np.float64)
         seg = picture.seg
         depth = linearize_depth(zbuf, near, far)

@@ -86,29 +86,29 @@ def shape_corners(shape: tuple) -> np.ndarray | None:
     return Pose.from_quat(pos, orn).apply(corners)
 
 
-def outside_view(clip: np.ndarray, width: int, height: int, margin_px: float = VIEW_MARGIN_PX) -> bool:
-    """Whether every point of ``clip`` ((N, 4) clip coordinates) lies beyond one side of the view:
-    behind the camera, or more than ``margin_px`` pixels left, right, above or below the image.
+def outside_view(clip: np.ndarray, width: int, height: int, starts: np.ndarray | None = None,
+                 margin_px: float = VIEW_MARGIN_PX) -> np.ndarray:
+    """Per box, whether all its points lie beyond one side of the view: behind the camera, or more
+    than ``margin_px`` pixels left, right, above or below the image.
 
-    Each side is a half-space in clip space: a body inside a box whose corners all lie in one
-    has no fragment in the picture.
+    ``clip``: (M, 4) clip coordinates of the boxes' points, box ``k`` from row ``starts[k]`` to
+    the next start (one box when ``starts`` is None). Each side is a half-space in clip space: a
+    body inside a box whose corners all lie in one has no fragment in the picture.
     """
     x, y, w = clip[:, 0], clip[:, 1], clip[:, 3]
     ax = 1.0 + 2.0 * margin_px / width
     ay = 1.0 + 2.0 * margin_px / height
-    return bool(
-        np.all(w <= 0.0)
-        or np.all(x < -ax * w) or np.all(x > ax * w)
-        or np.all(y < -ay * w) or np.all(y > ay * w)
-    )
+    beyond = np.stack([w <= 0.0, x < -ax * w, x > ax * w, y < -ay * w, y > ay * w])  # (5 sides, M)
+    starts = np.zeros(1, dtype=np.intp) if starts is None else np.asarray(starts, dtype=np.intp)
+    return np.logical_and.reduceat(beyond, starts, axis=1).any(axis=0)
 
 
 @dataclass
 class _Picture:
-    """One TinyRenderer output: (H, W, 4) uint8 RGBA, (H, W) float32 OpenGL depth in [0, 1],
-    (H, W) int32 body ids (-1: nothing)."""
+    """One TinyRenderer output: (H, W, 3) uint8 RGB, (H, W) float32 OpenGL depth in [0, 1], (H, W)
+    int32 body ids (-1: nothing)."""
 
-    rgba: np.ndarray
+    rgb: np.ndarray
     zbuf: np.ndarray
     seg: np.ndarray
 
@@ -116,15 +116,15 @@ class _Picture:
 def composite(static: _Picture, dynamic: _Picture) -> _Picture:
     """The picture of both layers' bodies: per pixel the nearer fragment; on equal depth the
     dynamic one unless its body id is smaller (created, hence drawn, before the static body)."""
-    rgba, zbuf, seg = static.rgba.copy(), static.zbuf.copy(), static.seg.copy()
+    rgb, zbuf, seg = static.rgb.copy(), static.zbuf.copy(), static.seg.copy()
     d_seg = dynamic.seg.reshape(-1)
     idx = np.flatnonzero(d_seg >= 0)  # the dynamic layer's fragments
     d_z, s_z = dynamic.zbuf.reshape(-1)[idx], static.zbuf.reshape(-1)[idx]
     take = idx[(d_z < s_z) | ((d_z == s_z) & (d_seg[idx] >= static.seg.reshape(-1)[idx]))]
-    rgba.reshape(-1, 4)[take] = dynamic.rgba.reshape(-1, 4)[take]
+    rgb.reshape(-1, 3)[take] = dynamic.rgb.reshape(-1, 3)[take]
     zbuf.reshape(-1)[take] = dynamic.zbuf.reshape(-1)[take]
     seg.reshape(-1)[take] = d_seg[take]
-    return _Picture(rgba, zbuf, seg)
+    return _Picture(rgb, zbuf, seg)
 
 
 class LayeredRenderer:
@@ -170,13 +170,14 @@ class LayeredRenderer:
         if not links:
             return set()
         states = p.getLinkStates(self.robot, links, computeForwardKinematics=True, **self._c)
-        out = set()
-        for link, state in zip(links, states):
-            corners = Pose.from_quat(state[4], state[5]).apply(self._link_corners[link])
-            clip = np.c_[corners, np.ones(len(corners))] @ mvp.T
-            if outside_view(clip, width, height):
-                out.add(link)
-        return out
+        # world <- URDF link frame per link (PyBullet's matrix of the quaternion: cheaper than a Pose)
+        rotations = np.array([p.getMatrixFromQuaternion(s[5]) for s in states], float).reshape(-1, 3, 3)
+        origins = np.array([s[4] for s in states], float)
+        corners = np.concatenate([self._link_corners[link] @ rotation.T + origin
+                                  for link, rotation, origin in zip(links, rotations, origins)])
+        starts = np.cumsum([0] + [len(self._link_corners[link]) for link in links[:-1]])
+        out = outside_view(corners @ mvp[:, :3].T + mvp[:, 3], width, height, starts)
+        return {link for link, beyond in zip(links, out) if beyond}
 
     def _set_alpha(self, body: int, links: dict[int, list[tuple]], visible: bool) -> None:
         """Hide (alpha 0) or restore the colour of each link of ``links`` (its shapes share one colour)."""
@@ -211,7 +212,9 @@ class LayeredRenderer:
         finally:
             for body, links in hidden.items():
                 self._set_alpha(body, links, True)
-        return _Picture(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4),
+        import cv2  # tcf's dependency; dropping the alpha channel is 40x faster than numpy's strided copy
+
+        return _Picture(cv2.cvtColor(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4), cv2.COLOR_RGBA2RGB),
                         np.asarray(zbuf, dtype=np.float32).reshape(height, width),
                         np.asarray(seg, dtype=np.int32).reshape(height, width))
 

@@ -161,21 +161,23 @@ def test_composite_takes_the_nearer_fragment_and_breaks_ties_by_drawing_order() 
     """Per pixel the smaller OpenGL depth; on a tie the dynamic fragment unless its body id is
     smaller than the static one's (created earlier, drawn earlier, so the static one won)."""
     def picture(z: list[float], seg: list[int], value: int) -> _Picture:
-        rgba = np.full((1, len(z), 4), value, dtype=np.uint8)
-        return _Picture(rgba, np.asarray([z], dtype=np.float32), np.asarray([seg], dtype=np.int32))
+        rgb = np.full((1, len(z), 3), value, dtype=np.uint8)
+        return _Picture(rgb, np.asarray([z], dtype=np.float32), np.asarray([seg], dtype=np.int32))
 
     static = picture([0.5, 0.5, 0.5, 0.5, 1.0, 0.5], [1, 1, 1, 1, -1, 2], 10)
     dynamic = picture([0.4, 0.6, 0.5, 0.5, 0.7, 1.0], [3, 3, 3, 0, 4, -1], 20)
     out = composite(static, dynamic)
     assert out.seg.tolist() == [[3, 1, 3, 1, 4, 2]]
     assert out.zbuf[0].tolist() == pytest.approx([0.4, 0.5, 0.5, 0.5, 0.7, 0.5])
-    assert out.rgba[0, :, 0].tolist() == [20, 10, 20, 10, 20, 10]
+    assert out.rgb[0, :, 0].tolist() == [20, 10, 20, 10, 20, 10]
 
 
 def test_outside_view_needs_every_corner_beyond_one_side() -> None:
     # clip coordinates (x, y, z, w) of a 100 x 100 image: |x|, |y| <= w is inside
     inside = np.array([[0.0, 0.0, 0.5, 1.0]])
     assert not outside_view(inside, 100, 100)
+    boxes = np.array([[0.0, 0.0, 0.5, 1.0], [-1.2, 0.0, 0.5, 1.0], [-1.3, 0.2, 0.5, 1.0]])  # boxes of 1 and 2 points
+    assert outside_view(boxes, 100, 100, starts=[0, 1]).tolist() == [False, True]
     left = np.array([[-1.2, 0.0, 0.5, 1.0], [-2.0, 3.0, 0.5, 1.0]])
     assert outside_view(left, 100, 100)
     straddling = np.array([[-1.2, 0.0, 0.5, 1.0], [1.2, 0.0, 0.5, 1.0]])  # left and right of the view: spans it

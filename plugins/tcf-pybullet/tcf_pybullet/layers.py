@@ -47,6 +47,12 @@ from tcf.scenes.geometry import mesh_vertices
 #: samples pixel centres at integer screen coordinates in float32, so a box that ends within a
 #: pixel of the border might still cover one.
 VIEW_MARGIN_PX = 4.0
+#: PyBullet returns TinyRenderer's depth converted to OpenGL depth in float32 by a formula whose
+#: roundings are not monotonic: two fragments whose internal depths are in one order can come out
+#: in the other when their returned depths are up to 3 float32 steps apart (measured with the
+#: formula of PyBullet's TinyRendererVisualShapeConverter::copyCameraImageData at the Kinect's
+#: clip planes); at this many steps or fewer the layers cannot say which fragment was drawn.
+TIE_ULPS = 4
 #: Static layers kept (one per camera: resolution, view, projection, light); 3.7 MB each at 640x480.
 MAX_CACHED_CAMERAS = 8
 
@@ -113,14 +119,23 @@ class _Picture:
     seg: np.ndarray
 
 
-def composite(static: _Picture, dynamic: _Picture) -> _Picture:
-    """The picture of both layers' bodies: per pixel the nearer fragment; on equal depth the
-    dynamic one unless its body id is smaller (created, hence drawn, before the static body)."""
-    rgb, zbuf, seg = static.rgb.copy(), static.zbuf.copy(), static.seg.copy()
+def composite(static: _Picture, dynamic: _Picture) -> _Picture | None:
+    """The picture of both layers' bodies: per pixel the nearer fragment.
+
+    None when a pixel has fragments of both layers within :data:`TIE_ULPS` float32 steps of each
+    other: there PyBullet's depth conversion may have inverted TinyRenderer's order, so only a
+    full picture tells which one it drew.
+    """
     d_seg = dynamic.seg.reshape(-1)
     idx = np.flatnonzero(d_seg >= 0)  # the dynamic layer's fragments
     d_z, s_z = dynamic.zbuf.reshape(-1)[idx], static.zbuf.reshape(-1)[idx]
-    take = idx[(d_z < s_z) | ((d_z == s_z) & (d_seg[idx] >= static.seg.reshape(-1)[idx]))]
+    s_seg = static.seg.reshape(-1)[idx]
+    # Depths in [0, 1]: their bit patterns order as the values, one apart per float32 step.
+    steps = np.abs(d_z.view(np.int32).astype(np.int64) - s_z.view(np.int32))
+    if np.any((s_seg >= 0) & (steps <= TIE_ULPS)):
+        return None
+    take = idx[(d_z < s_z) | (s_seg < 0)]  # nearer, or where the static layer drew nothing
+    rgb, zbuf, seg = static.rgb.copy(), static.zbuf.copy(), static.seg.copy()
     rgb.reshape(-1, 3)[take] = dynamic.rgb.reshape(-1, 3)[take]
     zbuf.reshape(-1)[take] = dynamic.zbuf.reshape(-1)[take]
     seg.reshape(-1)[take] = d_seg[take]
@@ -254,7 +269,11 @@ class LayeredRenderer:
         hide = dict(static)
         hide[self.robot] = {**static.get(self.robot, {}), **out_of_view}
         self.stats["dynamic"] += 1
-        return composite(cached[1], self._draw(width, height, view_list, proj_list, kwargs, hide))
+        picture = composite(cached[1], self._draw(width, height, view_list, proj_list, kwargs, hide))
+        if picture is None:  # a near tie between the layers: one full picture decides
+            self.stats["full"] += 1
+            picture = self._draw(width, height, view_list, proj_list, kwargs, {self.robot: out_of_view})
+        return picture
 
     def _layers_of(self, arm: dict[int, list[tuple]]) -> tuple[dict, dict] | None:
         """(static, dynamic): body -> link -> shapes of the drawn links of each layer; None when a

@@ -24,7 +24,7 @@ from tcf.scenes.resolve import resolve_scene
 from tcf.scenes.spec import ObjectSpec, SceneSpec
 from tcf_pybullet.backend import PybulletRobot, create, linearize_depth, opengl_projection_matrix, opengl_view_matrix
 from tcf_pybullet.config import PybulletConfig
-from tcf_pybullet.layers import _Picture, composite, outside_view
+from tcf_pybullet.layers import TIE_ULPS, _Picture, composite, outside_view
 
 pytestmark = [pytest.mark.pybullet, pytest.mark.render]
 
@@ -117,7 +117,8 @@ def test_layered_pictures_equal_one_full_render(world: PybulletRobot, scene_set:
         assert_same_picture(world, KINECT)
         assert_same_picture(world, OVERVIEW)
     stats = world._renderer.stats
-    assert stats == {"full": 0, "static": 3, "dynamic": 16}, stats  # the layers were used
+    # the layers were used (a full picture only where two layers' fragments nearly tie)
+    assert stats["static"] == 3 and stats["dynamic"] == 16 and stats["full"] <= 8, stats
 
 
 def test_a_picture_leaves_every_colour_as_it_was(world: PybulletRobot, scene_set: dict[str, SceneSpec]) -> None:
@@ -157,19 +158,24 @@ def test_shadows_are_drawn_whole() -> None:
         backend.close()
 
 
-def test_composite_takes_the_nearer_fragment_and_breaks_ties_by_drawing_order() -> None:
-    """Per pixel the smaller OpenGL depth; on a tie the dynamic fragment unless its body id is
-    smaller than the static one's (created earlier, drawn earlier, so the static one won)."""
+def test_composite_takes_the_nearer_fragment_and_leaves_near_ties_to_a_full_picture() -> None:
+    """Per pixel the smaller OpenGL depth; None when both layers have a fragment at a pixel within
+    TIE_ULPS float32 steps (PyBullet's depth conversion may have swapped their order)."""
     def picture(z: list[float], seg: list[int], value: int) -> _Picture:
         rgb = np.full((1, len(z), 3), value, dtype=np.uint8)
         return _Picture(rgb, np.asarray([z], dtype=np.float32), np.asarray([seg], dtype=np.int32))
 
-    static = picture([0.5, 0.5, 0.5, 0.5, 1.0, 0.5], [1, 1, 1, 1, -1, 2], 10)
-    dynamic = picture([0.4, 0.6, 0.5, 0.5, 0.7, 1.0], [3, 3, 3, 0, 4, -1], 20)
+    static = picture([0.5, 0.5, 1.0, 0.5], [1, 1, -1, 2], 10)
+    dynamic = picture([0.4, 0.6, 0.7, 1.0], [3, 3, 4, -1], 20)
     out = composite(static, dynamic)
-    assert out.seg.tolist() == [[3, 1, 3, 1, 4, 2]]
-    assert out.zbuf[0].tolist() == pytest.approx([0.4, 0.5, 0.5, 0.5, 0.7, 0.5])
-    assert out.rgb[0, :, 0].tolist() == [20, 10, 20, 10, 20, 10]
+    assert out.seg.tolist() == [[3, 1, 4, 2]]
+    assert out.zbuf[0].tolist() == pytest.approx([0.4, 0.5, 0.7, 0.5])
+    assert out.rgb[0, :, 0].tolist() == [20, 10, 20, 10]
+    near = np.float32(0.5).view(np.int32) + TIE_ULPS
+    for z in (0.5, float(np.array(near, np.int32).view(np.float32))):  # a tie, and TIE_ULPS steps behind
+        assert composite(static, picture([0.4, 0.6, 0.7, z], [3, 3, 4, 5], 20)) is None
+    far = float(np.array(near + 1, np.int32).view(np.float32))
+    assert composite(static, picture([0.4, 0.6, 0.7, far], [3, 3, 4, 5], 20)).seg.tolist() == [[3, 1, 4, 2]]
 
 
 def test_outside_view_needs_every_corner_beyond_one_side() -> None:

@@ -256,8 +256,9 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     # pushing it (the planner's answer to the rejected grasp) may separate them. Two touching
     # at the same height it moved together, step after step: perception cuts those by colour
     # (perception.split_color_delta) before they get here.
-    table_points = capture.cloud.xyz[perception.tabletop.table_mask]
-    checks.update(perception.objects, perception.plane, state.state.facts, table_points[~over_bin(table_points)])
+    xyz = capture.cloud.xyz  # the table's points not over the bin, gathered once (not twice)
+    table_points = xyz[perception.tabletop.table_mask & ~over_bin(xyz)]
+    checks.update(perception.objects, perception.plane, state.state.facts, table_points)
     record["timings"]["checks"] = time.perf_counter() - t0  # the physical pre-checks' set-up for this scene
 
     def decide(state_result: Any, subdir: str) -> Decision:

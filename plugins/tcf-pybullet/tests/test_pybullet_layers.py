@@ -192,3 +192,29 @@ def test_outside_view_needs_every_corner_beyond_one_side() -> None:
     assert not outside_view(within_margin, 100, 100)
     behind = np.array([[0.0, 0.0, -0.5, -1.0], [0.1, 0.0, -0.2, -0.3]])
     assert outside_view(behind, 100, 100)
+
+
+def opengl_depth(z_clip: np.ndarray, near: float, far: float) -> np.ndarray:
+    """PyBullet's conversion of TinyRenderer's depth to the returned OpenGL depth, with its C types
+    (TinyRendererVisualShapeConverter::copyCameraImageData: float numerator, double denominator,
+    float result; the clip planes as the converter derives them from the float projection matrix)."""
+    f32 = np.float32
+    p10, p14 = f32(-(far + near) / (far - near)), f32(-2.0 * far * near / (far - near))
+    n, f = f32(p14 / (p10 - f32(1))), f32(p14 / (p10 + f32(1)))
+    num = f * (n + z_clip)
+    den = (2.0 * np.float64(f)) * np.float64(n) + np.float64(f * z_clip) - np.float64(n * z_clip)
+    return (np.float64(num) / den).astype(np.float32)
+
+
+def test_the_tie_band_is_wider_than_the_depth_conversions_inversions() -> None:
+    """Over every float32 clip depth of the Kinect's working range (0.5-1.2 m at its 0.05-6 m clip
+    planes), two fragments in one order come out of PyBullet's conversion at most 3 float32 steps
+    in the other order, inside composite's TIE_ULPS band (where a full picture decides)."""
+    first, last = np.float32(0.4).view(np.int32), np.float32(1.2).view(np.int32)
+    worst, running = 0, -1
+    for start in range(int(first), int(last), 1 << 22):
+        z = np.arange(start, min(start + (1 << 22), int(last)), dtype=np.int32).view(np.float32)
+        y = opengl_depth(z, 0.05, 6.0).view(np.int32).astype(np.int64)
+        peak = np.maximum.accumulate(np.maximum(y, running))  # the largest depth of any nearer fragment
+        worst, running = max(worst, int((peak - y).max())), int(peak[-1])
+    assert 0 < worst < TIE_ULPS, worst

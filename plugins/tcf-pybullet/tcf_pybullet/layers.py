@@ -6,23 +6,25 @@ the picture's 82 ms of CPU, the Panda's visual meshes (about 60k triangles) 20 m
 home only its base is in view, and the objects, the bin and the fixed cost of a picture the
 rest (``docs/results.md``, "Decision latency").
 
-Its z-buffer keeps, per pixel, the nearest fragment of all the bodies drawn; a later-drawn one
-wins a tie, and bodies are drawn in the order they were created (robot, table, bin, objects).
-That decomposes: the picture of every body is, pixel by pixel, the nearer of the picture of
-the *fixed* bodies (the static layer: the table, the bin and the arm's base, which never move)
-and the picture of the others (the dynamic layer: the objects and the arm's moving links); on
-a tie the dynamic one wins unless its body was created before the static one (the arm against
-the table). With shadows off a fragment's colour depends only on its own triangle and the
-light, so the composite is the same picture, bit for bit; ``tests/test_pybullet_layers.py``
-compares the two over clutter, packed, mesh and material scenes and arm poses in view.
+Its z-buffer keeps, per pixel, the nearest fragment of all the bodies drawn. That decomposes:
+the picture of every body is, pixel by pixel, the nearer of the picture of the *fixed* bodies
+(the static layer: the table, the bin and the arm's base, which never move) and the picture of
+the others (the dynamic layer: the objects and the arm's moving links). With shadows off a
+fragment's colour depends only on its own triangle and the light, so the composite is the same
+picture, bit for bit, with one exception handled: PyBullet returns TinyRenderer's internal
+depth converted to OpenGL depth by a float formula that is not monotonic, so where the two
+layers' fragments come within :data:`TIE_ULPS` float32 steps of each other (an object's edge
+touching the table) the returned depths cannot say which one TinyRenderer kept; such a picture
+is drawn whole. ``tests/test_pybullet_layers.py`` compares layered and full pictures over
+clutter, packed, mesh and material scenes and arm poses in view.
 
 :class:`LayeredRenderer` therefore renders the static layer of a camera the first time it is
 asked for (that picture costs one extra fixed cost of a TinyRenderer call, about 7 ms), keeps
 it while the fixed bodies keep their poses and colours, and per picture renders only the
-dynamic layer. A body is left out of a
-picture by giving its visual shapes alpha 0 (TinyRenderer skips those) and its colour back
-after. An arm link whose visual mesh's bounding box lies outside the camera's view is left out
-of every picture: it would draw no pixel.
+dynamic layer (a full picture at a near tie: 18 to 30 % of the Kinect's pictures in the
+decision benchmark's episodes). A body is left out of a picture by giving its visual shapes
+alpha 0 (TinyRenderer skips those) and its colour back after. An arm link whose visual mesh's
+bounding box lies outside the camera's view is left out of every picture: it draws no pixel.
 
 Frames and units: the meshes' bounds are in the URDF link frame (m); cameras are PyBullet's
 OpenGL view and projection matrices (row-major 4x4 numpy here, column-major lists to PyBullet).

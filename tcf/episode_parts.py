@@ -25,7 +25,7 @@ from tcf.errors import ConfigError
 from tcf.execution import ExecutionParams, Executor
 from tcf.faults import FaultInjector, FaultsConfig, FaultyPlanner, FaultyReachability, FaultySegmenter, FaultySensor
 from tcf.interfaces.strategy import DecisionStrategy
-from tcf.pipeline import World, action_kinds, build, state_config
+from tcf.pipeline import World, action_kinds, build, perception_configs
 from tcf.registry import BuildContext, to_dataclass
 from tcf.sanity import Workspace
 
@@ -45,6 +45,8 @@ class EpisodeParts:
         last_resorts: ``loop.last_resorts``, in order.
         executor: runs the chosen action on ``world.robot``.
         faults: the fault injector, or None without faults.
+        perception_configs: ``(PerceptionConfig, StateConfig)`` of ``cfg`` with the robot's tool
+            frame (:func:`tcf.pipeline.perception_configs`), converted once for every iteration.
     """
 
     cfg: DictConfig
@@ -60,6 +62,7 @@ class EpisodeParts:
     last_resorts: list[LastResort]
     executor: Executor
     faults: FaultInjector | None = None
+    perception_configs: tuple[Any, Any] | None = None
 
 
 def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir: Path, registry: Any = None,
@@ -81,7 +84,8 @@ def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir
     # The look-ahead gets no robot: it predicts from perception only, never from the simulator's truth.
     predictor = (build("predictor", cfg, BuildContext(seed=int(cfg.seed), run_dir=run_dir), registry)
                  if cfg.get("predictor") is not None else None)
-    tool = state_config(cfg, robot.arm.gripper).gripper
+    configs = perception_configs(cfg, robot.arm.gripper)
+    tool = configs[1].gripper
     robot_opening = float(robot.arm.gripper.opening_width)
     if tool.opening_width > robot_opening + 1e-6:
         raise ConfigError(f"state.gripper.opening_width ({tool.opening_width} m) is wider than robot {cfg.robot.name} "
@@ -97,4 +101,4 @@ def build_episode_parts(cfg: DictConfig, lcfg: LoopConfig, world: World, run_dir
     params = ExecutionParams(**{f.name: getattr(lcfg, f.name) for f in dataclasses.fields(ExecutionParams)})
     executor = Executor(robot, reach, params, faults, Workspace.around(world.scene), kinds, tool.opening_width)
     return EpisodeParts(cfg, lcfg, world, run_dir, sensor, segmenter, checker, planner, strategy, checks,
-                        build_last_resorts(lcfg.last_resorts), executor, faults)
+                        build_last_resorts(lcfg.last_resorts), executor, faults, configs)

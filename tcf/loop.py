@@ -225,7 +225,8 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     if it == 0:
         write_capture(capture, ep.run_dir, ep.cfg.output.images, ep.cfg.output.cloud)
     over_bin = partial(in_bin_footprint, robot)  # the robot knows where its bin is, as it knows the table
-    scene_state = perceive_state(capture.cloud, ep.segmenter, ep.checker, ep.cfg, robot.arm.gripper, exclude=over_bin)
+    scene_state = perceive_state(capture.cloud, ep.segmenter, ep.checker, ep.cfg, robot.arm.gripper, exclude=over_bin,
+                                 configs=ep.perception_configs)
     if scene_state.excluded:
         log.info("iter %02d: ignored %d segment(s) over the bin", it, len(scene_state.excluded))
     times["perception"] += scene_state.timings["perception"]
@@ -255,8 +256,9 @@ def _iteration(it: int, ep: EpisodeParts, summary: EpisodeSummary, record: dict[
     # pushing it (the planner's answer to the rejected grasp) may separate them. Two touching
     # at the same height it moved together, step after step: perception cuts those by colour
     # (perception.split_color_delta) before they get here.
-    table_points = capture.cloud.xyz[perception.tabletop.table_mask]
-    checks.update(perception.objects, perception.plane, state.state.facts, table_points[~over_bin(table_points)])
+    xyz = capture.cloud.xyz  # the table's points not over the bin, gathered once (not twice)
+    table_points = xyz[perception.tabletop.table_mask & ~over_bin(xyz)]
+    checks.update(perception.objects, perception.plane, state.state.facts, table_points)
     record["timings"]["checks"] = time.perf_counter() - t0  # the physical pre-checks' set-up for this scene
 
     def decide(state_result: Any, subdir: str) -> Decision:

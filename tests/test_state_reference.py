@@ -104,16 +104,14 @@ def reference_state(objs, table, checker, cfg: StateConfig):
                 if hit and b not in bo:
                     bo.append(b)
                 d_min = min(d_min, 0.0 if hit else min(checker.distance(p, pp, shapes[b], world) for p in closed))
-            # The documented rule beyond Alg. 4: the closed gripper on its path, from the pushing
-            # pose to A and on along the push, every push_approach_step and at the end; A's supports
-            # and the objects standing on A are skipped.
-            travel = max(cfg.pushing_distance - geoms[d].front_extent, 0.0) + length
-            if cfg.push_approach_step > 0 and travel > 0:
-                offsets = np.append(np.arange(cfg.push_approach_step, travel + 1e-9, cfg.push_approach_step), travel)
+            # The documented rule beyond Alg. 4: the closed gripper along its approach to A.
+            gap = cfg.pushing_distance - geoms[d].front_extent
+            if cfg.push_approach_step > 0 and gap > 0:
+                offsets = np.arange(cfg.push_approach_step, gap + 1e-9, cfg.push_approach_step)
                 for b in range(len(objs)):
-                    if b != a and b not in bo and b not in sup[a] and a not in sup[b] and any(
+                    if b != a and b not in bo and b not in sup[a] and any(
                             checker.collide(p, Pose(pp.rotation, pp.translation + o * v), shapes[b], world)
-                            for o in offsets for p in closed):
+                            for o in (offsets if len(offsets) else [gap]) for p in closed):
                         bo.append(b)
             facts |= {("block_push", names[b], names[a], d) for b in bo}
             lengths[(names[a], d)] = round(length, 9)

@@ -52,6 +52,9 @@ _TIE = 1e-9  # slack (m) on broad-phase intervals: never cull a pair the narrow 
 # not below it: scenes built on a grid put faces exactly 2 or 5 cm apart, and coal and fcl
 # disagree in the last bits there (0.04999999999999998 vs 0.05).
 DIST_TOL = 1e-7
+# Gaps below this count as contact for every backend's collide (coal: ~gjk_tolerance, 1e-8 m; fcl: below
+# 1e-7 m): a broad-phase bound must exceed it before a collide query can be skipped as surely False.
+_CONTACT_SLACK = 1e-6
 
 
 # --- on (Eq. 4.4.1) ---------------------------------------------------------------------------
@@ -841,65 +844,44 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
             queries += 1
             d_min = min(d_min, distance(ws.closed_shapes[p], pp, ws.obj_shapes[b], ws.obj_poses[b]))
     blockers.extend(b for b in hit if b not in blockers)
-    shoved, approach_queries = _approach_blockers(ws, a, geom, blockers, length)
+    shoved, approach_queries = _approach_blockers(ws, a, geom, blockers)
     ws.queries["block_push"] += queries + approach_queries
     return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)
 
 
-def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int],
-                       length: float = 0.0) -> tuple[list[int], int]:
-    """(objects not in ``blockers`` that the closed gripper hits on its path, queries).
+def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:
+    """(objects not in ``blockers`` that the closed gripper hits on its way from the pushing pose to ``a``, queries).
 
-    The path: from the pushing pose to ``a`` (``pushing_distance`` minus the fingers' front
-    extent) and on along the push's ``length`` (m), the gripper tested every
-    ``state.push_approach_step`` (m) and at the end. Along the push the palm, 12 cm wide and
-    just above ``a``'s top, sweeps past taller neighbours beside ``a``: they were shoved, and
-    tall ones toppled and rolled off the table. Skipped: ``a``'s supports and the objects
-    standing on ``a`` (they ride along). Candidates: the objects whose hull's box meets the box
-    the closed pieces sweep; with ``cfg.fast_setup`` each is tested only from the first offset
-    that reaches the gap between its box and the pieces' at the pushing pose (a translation by
-    ``o`` brings two shapes at most ``o`` closer).
+    The gripper is tested every ``state.push_approach_step`` (m) over the gap it closes before
+    touching ``a`` (``pushing_distance`` minus the fingers' front extent), against the objects
+    near its pushing pose (the pushing-pose candidates); ``a``'s supports are skipped.
+
+    With ``cfg.fast_setup`` a candidate is tested only from the first offset that reaches its
+    broad-phase bound: a translation by ``o`` (m) brings two shapes at most ``o`` closer, so
+    a piece farther than ``o`` (less the solvers' contact tolerance) cannot touch B there.
     """
     step = ws.cfg.push_approach_step
-    gap = max(ws.cfg.pushing_distance - geom.front_extent, 0.0)
-    travel = gap + max(length, 0.0)
-    if step <= 0 or travel <= 0:
+    gap = ws.cfg.pushing_distance - geom.front_extent
+    cands = ws.pp_cands.get((a, DIRECTIONS.index(geom.direction)), [])
+    if step <= 0 or gap <= 0 or not cands:
         return [], 0
-    offsets = np.unique(np.append(np.arange(step, travel + 1e-9, step), travel).round(9)).tolist()
     pp = geom.pushing_pose
+    offsets = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
     poses: list[Pose | None] = [None] * len(offsets)  # made when first needed
-    skip = set(ws.supports[a]) | set(blockers) | {a}
-    skip |= {b for b in range(len(ws.objects)) if a in ws.supports[b]}
-    # Candidates: objects whose hull box meets the box of every closed piece over the whole path.
-    corners = np.concatenate([pc.vertices for pc in ws.gripper.closed]) @ pp.rotation.T + pp.translation
-    start_lo, start_hi = corners.min(axis=0), corners.max(axis=0)
-    swept = np.concatenate([corners, corners + travel * np.asarray(geom.vector)])
-    lo, hi = swept.min(axis=0) - _TIE, swept.max(axis=0) + _TIE
-    fast = ws.cfg.fast_setup
     collide = ws.checker.collide
+    skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
     queries = 0
-    for b, obj in enumerate(ws.objects):
-        if b in skip:
+    fast = ws.cfg.fast_setup
+    for b, p, bound in cands:
+        if b in skip or b in shoved:
             continue
-        verts = np.asarray(obj.hull_vertices, float)
-        if np.any(verts.max(axis=0) < lo) or np.any(verts.min(axis=0) > hi):
-            continue
-        # A move by o brings the gripper at most o closer: no offset below the boxes' gap can touch.
-        gap_b = float(np.maximum(verts.min(axis=0) - start_hi, start_lo - verts.max(axis=0)).max())
-        first = bisect.bisect_left(offsets, gap_b - 1e-6) if fast else 0
-        for i in range(first, len(offsets)):
-            o = offsets[i]
+        for i in range(bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0, len(offsets)):
             pose = poses[i]
             if pose is None:
-                pose = poses[i] = fast_pose(pp.rotation, pp.translation + o * geom.vector)
-            hit = False
-            for shape in ws.closed_shapes:
-                queries += 1
-                if collide(shape, pose, ws.obj_shapes[b], ws.obj_poses[b]):
-                    hit = True
-                    break
-            if hit:
+                pose = poses[i] = fast_pose(pp.rotation, pp.translation + offsets[i] * geom.vector)
+            queries += 1
+            if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
                 shoved.append(b)
                 break
     return shoved, queries

@@ -68,22 +68,22 @@ def test_invalid_config_is_a_config_error() -> None:
         FastDownwardConfig(search=" ")
 
 
-def test_workdir_files_and_temporary_dir_removed(tmp_path: Path) -> None:
-    state = thesis_fig_4_32_state()
-    result = create(FastDownwardConfig()).plan(state, workdir=tmp_path)
-    assert result.status == "solved"
-    assert {p.name for p in tmp_path.iterdir()} >= {"domain.pddl", "problem.pddl", "planner.log", "sas_plan"}
-    assert "astar(blind())" in (tmp_path / "planner.log").read_text()
-    assert not (tmp_path / "output.sas").exists()
-    before = set(Path(tempfile_dir()).glob("tcf-fd-*"))
-    create(FastDownwardConfig()).plan(state)
-    assert set(Path(tempfile_dir()).glob("tcf-fd-*")) == before
-
-
-def tempfile_dir() -> str:
+def test_workdir_files_and_temporary_dir_removed(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import tempfile
 
-    return tempfile.gettempdir()
+    state = thesis_fig_4_32_state()
+    result = create(FastDownwardConfig()).plan(state, workdir=tmp_path / "work")
+    assert result.status == "solved"
+    work = tmp_path / "work"
+    assert {p.name for p in work.iterdir()} >= {"domain.pddl", "problem.pddl", "planner.log", "sas_plan"}
+    assert "astar(blind())" in (work / "planner.log").read_text()
+    assert not (work / "output.sas").exists()
+    # A private temporary folder: other processes' planner runs (pytest-xdist workers) use the shared one.
+    private = tmp_path / "tmp"
+    private.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(private))
+    create(FastDownwardConfig()).plan(state)
+    assert list(private.iterdir()) == []
 
 
 def test_timings_split_translate_search_python() -> None:

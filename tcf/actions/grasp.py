@@ -101,9 +101,10 @@ class GraspKind(ActionKind):
         executor.move("to_drop", [above], p.carry_joint_speed, segments)
         if low is None:  # the thesis's drop from drop_height
             executor.release(above, segments)
-        else:  # lowered over the pile's lowest spot, released, raised again (then checked empty)
+        else:  # lowered over the pile's lowest spot, released, raised again
             executor.move("lower", [low], p.contact_joint_speed, segments)
-            executor.release(low, segments, check_from=above)
+            executor.release(low, segments)
+            executor.move("raise", [above], p.joint_speed, segments)
         executor.move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
         return {"gripper_width": float(width)}
 

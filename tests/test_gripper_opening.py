@@ -2,7 +2,7 @@
 
 ``state.gripper.opening_width`` is how wide the state's open-gripper model is and how wide the
 executor opens the fingers (grasp, release, after a push), so the fingers never go where the
-collision checks did not look; null is the robot's own opening (the Panda hand: 8 cm).
+collision checks did not look; null is the robot's own opening (``robot.opening_width``).
 """
 
 from __future__ import annotations
@@ -63,5 +63,5 @@ def test_an_opening_wider_than_the_robot_is_one_line_naming_the_key(tcf_cli, tmp
     out = tcf_cli("tcf", "state.gripper.opening_width=0.09", "loop.max_iterations=1", f"hydra.run.dir={tmp_path}")
     assert out.returncode != 0
     last = out.stderr.strip().splitlines()[-1]
-    assert last.startswith("tcf: error: state.gripper.opening_width (0.09 m) is wider than robot pybullet opens (0.08 m)")
+    assert last.startswith("tcf: error: state.gripper.opening_width (0.09 m) is wider than robot pybullet opens (0.07 m)")
     assert "fix:" in last

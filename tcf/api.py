@@ -121,6 +121,9 @@ def compose(config_name: str = "config", overrides: Sequence[str] = (), **option
     from tcf.app import describe_error
     from tcf.registry import get_registry
 
+    if not isinstance(config_name, str):  # compose(["scene=clutter"]) failed deep inside Hydra
+        raise ConfigError(f"compose's config_name must be a command's config name, got {config_name!r}",
+                          "pass the overrides by keyword: tcf.compose(overrides=[...]) or tcf.compose(scene='clutter')")
     texts = override_texts(overrides, options)
     try:
         with _hydra_context():

@@ -26,6 +26,7 @@ import numpy as np
 
 from tcf.actions import Action
 from tcf.actions.kinds import ActionKinds, thesis_kinds
+from tcf.bin_drop import BinMemory, drop_spot
 from tcf.errors import RobotError
 from tcf.evaluation.matching import match_object
 from tcf.evaluation.places import classify
@@ -119,6 +120,7 @@ class Executor:
         self._action = ""
         self._bin_points = np.zeros((0, 3))
         self._objects: dict[str, Any] = {}
+        self._released: BinMemory | None = None  # what this episode released into the bin
 
     def observe(self, bin_points: np.ndarray, objects: list[Any]) -> None:
         """This iteration's capture: the points over the bin (N, 3; world, m) and the perceived objects
@@ -174,21 +176,25 @@ class Executor:
         """Joints (rad) to carry a grasped object to and to release it at: (above, low).
 
         With ``release_over_pile`` and a capture of the bin (:meth:`observe`): ``above`` is
-        ``drop_height`` over the rim at the pile's lowest spot for the object (:func:`tcf.bin_drop.drop_spot`),
+        ``drop_height`` over the rim at the pile's lowest spot for the object (:func:`tcf.bin_drop.drop_spot`;
+        the cells the capture does not see are as high as this episode's releases made them),
         the wrist turned so the object's long side lies along the bin's, ``low`` the same pose
         lowered until the object's bottom (or the fingertips) is ``release_clearance`` above the
-        pile. Otherwise (or when neither turn has an IK solution) the thesis's drop
+        pile, the opening fingers clear of the walls. Otherwise (or when neither turn has an IK solution) the thesis's drop
         (:meth:`drop_configuration`) and None.
         """
-        from tcf.bin_drop import drop_spot
-
         obj = self._objects.get(action.obj)
         grasp = dict(action.waypoints).get("grasp")
         if not self.params.release_over_pile or obj is None or grasp is None or not len(self._bin_points):
             return self.drop_configuration(), None
         b = self.robot.scene.bin  # type: ignore[union-attr]
+        if self._released is None:
+            self._released = BinMemory(b)
         length, width = float(obj.box_dims[0]), float(obj.box_dims[1])
-        spot = drop_spot(b, self._bin_points, max(length, width), min(length, width))
+        fingers = self.robot.arm.gripper
+        inset = max(self.opening - min(length, width), 0.0) / 2 + float(fingers.finger_thickness)
+        spot = drop_spot(b, self._bin_points, max(length, width), min(length, width),
+                         unseen=self._released.heights, inset=inset)
         hull = np.asarray(obj.hull_vertices, float)
         below = max(float(grasp.translation[2] - hull[:, 2].min()), float(self.robot.arm.gripper.closing_point_to_tip))
         low_z = spot.pile_top + self.params.release_clearance + below
@@ -206,6 +212,7 @@ class Executor:
                                           self.robot.arm.home)
             if res.feasible:
                 _, q = self.by_label(res)
+                self._released.add(spot, max(length, width), min(length, width), float(np.ptp(hull[:, 2])))
                 return q["drop_above"], q["drop"]
         log.info("release: no IK solution over the bin's lowest spot %s; the thesis's drop instead", spot.xy.round(3))
         return self.drop_configuration(), None

@@ -33,6 +33,12 @@ def test_compose_takes_dotted_overrides() -> None:
     assert (cfg.scene.num_objects, cfg.seed, cfg.planner.name) == (5, 4, "native")
 
 
+def test_overrides_given_as_the_config_name_are_one_error_line() -> None:
+    with pytest.raises(ConfigError, match="config_name") as err:
+        tcf.compose(["scene=packed"])  # type: ignore[arg-type]
+    assert "overrides=" in err.value.one_line()
+
+
 @pytest.mark.parametrize("options, words", [
     ({"sensor.fov_degs": 60}, ["fov_degs", "valid keys are"]),
     ({"robot": "does_not_exist"}, ["unknown robot 'does_not_exist'", "robot=NAME"]),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tcf.bin_drop import bin_inside, drop_spot, pile_heights
+from tcf.bin_drop import BinMemory, bin_inside, drop_spot, pile_heights
 from tcf.scenes.spec import BinSpec
 
 BIN = BinSpec()  # centre (0.15, -0.55), 0.20 x 0.30 x 0.15, rim at 0, 1 cm walls
@@ -26,10 +26,13 @@ def block(points: np.ndarray, x0: float, x1: float, y0: float, y1: float, top: f
     return out
 
 
-def test_an_empty_bin_takes_the_object_at_its_centre_on_the_floor() -> None:
+def test_an_empty_bin_takes_the_object_in_its_first_corner_on_the_floor() -> None:
+    lo, _, floor = bin_inside(BIN)
     spot = drop_spot(BIN, floor_points(), 0.05, 0.05)
-    assert np.allclose(spot.xy, BIN.center, atol=0.011)
-    assert spot.pile_top == pytest.approx(bin_inside(BIN)[2])
+    assert np.allclose(spot.xy, lo + 0.025, atol=0.006)
+    assert spot.pile_top == pytest.approx(floor)
+    inset = drop_spot(BIN, floor_points(), 0.05, 0.05, inset=0.02)  # room for the fingers
+    assert np.allclose(inset.xy, lo + 0.045, atol=0.006)
 
 
 def test_a_tower_at_the_centre_sends_the_next_object_beside_it() -> None:
@@ -60,3 +63,38 @@ def test_unseen_cells_count_as_high_as_the_rim_and_a_full_bin_says_so() -> None:
     pts = block(block(floor_points(), lo[0], hi[0], lo[1], -0.55, -0.05), lo[0], hi[0], -0.55, hi[1], -0.11)
     spot = drop_spot(BIN, pts, 0.05, 0.05)
     assert spot.xy[1] > -0.55 and spot.pile_top == pytest.approx(-0.11)
+
+
+def seen_strip(b: BinSpec = BIN) -> np.ndarray:
+    """What the default Kinect sees of the bin: a 5 cm strip of floor along one wall (84 % unseen)."""
+    pts = floor_points(b)
+    lo = bin_inside(b)[0]
+    return pts[pts[:, 0] < lo[0] + 0.05]
+
+
+def test_unseen_cells_are_as_high_as_what_was_released_there() -> None:
+    memory = BinMemory(BIN)
+    lo, hi, floor = bin_inside(BIN)
+    spots = []
+    for _ in range(6):  # six 6 cm blocks, 1.5 cm from the walls: one layer of 2 x 3, no tower
+        spot = drop_spot(BIN, seen_strip(), 0.06, 0.06, unseen=memory.heights, inset=0.015)
+        spots.append(spot)
+        memory.add(spot, 0.06, 0.06, 0.06)
+    assert all(s.pile_top == pytest.approx(floor) for s in spots)
+    centres = np.array([s.xy for s in spots])
+    gaps = np.abs(centres[:, None] - centres[None]).max(axis=-1) + np.eye(len(spots))
+    assert gaps.min() >= 0.06 + 2 * memory.margin - 1e-9  # no two footprints overlap, margins included
+    assert np.all(centres >= lo + 0.045 - 1e-9) and np.all(centres <= hi - 0.045 + 1e-9)
+    # The seventh block has no floor left: it goes on top of a released one, not onto the rim.
+    spot = drop_spot(BIN, seen_strip(), 0.06, 0.06, unseen=memory.heights, inset=0.015)
+    assert spot.pile_top == pytest.approx(floor + 0.06)
+
+
+def test_without_a_memory_the_strip_counts_as_full_to_the_rim() -> None:
+    spot = drop_spot(BIN, seen_strip(), 0.06, 0.06)
+    assert spot.pile_top == BIN.rim_height
+
+
+def test_unseen_heights_of_the_wrong_grid_are_refused() -> None:
+    with pytest.raises(ValueError, match="grid"):
+        pile_heights(BIN, floor_points(), unseen=np.zeros((3, 3)))

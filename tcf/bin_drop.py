@@ -1,14 +1,13 @@
-"""Where to release a grasped object over the bin: the lowest free spot of the pile, as captured.
+"""Where to release a grasped object over the bin: the lowest free spot of the pile.
 
 The thesis drops every object at one pose, ``loop.drop_height`` above the bin's centre.
 Blocks released there stack into a tower that the next drop knocks over the rim (packed
-scenes of 9 blocks: 20 of 54 objects lost, docs/actions.md). Here the pile is seen in the
-iteration's capture (the bin is in view; its points are the ones over its outline): a
-height map of the bin's inside on a ``cell`` grid (the highest point per cell; a cell no
-point falls in is taken as high as the rim, since it may be hidden), and the object's
-footprint (its long side along the bin's long side) slid over the inside, away from the
-walls, to the place where the highest cell under it is lowest; ties go to the place
-nearest the bin's centre. The release height puts the object's bottom ``clearance`` above
+scenes of 9 blocks: 20 of 54 objects lost, docs/actions.md). Here the pile is a height map
+of the bin's inside on a ``cell`` grid: the highest captured point per cell (the points over
+the bin's outline), and the object's footprint (its long side along the bin's long side)
+slid over the inside, clear of the walls by the opening fingers, to the place where the
+highest cell under it is lowest; ties go to the place nearest one corner, so the releases
+fill the bin row by row. The release height puts the object's bottom ``clearance`` above
 that pile. A hand-written grid search: a few hundred cells, no library does less work.
 
 The Kinect sees only a strip of the default bin (84 % of its cells get no point), so the
@@ -16,8 +15,9 @@ capture alone cannot tell where the pile is. The cells it does not see take thei
 from :class:`BinMemory`, what this episode released there: the bin is empty at the start,
 and every release raises the released object's footprint (grown by ``margin``, for where it
 settles) to the pile under it plus the object's height. Without a memory an unseen cell is
-as high as the rim (it may be hidden behind the pile or a wall): every drop then went to the
-bin's centre and built a tower there, which the next lowered object knocked over.
+as high as the rim (it may be hidden behind the pile or a wall), and over a pile that high
+the centre wins the tie: every drop then went to the bin's centre and built a tower there,
+which the next lowered object knocked over (packed 7, 6 of 7 losses).
 
 World frame, metres.
 """

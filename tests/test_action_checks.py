@@ -141,6 +141,28 @@ def test_a_push_that_leaves_its_object_at_the_table_edge_is_rejected():
     assert all(off.check(res.pushes[("o0", d)], np.zeros(7)).feasible for d in DIRECTIONS)
 
 
+def test_a_shove_that_leaves_the_shoved_neighbour_at_the_table_edge_is_rejected():
+    """Two touching 6 x 4 cm boxes in a row along x: pushing a into b (+x) is blocked by b, a shove
+    of b by about the push length; the table-edge check tests b's predicted place as well as a's."""
+    def table_grid(x_max: float) -> np.ndarray:
+        xs, ys = np.meshgrid(np.linspace(0.30, x_max, 30), np.linspace(-0.30, 0.30, 30))
+        return np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
+
+    pc, res, _, objs = checks_for([box("a", [0.06, 0.04, 0.04], [0.5, 0.0]), box("b", [0.06, 0.04, 0.04], [0.559, 0.0])])
+    into = next(d for d in DIRECTIONS if objs[0].direction(d)[0] > 0.9)
+    assert ("block_push", "o1", "o0", into) in res.shove_facts()
+    push = res.pushes[("o0", into)]
+    (name, place), = push.shoved
+    assert name == "o1" and place[0] > objs[1].centroid[0] + 0.02  # b moves on by about the push length
+    pc.update(objs, TABLE, res.state.facts, table_grid(0.80))
+    assert pc.check(push, np.zeros(7)).feasible  # far from the edge
+    edge = place[0] + 0.02  # the seen table ends 2 cm past b's predicted centre; a's stays inside
+    pc.update(objs, TABLE, res.state.facts, table_grid(edge))
+    assert pc.scene.inside_table(dict(push.predicted)["grasp"].translation) > 0.04
+    result = pc.check(push, np.zeros(7))
+    assert not result.feasible and "o1, shoved along" in result.reason and "loop.table_edge_margin" in result.reason
+
+
 def test_tipping_is_soft_it_can_be_allowed_and_counts_its_rejections():
     pc, res, _, objs = checks_for([box("tall", [0.10, 0.04, 0.10], [0.5, 0.0])])
     across, _ = across_and_along(objs, res)

@@ -217,7 +217,8 @@ def test_fig_4_32_under_the_thesis_rules_gives_the_twelve_block_push_facts(check
     # "o0 needs to be pushed 0.21 meters along dir1", "it has to be pushed 0.06 meters" along dir2
     assert res.push_lengths[("o0", "dir1")] == pytest.approx(0.21)
     assert res.push_lengths[("o0", "dir2")] == pytest.approx(0.06)
-    assert not res.shove_facts()  # Alg. 4 tests the pushing pose only: no shove fallback
+    assert not any(r.shoved for r in res.push_results.values())  # Alg. 4 tests the pushing pose only
+    assert cfg.loop.last_resorts == []  # and the thesis shoves nothing along (no shove last resort)
     assert {f for f in res.state.facts if f[0] == "on"} == set()
 
 

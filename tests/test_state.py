@@ -330,12 +330,19 @@ def test_an_object_between_the_pushing_pose_and_the_pushed_one_blocks_the_push(c
 
     assert not blocked_by_b(StateConfig(push_approach_step=0.0))
     assert blocked_by_b(StateConfig())
-    # The loop's last resort: that fact alone is a shove; without it the state is Alg. 4's.
+    # The loop's last resort: that fact is a shove, and so are the pushes that run one box into
+    # the other (a towards b, b towards a); allowing the shoves takes exactly those out.
     res = generate_state(objs, TABLE, checker, StateConfig())
-    assert res.shove_facts() == {("block_push", "o1", "o0", away)}
     thesis = generate_state(objs, TABLE, checker, StateConfig(push_approach_step=0.0))
-    assert res.allowing_shoves().state.facts == thesis.state.facts
-    assert res.state.facts - thesis.state.facts == res.shove_facts()  # the original is left as it was
+    assert res.state.facts - thesis.state.facts == {("block_push", "o1", "o0", away)}
+    a_to_b = next(d for d in DIRECTIONS if objs[0].direction(d)[1] > 0.9)
+    b_to_a = next(d for d in DIRECTIONS if objs[1].direction(d)[1] < -0.9)
+    assert res.shove_facts() == {("block_push", "o1", "o0", away), ("block_push", "o1", "o0", a_to_b),
+                                 ("block_push", "o0", "o1", b_to_a)}
+    assert res.allowing_shoves().state.facts == res.state.facts - res.shove_facts()
+    assert res.shove_facts() <= res.state.facts  # the original is left as it was
+    # How far each push would shove the other box: a's gripper shoves b the whole length.
+    assert res.push_results[("o0", away)].shoves() == {1: res.push_results[("o0", away)].length}
     # A neighbour beside the approach lane, 3 cm clear of it, blocks nothing.
     far = object_models_from_specs([specs[0], box("b", [0.04, 0.03, 0.06], [0.62, 0.0355])])
     assert ("block_push", "o1", "o0", away) not in generate_state(far, TABLE, checker, StateConfig()).state.facts

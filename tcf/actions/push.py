@@ -2,7 +2,8 @@
 
 Symbolic: ``(push ?o ?d)`` at cost ``(push-cost ?o ?d)`` (Sec. 3.4.3, from the pushing
 pose's clearance). Blocked by ``(block_push ?x ?o ?d)`` (Alg. 4: x is hit by the pushed
-object or the gripper), by anything on o or o standing on anything, and by
+object or the gripper; in a deadlock the ``shove`` last resort allows the pushes whose only
+blockers would be shoved along), by anything on o or o standing on anything, and by
 ``(ik_unfeasible_dir ?o ?d)``. Effect: every ``block_push`` and ``block_grasp`` fact with o
 in either place is gone (o is moved clear). Geometry: pre-push (30 cm above), pushing pose
 (5 cm behind the object), midway, end, post-push; the push length is the shortest multiple
@@ -58,6 +59,9 @@ class PushAction(Action):
     length: float = 0.0
     cost: int = 1
     predicted_grasp: list[tuple[str, Pose]] = field(default_factory=list)
+    # (object, its predicted centroid, m, world) for every neighbour the push would shove along
+    # (blocked unless the shove last resort allows it; the table-edge check tests these places too).
+    shoved: list[tuple[str, np.ndarray]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.kind = "push"
@@ -96,8 +100,11 @@ class PushKind(ActionKind):
         for i, (name, obj) in enumerate(zip(ws.names, ws.objects)):
             for d in DIRECTIONS:
                 res = results[(name, d)]
-                actions[(name, d)] = push_action(obj, ws.pushes[(i, d)], res.length, res.cost, ws.grasps[i],
-                                                 ws.table, ws.cfg)
+                geom = ws.pushes[(i, d)]
+                push = push_action(obj, geom, res.length, res.cost, ws.grasps[i], ws.table, ws.cfg)
+                push.shoved = [(ws.names[b], np.asarray(ws.objects[b].centroid, float) + dist * geom.vector)
+                               for b, dist in res.shoves().items()]
+                actions[(name, d)] = push
         return KindOutput(facts=facts, actions=actions, costs={key: r.cost for key, r in results.items()},
                           info={"results": results}, queries=ws.queries.get("block_push", 0))
 

@@ -36,7 +36,8 @@ A new check is one :class:`PhysicalCheck` subclass in :data:`CHECKS` and its nam
   predicted grasp's closing point, ``state.predicted_overshoot`` included) is less than
   ``loop.table_edge_margin`` inside the perceived table outline (the convex hull of the table
   points, those over the bin left out: its rim is level with the table) pushes it off the
-  table or where the camera does not see the table; it is rejected (0: off).
+  table or where the camera does not see the table; it is rejected (0: off). The same holds
+  for the predicted centroids of the neighbours it would shove along (``PushAction.shoved``).
 
 After the checks and the reachability plugin, the run's ``predictor`` (:mod:`tcf.interfaces.predictor`)
 looks ahead at the actions of the kinds that list ``prediction``: a predicted loss, topple or
@@ -294,11 +295,15 @@ class TableEdge(PhysicalCheck):
 
     def reject(self, action: Action, scene: CheckScene) -> str | None:
         predicted = dict(action.predicted).get("grasp")
-        inside = None if predicted is None else scene.inside_table(predicted.translation)
-        if inside is None or inside >= self.margin:
-            return None
-        return (f"pushing {action.obj} along {' '.join(action.args)} leaves it {inside * 100:.1f} cm inside the seen "
-                f"table's edge; at least {self.margin * 100:.1f} cm needed (loop.table_edge_margin)")
+        places = [] if predicted is None else [(action.obj, predicted.translation)]
+        places += getattr(action, "shoved", [])  # the neighbours a shove moves along
+        for name, point in places:
+            inside = scene.inside_table(point)
+            if inside is not None and inside < self.margin:
+                whose = "it" if name == action.obj else f"{name}, shoved along,"
+                return (f"pushing {action.obj} along {' '.join(action.args)} leaves {whose} {inside * 100:.1f} cm inside "
+                        f"the seen table's edge; at least {self.margin * 100:.1f} cm needed (loop.table_edge_margin)")
+        return None
 
 
 #: The name a kind lists in :meth:`ActionKind.checks` to be looked ahead at by the run's ``predictor``.

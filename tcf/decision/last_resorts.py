@@ -8,9 +8,11 @@ and all are undone when the iteration's decision is made. The decisions they rep
 kept (the loop counts them and traces them under the resort's ``key``).
 
 * ``shove`` (:class:`ShoveFallback`, trace key ``shove_fallback``): the cluster is
-  deadlocked (no plan) and some pushes are blocked only because the gripper's approach would
-  shove a neighbour along (``state.push_approach_step``): decide again on Alg. 4's state,
-  those shoves allowed (they move the cluster; the next picture may show it apart, Fig. 7.2).
+  deadlocked (no plan) and some pushes are blocked only by neighbours they would shove along:
+  the gripper's approach meets them (``state.push_approach_step``), or the pushed object runs
+  into them (Alg. 4's moved-object test): decide again with those shoves allowed (they move
+  the cluster; the next picture may show it apart, Fig. 7.2). A shove that would leave a
+  shoved neighbour near the table's edge is still rejected (the ``table_edge`` check).
 * ``tipping`` (:class:`TippingFallback`, trace key ``tipping_fallback``): the ``tipping``
   pre-check (:mod:`tcf.decision.checks`) rejected pushes that may tip their object: decide
   again with it allowed (a toppled box may still be graspable; a merged stack loses its top box).
@@ -58,7 +60,7 @@ class LastResort(ABC):
 
 
 class ShoveFallback(LastResort):
-    """No plan, and some pushes are blocked only by the shove test: allow those shoves."""
+    """No plan, and some pushes are blocked only by neighbours they would shove along: allow those shoves."""
 
     name = "shove"
     key = "shove_fallback"

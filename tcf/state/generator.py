@@ -97,12 +97,13 @@ class StateResult:
         return out
 
     def shove_facts(self) -> set[tuple[str, ...]]:
-        """The ``block_push`` facts only the approach test set (the push would shove that blocker along)."""
+        """The ``block_push`` facts of blockers the push would shove along: found by the gripper's
+        approach to the object, or the object runs into them (and nothing else of the push hits them)."""
         names = self.state.objects
-        return {("block_push", names[b], o, d) for (o, d), r in self.push_results.items() for b in r.shoved}
+        return {("block_push", names[b], o, d) for (o, d), r in self.push_results.items() for b in r.shoves()}
 
     def allowing_shoves(self) -> StateResult:
-        """This result with the :meth:`shove_facts` taken out: Alg. 4's state (pushing pose only)."""
+        """This result with the :meth:`shove_facts` taken out: pushes that shove their blockers along allowed."""
         return replace(self, state=self.state.copy(facts=self.state.facts - self.shove_facts()))
 
 

@@ -742,6 +742,10 @@ class PushResult:
         shoved: the blockers found only on the gripper's approach from the pushing pose to A
             (``push_approach_step``, beyond Alg. 4): the push would shove them along with A.
             Alg. 4's state is the one without their facts (the loop's last resort).
+        pushed_into: the blockers A itself runs into on its way (Alg. 4's moved-object test),
+            with ``clear_until`` the push offset (m) up to which A is clear of each (the step
+            before it is hit): the push would shove them along too (``shove`` last resort),
+            each by up to ``length - clear_until``.
     """
 
     length: float
@@ -750,6 +754,16 @@ class PushResult:
     d_min: float
     exhausted: bool = False
     shoved: list[int] = field(default_factory=list)
+    pushed_into: list[int] = field(default_factory=list)
+    clear_until: list[float] = field(default_factory=list)
+
+    def shoves(self) -> dict[int, float]:
+        """Every object this push would shove along -> how far (m, along the push): the gripper's
+        (``shoved``, the whole length) and A's (``pushed_into``, from where A reaches it)."""
+        out = {b: self.length for b in self.shoved}
+        for b, t in zip(self.pushed_into, self.clear_until):
+            out[b] = max(out.get(b, 0.0), self.length - t)
+        return out
 
 
 def _grasp_blockers(
@@ -794,6 +808,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
     move_cands = ws.move_cands.get((a, di), [])
     grip_cands = ws.grip_cands.get((a, di), [])
     blockers: list[int] = []  # BO, in the order found
+    clear_until: list[float] = []  # per moved-object blocker (the first ones in BO), the last offset clear of it
     skip = set(ws.supports[a])  # BO plus A's supports (never part of A's graspability)
     ahead: dict = {}
     queries = 0
@@ -812,6 +827,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
                 queries += 1
                 if collide(shape_a, pose_t, ws.obj_shapes[b], ws.obj_poses[b]):
                     blockers.append(b)
+                    clear_until.append(t - cfg.push_step)
                     skip.add(b)
         grasp_t = grasp if k == 0 else fast_pose(grasp.rotation, grasp.translation + t * vec)
         if not _grasp_blockers(ws, grip_cands, t, grasp_t, skip, True, ahead):
@@ -846,7 +862,10 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
     blockers.extend(b for b in hit if b not in blockers)
     shoved, approach_queries = _approach_blockers(ws, a, geom, blockers)
     ws.queries["block_push"] += queries + approach_queries
-    return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)
+    # A runs into these; the ones the gripper at its pushing pose also hits cannot be shoved (it cannot be placed).
+    into = [(b, round(t, 9)) for b, t in zip(blockers, clear_until) if b not in hit]
+    return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved,
+                      [b for b, _ in into], [t for _, t in into])
 
 
 def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:

@@ -67,9 +67,8 @@ def validate_vertices(vertices: object) -> np.ndarray:
         )
     if v.shape[0] == 0:
         raise InvalidShapeError("convex shape: no vertices (an empty (0, 3) array)", "pass at least one point")
-    finite = np.isfinite(v).all(axis=1)
-    if not finite.all():
-        bad = np.flatnonzero(~finite)
+    if not np.isfinite(v).all():  # one reduction on the common path; the rows only for the message
+        bad = np.flatnonzero(~np.isfinite(v).all(axis=1))
         kinds = " and ".join(k for k, m in (("NaN", np.isnan(v).any()), ("inf", np.isinf(v).any())) if m)
         raise InvalidShapeError(
             f"convex shape: {len(bad)} of {len(v)} vertices contain {kinds} (rows {bad[:5].tolist()}"
@@ -179,23 +178,29 @@ def mesh_from_triangles(
     if not np.issubdtype(tris.dtype, np.integer):
         return None
     tris = np.ascontiguousarray(tris, dtype=np.int64)
-    if tris.min() < 0 or tris.max() >= k or not np.bincount(tris.ravel(), minlength=k).all():
+    flat = tris.ravel()
+    if flat.min() < 0 or flat.max() >= k or not np.bincount(flat, minlength=k).all():
         return None
-    start, end = tris.ravel(), tris[:, [1, 2, 0]].ravel()
-    forward, backward = np.sort(start * k + end), np.sort(end * k + start)
-    if np.any(forward[1:] == forward[:-1]) or not np.array_equal(forward, backward):
+    end = tris[:, [1, 2, 0]].ravel()
+    forward, backward = np.sort(flat * k + end), np.sort(end * k + flat)
+    if (forward[1:] == forward[:-1]).any() or not (forward == backward).all():
         return None
-    corners = v[tris]  # (F, 3, 3)
-    a = corners[:, 0]
-    normals = _cross_rows(corners[:, 1] - a, corners[:, 2] - a)  # (F, 3), |n| = twice the area
-    offsets = np.einsum("ij,ij->i", normals, a)
-    # every vertex's height over every triangle's plane, times |n| ((K, F)); zero-area triangles pass
-    if np.any(v @ normals.T > offsets + tol * np.sqrt(np.einsum("ij,ij->i", normals, normals))):
+    # Corners as rows of coordinates, c[coordinate, corner, triangle] ((3, 3, F)): the products
+    # below are then operations on contiguous rows, not on strided columns (~2x cheaper at F ~ 150).
+    c = np.take(np.ascontiguousarray(v.T), tris.T, axis=1)
+    e1, e2 = c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]  # (3, F)
+    normals = e1[[1, 2, 0]] * e2[[2, 0, 1]] - e1[[2, 0, 1]] * e2[[1, 2, 0]]  # (3, F), |n| = twice the area
+    offsets = (normals * c[:, 0]).sum(axis=0)
+    # every vertex's height over every triangle's plane, times |n| ((K, F)), at its highest per
+    # triangle; zero-area triangles pass
+    if ((v @ normals).max(axis=0) > offsets + tol * np.sqrt((normals * normals).sum(axis=0))).any():
         return None
     # No padding: surely not, when the volume V and the bounding box's diagonal D give a width of at
     # least 4 V / (pi D^2) along every direction (V <= width x shadow area <= width x pi D^2 / 4);
     # otherwise pad_degenerate decides. 6 V = sum of a . (b - a) x (c - a) over outward triangles.
-    span = v.max(axis=0) - v.min(axis=0)
+    # Every vertex is a corner (checked above): the box of the corners is the box of the vertices.
+    rows = c.reshape(3, -1)
+    span = rows.max(axis=1) - rows.min(axis=1)
     if 4.0 * offsets.sum() / 6.0 < np.pi * float(span @ span) * min_thickness and pad_degenerate(v, min_thickness)[1]:
         return None
     return HullMesh(np.ascontiguousarray(v), tris, 0, np.arange(k, dtype=np.int64))
@@ -250,3 +255,175 @@ def hull_like(shape: object, vertices: object, min_thickness: float) -> HullMesh
         if mesh is not None:
             return mesh
     return build_hull(vertices, min_thickness)
+
+
+# --- the same, many hulls at once -------------------------------------------------------------
+# State generation builds two shapes per perceived object; one numpy call costs ~1-2 us whatever
+# its size, and the checks above are ~30 of them per hull. The batched forms below make each
+# check once over every hull (rows concatenated, a hull's blocks found again by reduceat) and
+# give exactly the per-hull answers.
+
+
+def _starts(sizes: np.ndarray) -> np.ndarray:
+    """Start row of each block of a concatenation of blocks of ``sizes`` rows (int64)."""
+    out = np.zeros(len(sizes), dtype=np.int64)
+    np.cumsum(sizes[:-1], out=out[1:])
+    return out
+
+
+def _padded_index(starts: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """(N, max size) rows of block i of a concatenation, its last row repeated past its end."""
+    return starts[:, None] + np.minimum(np.arange(int(sizes.max())), sizes[:, None] - 1)
+
+
+_BLOCK_ELEMENTS = 1 << 17  # elements of one (hulls, vertices, triangles) height array (~1 MB)
+
+
+def _fits_planes(v: np.ndarray, normals: np.ndarray, thresholds: np.ndarray, kst: np.ndarray,
+                 ks: np.ndarray, fst: np.ndarray, fs: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """(len(rows),) bool: no vertex of hull ``rows[i]`` above any of its triangles' planes by more
+    than the triangle's threshold (``normals`` (3, F) and ``thresholds`` (F,) of every triangle)."""
+    ok = np.empty(len(rows), dtype=bool)
+    start = 0
+    while start < len(rows):  # a few hulls at a time: the (hulls, K, F) heights stay small
+        stop = start + 1
+        while stop < len(rows) and (stop + 1 - start) * ks[rows[start:stop + 1]].max() * fs[
+                rows[start:stop + 1]].max() <= _BLOCK_ELEMENTS:
+            stop += 1
+        sel = rows[start:stop]
+        kidx = _padded_index(kst[sel], ks[sel])  # a repeated vertex or triangle tests nothing new
+        fidx = _padded_index(fst[sel], fs[sel])
+        heights = v[kidx] @ normals[:, fidx].transpose(1, 0, 2)  # (hulls, K, F)
+        ok[start:stop] = ~(heights.max(axis=1) > thresholds[fidx]).any(axis=1)
+        start = stop
+    return ok
+
+
+def _thin_hulls(v: np.ndarray, offsets: np.ndarray, kst: np.ndarray, fst: np.ndarray,
+                min_thickness: float) -> np.ndarray:
+    """(N,) bool: the hulls :func:`pad_degenerate` must decide on (the volume bound of
+    :func:`mesh_from_triangles` does not prove them at least ``min_thickness`` wide)."""
+    span = np.maximum.reduceat(v, kst, axis=0) - np.minimum.reduceat(v, kst, axis=0)
+    return 4.0 * np.add.reduceat(offsets, fst) / 6.0 < np.pi * (span * span).sum(axis=1) * min_thickness
+
+
+def _triangle_planes(v: np.ndarray, tris: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Normals (3, F) (length twice the area), offsets (F,) and thresholds ``offset + tol |n|``
+    (F,) of the triangles (F, 3) (global row indices into the (R, 3) ``v``)."""
+    c = np.take(np.ascontiguousarray(v.T), tris.T, axis=1)  # c[coordinate, corner, triangle]
+    e1, e2 = c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]
+    normals = e1[[1, 2, 0]] * e2[[2, 0, 1]] - e1[[2, 0, 1]] * e2[[1, 2, 0]]
+    offsets = (normals * c[:, 0]).sum(axis=0)
+    return normals, offsets, offsets + tol * np.sqrt((normals * normals).sum(axis=0))
+
+
+def meshes_from_triangles(
+    vertices: list, triangles: list, min_thickness: float, tol: float = 1e-9
+) -> list[HullMesh | None]:
+    """:func:`mesh_from_triangles` of every ``(vertices[i], triangles[i])`` pair (``triangles[i]``
+    may be None: no mesh), the checks made for all pairs at once: the same meshes and Nones.
+
+    Vertices (K_i, 3) in metres, each in its own frame; raises :class:`InvalidShapeError` for
+    mis-shaped or non-finite vertices, as the single form does.
+    """
+    out: list[HullMesh | None] = [None] * len(vertices)
+    vs, ts, idx = [], [], []
+    for i, (vv, tt) in enumerate(zip(vertices, triangles)):
+        v = np.asarray(vv, dtype=np.float64)
+        if v.ndim != 2 or v.shape[1] != 3 or not len(v):
+            validate_vertices(v)  # raises the single form's error
+        if tt is None:
+            continue
+        t = np.asarray(tt)
+        if len(v) < 4 or t.ndim != 2 or t.shape[1] != 3 or len(t) != 2 * len(v) - 4 or not np.issubdtype(
+                t.dtype, np.integer):
+            continue
+        vs.append(v)
+        ts.append(np.ascontiguousarray(t, dtype=np.int64))
+        idx.append(i)
+    if not idx:
+        for v in vertices:
+            validate_vertices(v)
+        return out
+    v = np.concatenate(vs)
+    if not np.isfinite(v).all():
+        for vv in vertices:
+            validate_vertices(vv)  # raises for the first bad one
+    ks = np.array([len(x) for x in vs], dtype=np.int64)
+    fs = np.array([len(x) for x in ts], dtype=np.int64)
+    kst, fst = _starts(ks), _starts(fs)
+    local = np.concatenate(ts)
+    ok = (np.minimum.reduceat(local.min(axis=1), fst) >= 0) & (np.maximum.reduceat(local.max(axis=1), fst) < ks)
+    if not ok.all():  # indices out of range: no mesh; the others are checked without them
+        keep = np.flatnonzero(ok).tolist()
+        sub = meshes_from_triangles([vs[j] for j in keep], [ts[j] for j in keep], min_thickness, tol)
+        for j, mesh in zip(keep, sub):
+            out[idx[j]] = mesh
+        return out
+    tris = local + np.repeat(kst, fs)[:, None]  # global rows
+    flat = tris.ravel()
+    r = len(v)
+    ok &= np.minimum.reduceat(np.bincount(flat, minlength=r), kst) > 0  # every vertex used
+    # Directed edges as keys start * R + end: a hull's keys form one block of the sorted keys
+    # (its rows are consecutive), in hull order, 3 F_i long, forward and backward alike.
+    end = tris[:, [1, 2, 0]].ravel()
+    forward, backward = np.sort(flat * r + end), np.sort(end * r + flat)
+    bad = forward != backward
+    bad[1:] |= forward[1:] == forward[:-1]  # equal neighbours lie in one block: a repeated edge
+    ok &= ~np.logical_or.reduceat(bad, 3 * fst)
+    normals, offsets, thresholds = _triangle_planes(v, tris, tol)
+    rows = np.flatnonzero(ok)
+    ok[rows] = _fits_planes(v, normals, thresholds, kst, ks, fst, fs, rows)
+    thin = _thin_hulls(v, offsets, kst, fst, min_thickness)
+    for j in np.flatnonzero(ok).tolist():
+        if thin[j] and pad_degenerate(vs[j], min_thickness)[1]:
+            continue
+        out[idx[j]] = HullMesh(np.ascontiguousarray(vs[j]), ts[j], 0, np.arange(ks[j], dtype=np.int64))
+    return out
+
+
+def hulls_from_triangles(vertices: list, triangles: list, min_thickness: float) -> list[HullMesh]:
+    """:func:`hull_from_triangles` of every pair: the triangles' meshes checked at once
+    (:func:`meshes_from_triangles`), a hull built anew where they are refused or None."""
+    meshes = meshes_from_triangles(vertices, triangles, min_thickness)
+    return [m if m is not None else build_hull(v, min_thickness) for m, v in zip(meshes, vertices)]
+
+
+def hulls_like(shapes: list, vertices: list, min_thickness: float) -> list[HullMesh]:
+    """:func:`hull_like` of every ``(shapes[i], vertices[i])`` pair, the checks made at once.
+
+    The degenerate-set test of :func:`remap_hull` goes first through the volume bound of
+    :func:`mesh_from_triangles`, on the shape's triangles over the new vertices (still a closed
+    outward mesh under the positive-determinant map :func:`remap_hull` requires): a hull it
+    proves wide enough is surely not padded; :func:`pad_degenerate` decides the others. The
+    same meshes as one :func:`hull_like` per pair.
+    """
+    out: list[HullMesh | None] = [None] * len(vertices)
+    full, vs, srcs, ts, idx = [], [], [], [], []
+    for i, (shape, vv) in enumerate(zip(shapes, vertices)):
+        v = np.asarray(vv, dtype=np.float64)
+        if v.ndim != 2 or v.shape[1] != 3 or not len(v):
+            validate_vertices(v)
+        source = getattr(shape, "source", None)
+        if source is None or len(v) <= int(source.max(initial=-1)):
+            continue
+        full.append(v)
+        vs.append(v[source])
+        srcs.append(source)
+        ts.append(shape.triangles)  # type: ignore[attr-defined]
+        idx.append(i)
+    if idx:
+        v = np.concatenate(vs)
+        if not np.isfinite(v).all():
+            for vv in vertices:
+                validate_vertices(vv)
+        ks = np.array([len(x) for x in vs], dtype=np.int64)
+        fs = np.array([len(x) for x in ts], dtype=np.int64)
+        kst, fst = _starts(ks), _starts(fs)
+        _, offsets, _ = _triangle_planes(v, np.concatenate(ts) + np.repeat(kst, fs)[:, None], 0.0)
+        thin = _thin_hulls(v, offsets, kst, fst, min_thickness)
+        for j, i in enumerate(idx):
+            if thin[j] and pad_degenerate(full[j], min_thickness)[1]:  # remap_hull tests every input row
+                continue
+            out[i] = HullMesh(np.ascontiguousarray(vs[j]), ts[j], 0, srcs[j])
+    return [m if m is not None else build_hull(v, min_thickness) for m, v in zip(out, vertices)]

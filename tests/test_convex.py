@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from tcf.errors import TcfError
-from tcf.convex import (InvalidShapeError, build_hull, hull_from_triangles, mesh_from_triangles, pad_degenerate,
-                        validate_vertices)
+from tcf.convex import (InvalidShapeError, build_hull, hull_from_triangles, hull_like, hulls_from_triangles, hulls_like,
+                        mesh_from_triangles, meshes_from_triangles, pad_degenerate, validate_vertices)
 
 
 
@@ -114,3 +114,62 @@ def test_hull_from_triangles_falls_back_to_a_fresh_hull() -> None:
     for given in (None, triangles):
         got, fresh = hull_from_triangles(moved, given, 1e-5), build_hull(moved, 1e-5)
         assert np.array_equal(got.vertices, fresh.vertices) and np.array_equal(got.triangles, fresh.triangles)
+
+
+def _same_mesh(a, b) -> bool:
+    if a is None or b is None:
+        return a is b
+    return (np.array_equal(a.vertices, b.vertices) and np.array_equal(a.triangles, b.triangles)
+            and a.padded_axes == b.padded_axes and np.array_equal(a.source, b.source))
+
+
+def _meshes_good_and_bad():
+    """Perception-style hull meshes and the ways a mesh stops fitting its vertices (or never did)."""
+    from tcf.perception.geometry import convex_hull_3d
+
+    rng = np.random.default_rng(11)
+    pairs = []
+    for seed in range(6):
+        vertices, triangles = convex_hull_3d(_box_cloud(seed), triangles=True)
+        vertices = vertices - vertices.mean(axis=0)
+        holed = triangles.copy()
+        holed[0] = holed[1]
+        pairs += [(vertices, triangles), (vertices + rng.normal(scale=0.002, size=vertices.shape), triangles),
+                  (vertices, triangles[:, ::-1]), (vertices, triangles[1:]), (vertices, holed),
+                  (vertices, triangles.astype(float)), (vertices[:-1], triangles), (vertices * [1.0, 1.0, 1e-6], triangles),
+                  (vertices, None), (vertices[:2], np.zeros((0, 3), dtype=np.int64))]
+    return pairs
+
+
+def test_batched_mesh_checks_give_the_single_answers() -> None:
+    pairs = _meshes_good_and_bad()
+    single = [None if t is None else mesh_from_triangles(v, t, 1e-5) for v, t in pairs]
+    assert sum(m is not None for m in single) == 6  # only the untouched meshes pass
+    for step in (len(pairs), 4, 1):  # whole, in groups, one by one
+        batched = []
+        for start in range(0, len(pairs), step):
+            part = pairs[start:start + step]
+            batched += meshes_from_triangles([v for v, _ in part], [t for _, t in part], 1e-5)
+        assert all(_same_mesh(a, b) for a, b in zip(single, batched))
+    hulls = hulls_from_triangles([v for v, _ in pairs], [t for _, t in pairs], 1e-5)
+    assert all(_same_mesh(a, hull_from_triangles(v, t, 1e-5)) for a, (v, t) in zip(hulls, pairs))
+    with pytest.raises(InvalidShapeError, match="NaN"):
+        v, t = pairs[0]
+        meshes_from_triangles([v, np.where(np.arange(len(v))[:, None] == 0, np.nan, v)], [t, t], 1e-5)
+
+
+def test_batched_hull_like_gives_the_single_hulls() -> None:
+    class Shape:  # what a checker's shape carries
+        def __init__(self, mesh) -> None:
+            self.vertices, self.triangles, self.source = mesh.vertices, mesh.triangles, mesh.source
+
+    rng = np.random.default_rng(5)
+    shapes, images = [], []
+    for seed in range(4):
+        pts = _box_cloud(seed)
+        shape = Shape(build_hull(pts, 1e-5))
+        shapes += [shape] * 4 + [None]
+        images += [pts * [0.8, 0.9, 1.0] + 0.01, pts * [1.0, 1.0, 1e-7], pts * [-1.0, 1.0, 1.0],
+                   pts[:3], rng.normal(size=(20, 3))]  # eroded; flat; mirrored; too few rows; no shape
+    many = hulls_like(shapes, images, 1e-5)
+    assert all(_same_mesh(a, hull_like(s, v, 1e-5)) for a, s, v in zip(many, shapes, images))

@@ -77,7 +77,7 @@ class RecordingChecker:
     def __init__(self, inner: Any) -> None:
         self.inner = inner
         self.calls: list[tuple[str, Any, Any, Any, Any]] = []
-        for optional in ("convex_like", "convex_mesh"):  # shape builders the state generator uses when present
+        for optional in ("convex_like", "convex_mesh", "convex_like_many", "convex_meshes"):  # shape builders the state generator uses when present
             if hasattr(inner, optional):
                 setattr(self, optional, getattr(inner, optional))
 

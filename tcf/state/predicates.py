@@ -292,42 +292,79 @@ def object_shapes(
     ``fast``: no Qhull for an object whose model carries its hull's triangles
     (``ObjectModel.hull_triangles``, perception's own Qhull) and a checker with
     ``convex_mesh``, else one Qhull per object; the eroded copy reuses the triangles through the
-    checker's ``convex_like`` when it has one; and the shapes of a hull seen before -- the same
+    checker's ``convex_like`` when it has one; the checker's batched forms (``convex_meshes``,
+    ``convex_like_many``) check every object's mesh in one go, and the origins and erosions are
+    computed for all objects at once (the same values); and the shapes of a hull seen before -- the same
     vertices, directions and ``tol``, bit for bit -- are taken from a per-checker cache of the
     last ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
     """
     verts = [np.asarray(o.hull_vertices, float) for o in objects]
-    origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
     if not fast:
+        origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
         shapes = [checker.convex(v - c) for v, c in zip(verts, origins)]
         slides = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, origins)]
                   if tol > 0 else shapes)
         return verts, origins, shapes, slides
+    if not objects:
+        return verts, np.zeros((0, 3)), [], []
+    # Every hull at once, as (N, K_max, 3) rows padded with each hull's last vertex (a repeated
+    # vertex changes no min, max or hull): the stacked products and reductions below give each
+    # hull's values to the bit (the same kernels as one hull at a time), in a few numpy calls.
+    sizes = np.array([len(v) for v in verts], dtype=np.int64)
+    padded = np.concatenate(verts)[_padded_rows(sizes)]
+    inside = np.arange(padded.shape[1]) < sizes[:, None]
+    origins = np.where(inside[:, :, None], padded, 0.0).sum(axis=1) / sizes[:, None]  # each hull's mean vertex
+    axes = np.stack([np.asarray(o.directions, float)[[0, 2]] for o in objects])  # (N, 2, 3): dir1, dir3
     try:
         cache = _OBJECT_SHAPES.setdefault(checker, OrderedDict())
     except TypeError:  # a checker that cannot be weakly referenced: no cache
         cache = OrderedDict()
-    like = getattr(checker, "convex_like", None)  # optional: the coal and fcl plugins have it
-    with_mesh = getattr(checker, "convex_mesh", None)  # optional too
-    shapes, slides = [], []
-    for v, o, c in zip(verts, objects, origins):
-        key = (v.shape, v.tobytes(), np.asarray(o.directions, float)[[0, 2]].tobytes(), float(tol))
-        hit = cache.get(key)
-        if hit is None:
-            tris = getattr(o, "hull_triangles", None)  # duck-typed models may not have the field
-            shape = checker.convex(v - c) if tris is None or with_mesh is None else with_mesh(v - c, tris)
-            slide = shape
-            if tol > 0:
-                eroded = eroded_sides(v, o, tol) - c
-                slide = like(shape, eroded) if like is not None else checker.convex(eroded)
-            hit = cache[key] = (shape, slide)
+    keys = [(v.shape, v.tobytes(), a.tobytes(), float(tol)) for v, a in zip(verts, axes)]
+    hits = [cache.get(key) for key in keys]
+    for key, hit in zip(keys, hits):
+        if hit is not None:
+            cache.move_to_end(key)
+    missed = [i for i, hit in enumerate(hits) if hit is None]
+    if missed:
+        rel = padded - origins[:, None]
+        eroded = eroded_sides_stacked(padded, axes, tol) - origins[:, None] if tol > 0 else None
+        built = _build_shapes(checker, [objects[i] for i in missed], [rel[i, :sizes[i]] for i in missed],
+                              None if eroded is None else [eroded[i, :sizes[i]] for i in missed])
+        for i, pair in zip(missed, built):
+            hits[i] = cache[keys[i]] = pair
             if len(cache) > _SHAPE_CACHE_SIZE:
                 cache.popitem(last=False)
-        else:
-            cache.move_to_end(key)
-        shapes.append(hit[0])
-        slides.append(hit[1])
-    return verts, origins, shapes, slides
+    return verts, origins, [h[0] for h in hits], [h[1] for h in hits]
+
+
+def _padded_rows(sizes: np.ndarray) -> np.ndarray:
+    """(N, max size) row indices into the concatenation of N blocks of ``sizes`` rows: block i's
+    rows, its last one repeated past its end."""
+    starts = np.zeros(len(sizes), dtype=np.int64)
+    np.cumsum(sizes[:-1], out=starts[1:])
+    return starts[:, None] + np.minimum(np.arange(int(sizes.max())), sizes[:, None] - 1)
+
+
+def _build_shapes(checker: Any, objects: list[ObjectModel], rel: list[np.ndarray],
+                  eroded: list[np.ndarray] | None) -> list[tuple[Any, Any]]:
+    """(shape, eroded shape) of each object from its hull vertices and eroded vertices (relative to
+    its origin, m): perception's triangles when the model has them and the checker can use them
+    (``convex_meshes`` / ``convex_mesh``, checked), the eroded copy on the shape's triangles
+    (``convex_like_many`` / ``convex_like``); otherwise a hull per shape (``convex``)."""
+    tris = [getattr(o, "hull_triangles", None) for o in objects]  # duck-typed models may not have the field
+    many, one = getattr(checker, "convex_meshes", None), getattr(checker, "convex_mesh", None)
+    if many is not None:
+        shapes = many(rel, tris)
+    else:
+        shapes = [checker.convex(v) if t is None or one is None else one(v, t) for v, t in zip(rel, tris)]
+    if eroded is None:
+        return [(shape, shape) for shape in shapes]
+    like_many, like = getattr(checker, "convex_like_many", None), getattr(checker, "convex_like", None)
+    if like_many is not None:
+        slides = like_many(shapes, eroded)
+    else:
+        slides = [like(sh, e) if like is not None else checker.convex(e) for sh, e in zip(shapes, eroded)]
+    return list(zip(shapes, slides))
 
 
 def build_workspace(
@@ -480,6 +517,18 @@ def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarr
     scale = np.maximum(1.0 - 2.0 * tol / extent, 0.5)
     centre = 0.5 * (lo + hi)
     return v + ((s - centre) * (scale - 1.0)) @ axes
+
+
+def eroded_sides_stacked(vertices: np.ndarray, axes: np.ndarray, tol: float) -> np.ndarray:
+    """:func:`eroded_sides` of N hulls at once: ``vertices`` (N, K, 3) (world, m; a hull shorter
+    than K padded with copies of one of its vertices), ``axes`` (N, 2, 3) each object's dir1 and
+    dir3. The same vertices to the bit (stacked products run the same kernel per hull)."""
+    s = vertices @ axes.transpose(0, 2, 1)  # (N, K, 2)
+    lo, hi = s.min(axis=1), s.max(axis=1)
+    extent = np.maximum(hi - lo, 1e-9)
+    scale = np.maximum(1.0 - 2.0 * tol / extent, 0.5)
+    centre = 0.5 * (lo + hi)
+    return vertices + ((s - centre[:, None]) * (scale - 1.0)[:, None]) @ axes
 
 
 def _bound_axes(ws: Workspace) -> tuple[np.ndarray, np.ndarray]:

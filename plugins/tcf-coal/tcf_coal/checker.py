@@ -40,7 +40,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_coal.config import CoalConfig
-from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like
+from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like, hulls_from_triangles, hulls_like
 
 # coal reports an EPA failure as -DBL_MAX; anything below this is such a failure.
 _EPA_FAILED = -1e300
@@ -136,6 +136,18 @@ class CoalChecker:
         """
         mesh = hull_like(shape if isinstance(shape, CoalShape) else None, vertices, self.cfg.min_thickness)
         return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex_meshes(self, vertices: list[np.ndarray], triangles: list[np.ndarray | None]) -> list[CoalShape]:
+        """:meth:`convex_mesh` of every ``(vertices[i], triangles[i])`` pair (m, own frames), the
+        meshes checked all at once (:func:`tcf.convex.hulls_from_triangles`): the same shapes."""
+        return [CoalShape(m.vertices, m.triangles, m.source)
+                for m in hulls_from_triangles(vertices, triangles, self.cfg.min_thickness)]
+
+    def convex_like_many(self, shapes: list[CoalShape], vertices: list[np.ndarray]) -> list[CoalShape]:
+        """:meth:`convex_like` of every ``(shapes[i], vertices[i])`` pair (m, own frames), checked
+        all at once (:func:`tcf.convex.hulls_like`): the same shapes."""
+        return [CoalShape(m.vertices, m.triangles, m.source) for m in
+                hulls_like([s if isinstance(s, CoalShape) else None for s in shapes], vertices, self.cfg.min_thickness)]
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

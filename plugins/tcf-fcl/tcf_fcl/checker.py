@@ -45,7 +45,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_fcl.config import GJK_SOLVERS, FclConfig
-from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like
+from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like, hulls_from_triangles, hulls_like
 
 _SOLVER_TYPES = {"libccd": fcl.GJKSolverType.GST_LIBCCD, "indep": fcl.GJKSolverType.GST_INDEP}
 
@@ -135,6 +135,18 @@ class FclChecker:
         """
         mesh = hull_like(shape if isinstance(shape, FclShape) else None, vertices, self.cfg.min_thickness)
         return FclShape(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex_meshes(self, vertices: list[np.ndarray], triangles: list[np.ndarray | None]) -> list[FclShape]:
+        """:meth:`convex_mesh` of every ``(vertices[i], triangles[i])`` pair (m, own frames), the
+        meshes checked all at once (:func:`tcf.convex.hulls_from_triangles`): the same shapes."""
+        return [FclShape(m.vertices, m.triangles, m.source)
+                for m in hulls_from_triangles(vertices, triangles, self.cfg.min_thickness)]
+
+    def convex_like_many(self, shapes: list[FclShape], vertices: list[np.ndarray]) -> list[FclShape]:
+        """:meth:`convex_like` of every ``(shapes[i], vertices[i])`` pair (m, own frames), checked
+        all at once (:func:`tcf.convex.hulls_like`): the same shapes."""
+        return [FclShape(m.vertices, m.triangles, m.source) for m in
+                hulls_like([s if isinstance(s, FclShape) else None for s in shapes], vertices, self.cfg.min_thickness)]
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

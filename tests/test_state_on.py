@@ -143,3 +143,26 @@ def test_an_object_lower_than_a_taller_neighbour_is_not_on_it_but_a_stacked_one_
     thesis = on_relations(objs, table, StateConfig(on_min_fraction=0.0, on_height_margin=0.0))
     assert ("on", "o1", "o2") in thesis.facts
     assert on_relations(objs, table, StateConfig(on_min_fraction=0.0)).facts == {("on", "o1", "o0")}
+
+
+def test_the_2d_hull_is_qhulls_polygon() -> None:
+    from scipy.spatial import ConvexHull
+
+    from tcf.state.predicates import convex_hull_2d
+
+    rng = np.random.default_rng(8)
+    for k in range(40):
+        # perceived-like footprints: box corners and edge points (many nearly collinear), noise, offsets
+        w, d = rng.uniform(0.02, 0.2, size=2)
+        edge = rng.uniform(-0.5, 0.5, size=(60, 1)) * [w, d]
+        pts = np.concatenate([edge, edge * [1, -1], rng.uniform(-0.5, 0.5, size=(30, 2)) * [w, d]])
+        pts = pts + rng.normal(scale=1e-4 if k % 2 else 0.0, size=pts.shape) + rng.uniform(-1, 1, size=2)
+        eq, area, corners = convex_hull_2d(pts)
+        ref = ConvexHull(pts)
+        assert area == pytest.approx(ref.volume, rel=1e-12)
+        assert (pts @ eq[:, :2].T + eq[:, 2]).max() <= 1e-12  # every point inside
+        assert (pts[ref.vertices] @ eq[:, :2].T + eq[:, 2]).max() >= -1e-12  # Qhull's vertices on its edges
+        assert np.allclose(np.linalg.norm(eq[:, :2], axis=1), 1.0)
+        e, f = np.roll(corners, -1, axis=0) - corners, np.roll(corners, -2, axis=0) - np.roll(corners, -1, axis=0)
+        assert (e[:, 0] * f[:, 1] - e[:, 1] * f[:, 0] >= -1e-18).all()  # counter-clockwise: left turns only
+    assert convex_hull_2d(np.array([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]])) is None  # collinear: no area

@@ -84,6 +84,41 @@ def table_basis(table: Plane) -> np.ndarray:
     return plane_basis(table.normal).T
 
 
+def convex_hull_2d(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray] | None:
+    """The 2D convex hull of (K, 2) ``points`` (plane coordinates, m): its edges' equations (H, 3)
+    (``a u + b v + c <= 0`` inside, (a, b) the unit outward normal), its area (m^2) and its
+    vertices (H, 2), counter-clockwise; None when the points span no area.
+
+    OpenCV's hull of the points in float32 (~6 us; scipy's Qhull costs ~50 us a call, most of it
+    fixed), kept only when every point lies inside its float64 edges to 1e-12 m; otherwise --
+    a vertex float32 rounded away, a degenerate set -- scipy's Qhull decides.
+    """
+    import cv2  # a core dependency; imported here so that importing tcf.state stays light
+
+    if len(points) >= 3 and np.abs(points).max() < 1e6:
+        order = cv2.convexHull(points.astype(np.float32), clockwise=False, returnPoints=False).ravel()
+        corners = points[order]
+        edges = np.roll(corners, -1, axis=0) - corners
+        lengths = np.hypot(edges[:, 0], edges[:, 1])
+        keep = lengths > 1e-12  # float32 duplicates give zero-length edges
+        corners, edges, lengths = corners[keep], edges[keep], lengths[keep]
+        twice_area = float(np.sum(corners[:, 0] * np.roll(corners[:, 1], -1) - np.roll(corners[:, 0], -1) * corners[:, 1]))
+        if len(corners) >= 3 and abs(twice_area) > 1e-18:
+            if twice_area < 0.0:  # clockwise in these axes: reverse
+                corners, twice_area = corners[::-1].copy(), -twice_area
+                edges = np.roll(corners, -1, axis=0) - corners
+                lengths = np.hypot(edges[:, 0], edges[:, 1])
+            normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / lengths[:, None]
+            eq = np.column_stack([normals, -np.einsum("ij,ij->i", normals, corners)])
+            if (points @ eq[:, :2].T + eq[:, 2]).max() <= 1e-12:
+                return eq, 0.5 * twice_area, corners
+    try:
+        hull = ConvexHull(points)
+    except QhullError:
+        return None
+    return hull.equations, float(hull.volume), points[hull.vertices]  # 2D: volume is the area
+
+
 def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> OnResult:
     """Eq. 4.4.1: ``(on i j)`` iff |C_Pi ∩ P_j| < th and |C_Pj ∩ P_i| > th.
 
@@ -115,12 +150,9 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         # of the projections, and it has far fewer points to hull.
         hv = np.asarray(obj.hull_vertices, float) @ basis
         if len(u) >= 3 and len(hv) >= 3:
-            try:
-                hull = ConvexHull(hv)
-                eq, area = hull.equations, float(hull.volume)  # 2D: volume is the area
-                hv = hv[hull.vertices]
-            except QhullError:  # collinear or duplicate points: no area, contains nothing
-                pass
+            hull = convex_hull_2d(hv)
+            if hull is not None:  # else collinear or duplicate points: no area, contains nothing
+                eq, area, hv = hull
         eqs.append(eq)
         corners.append(hv)
         if len(u):

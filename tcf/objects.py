@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tcf.plane import Plane
+from tcf.stats import median
 
 DIRECTIONS = ("dir1", "dir2", "dir3", "dir4")
 
@@ -64,7 +65,7 @@ class ObjectModel:
     def top_level(self, table: Plane) -> float:
         """Median height (m) of ``top_points`` above ``table``: a low, robust estimate of the top
         (``top_height``, the highest point, is the noisiest)."""
-        return float(np.median(table.signed_distance(np.asarray(self.top_points, float))))
+        return median(table.signed_distance(np.asarray(self.top_points, float)))
 
     def resting_height(self, table: Plane) -> float:
         """Height (m) above ``table`` of the surface an object stacked on this one rests on.

@@ -22,6 +22,7 @@ from tcf.plane import Plane
 from tcf.state.config import StateConfig
 from tcf.state.errors import StateError
 from tcf.state.predicates import OnResult, PushResult, build_workspace, on_relations
+from tcf.stats import median
 from tcf.symbolic import SymbolicState
 
 
@@ -121,7 +122,7 @@ def _check_inputs(objects: list[ObjectModel], table: Plane) -> None:
                 f"object {o.name} is in frame {o.frame!r}, the table in {table.frame!r}",
                 "give the state generator object models and the table plane in one frame (world)",
             )
-    if objects and np.median(table.signed_distance(np.array([o.centroid for o in objects]))) < 0.0:
+    if objects and median(table.signed_distance(np.array([o.centroid for o in objects]))) < 0.0:
         raise StateError(
             "the table plane's normal points down (the objects are below it)",
             "pass the table with its normal pointing up (Plane.flipped())",

@@ -43,6 +43,7 @@ from tcf.pose import Pose
 from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
+from tcf.stats import median
 from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
 
 Fact = tuple[str, ...]
@@ -202,7 +203,7 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
                 low[i] = np.percentile(h, 2.0)
         for j in np.flatnonzero(on.any(axis=0)).tolist():
             if len(objects[j].top_points):
-                tops[j] = np.median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))
+                tops[j] = median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))
         on &= low[:, None] >= tops[None, :] - cfg.on_height_margin
     facts = {("on", objects[i].name, objects[j].name) for i, j in zip(*np.nonzero(on))}
     supports = [[int(j) for j in np.nonzero(on[i])[0]] for i in range(n_obj)]

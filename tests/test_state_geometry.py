@@ -300,3 +300,36 @@ def test_approach_follows_a_tilted_top_up_to_the_limit():
     assert math.acos(-z[2]) == pytest.approx(0.2, abs=1e-6)  # along the top's third principal direction
     assert np.allclose(grasp_pose(tilted(0.5), TABLE, cfg).rotation[:, 2], [0, 0, -1])  # > 20 deg: straight down
     assert np.allclose(grasp_pose(tilted(0.2), TABLE, StateConfig(approach_from_pca=False)).rotation[:, 2], [0, 0, -1])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_batched_poses_are_the_single_poses_to_the_bit(seed) -> None:
+    from dataclasses import replace
+
+    from tcf.scenes.clutter import generate_clutter
+    from tcf.scenes.spec import ClutterSpec, TableSpec
+    from tcf.state.poses import approach_axes, approach_axis, grasp_poses, push_geometries
+
+    objs = object_models_from_specs(generate_clutter(6 + seed, seed, ClutterSpec(min_stacks=1), TableSpec()), 0.0,
+                                    40_000.0)
+    rng = np.random.default_rng(seed)
+    # perceived-like: noisy tops (tilted PCA axes), and one object whose top is too flat to have a plane
+    objs = [replace(o, top_points=o.top_points + rng.normal(scale=0.002, size=o.top_points.shape)) for o in objs]
+    objs[0] = replace(objs[0], top_points=objs[0].top_points[:2])
+    cfg = StateConfig()
+    gripper = GripperModel(cfg.gripper)
+    supports = [0.0 if i % 3 else 0.04 for i in range(len(objs))]
+    axes = approach_axes(objs, TABLE.normal, cfg)
+    for obj, axis in zip(objs, axes):
+        assert np.array_equal(axis, approach_axis(obj, TABLE.normal, cfg))
+    for obj, s, a, pose in zip(objs, supports, axes, grasp_poses(objs, TABLE, cfg, supports, axes)):
+        single = grasp_pose(obj, TABLE, cfg, s, a)
+        assert np.array_equal(pose.rotation, single.rotation) and np.array_equal(pose.translation, single.translation)
+    for obj, s, geoms in zip(objs, supports, push_geometries(objs, TABLE, cfg, gripper, supports)):
+        for d, single in all_push_geometries(obj, TABLE, cfg, gripper, s).items():
+            got = geoms[d]
+            assert (got.direction, got.thin, got.width_across, got.rear_extent, got.front_extent) == (
+                single.direction, single.thin, single.width_across, single.rear_extent, single.front_extent)
+            assert np.array_equal(got.vector, single.vector)
+            assert np.array_equal(got.pushing_pose.rotation, single.pushing_pose.rotation)
+            assert np.array_equal(got.pushing_pose.translation, single.pushing_pose.translation)

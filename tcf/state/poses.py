@@ -267,3 +267,121 @@ def push_action(
         cost=int(cost),
         predicted_grasp=predicted,
     )
+
+
+# --- the same, for every object at once -----------------------------------------------------
+# State generation needs each object's approach axis, grasp pose and four pushing poses; one
+# object's take ~40 small numpy calls. The forms below compute them for all objects in a few
+# calls and give the single forms' values to the bit: elementwise steps are the same IEEE
+# operations in any batch, a 3-vector dot is written out as the single form's 1-D dot computes
+# it (x0 y0 + x1 y1 + x2 y2, no fused multiply-add), and matrix products and eigh run stacked,
+# the same kernel per object. tests/test_state_geometry.py checks them against the single forms.
+
+
+def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot products of (..., 3) arrays, summed as numpy's 1-D dot of two 3-vectors does."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+
+
+def approach_axes(objects: list[ObjectModel], normal: np.ndarray, cfg: StateConfig) -> np.ndarray:
+    """(N, 3) :func:`approach_axis` of every object (unit, world): the same vectors."""
+    n = _unit(np.asarray(normal, float))
+    out = np.tile(-n, (len(objects), 1))
+    if not cfg.approach_from_pca:
+        return out
+    rows = [i for i, o in enumerate(objects) if len(o.top_points) >= 3]
+    if not rows:
+        return out
+    scatter = []
+    for i in rows:  # sizes differ: one scatter matrix per object, then one stacked eigh
+        pts = np.asarray(objects[i].top_points, float)
+        centred = pts - pts.mean(axis=0)
+        scatter.append(centred.T @ centred)
+    evals, evecs = np.linalg.eigh(np.array(scatter))
+    first = evecs[:, :, 0]
+    third = first * np.where(_dot3(first, n) >= 0.0, 1.0, -1.0)[:, None]  # sign: pointing up
+    plane = ~(evals[:, 1] <= 1e-12 * np.maximum(evals[:, 2], 1e-300))  # not collinear
+    upright = ~(_dot3(third, n) < np.cos(cfg.max_approach_tilt))
+    keep = plane & upright
+    out[np.asarray(rows)[keep]] = -third[keep]
+    return out
+
+
+def grasp_poses(objects: list[ObjectModel], table: Plane, cfg: StateConfig, supports: list[float],
+                approaches: np.ndarray) -> list[Pose]:
+    """:func:`grasp_pose` of every object (tool in ``world``), given each one's support height (m)
+    and approach axis ((N, 3), :func:`approach_axes`): the same poses."""
+    if not objects:
+        return []
+    g = cfg.gripper
+    z = np.asarray(approaches, float)
+    d1 = np.array([np.asarray(o.directions[0], float) for o in objects])
+    x = d1 - _dot3(d1, z)[:, None] * z  # principal axis, orthogonal to the approach
+    length = np.sqrt(_dot3(x, x))
+    x = x / length[:, None]
+    y = np.stack([z[:, 1] * x[:, 2] - z[:, 2] * x[:, 1], z[:, 2] * x[:, 0] - z[:, 0] * x[:, 2],
+                  z[:, 0] * x[:, 1] - z[:, 1] * x[:, 0]], axis=1)  # z x x: the closing direction
+    top = np.array([np.asarray(o.top_centroid, float) for o in objects])
+    depth = np.full(len(objects), cfg.closing_depth)
+    if cfg.tip_clearance > 0:
+        n = table.normal
+        cos_tilt = -_dot3(z, n)
+        top_h = (_dot3(top, n) + table.offset) - np.asarray(supports, float)
+        depth = np.minimum(depth, (top_h - cfg.tip_clearance) / cos_tilt - g.closing_point_to_tip)
+        depth = np.maximum(depth, -g.closing_point_to_tip)
+    points = top + depth[:, None] * z
+    rot = np.stack([x, y, z], axis=2)  # columns x, y, z
+    out = []
+    for i, obj in enumerate(objects):
+        if length[i] < 1e-6:  # principal axis along the approach: the single form picks an axis
+            out.append(grasp_pose(obj, table, cfg, supports[i], approaches[i]))
+        else:
+            out.append(_tool_pose(rot[i], points[i], obj.frame))
+    return out
+
+
+def push_geometries(objects: list[ObjectModel], table: Plane, cfg: StateConfig, gripper: GripperModel,
+                    supports: list[float], hull_rows: np.ndarray | None = None) -> list[dict[str, PushGeometry]]:
+    """:func:`all_push_geometries` of every object, given each one's support height (m): the same
+    geometries. ``hull_rows``: the objects' hull vertices as (N, K, 3) rows (world, m; a hull
+    shorter than K padded with copies of its own vertices), when the caller has them."""
+    if not objects:
+        return []
+    n = table.normal
+    dirs = np.array([np.asarray(o.directions, float) for o in objects])  # (N, 4, 3)
+    dirs = dirs - (dirs @ n)[:, :, None] * n  # on the table plane (perception gives them so; guard drift)
+    dirs /= np.sqrt((dirs * dirs).sum(axis=2, keepdims=True))  # np.linalg.norm's reduction
+    dx, dy, dz = dirs[..., 0], dirs[..., 1], dirs[..., 2]
+    sides = np.stack([n[1] * dz - n[2] * dy, n[2] * dx - n[0] * dz, n[0] * dy - n[1] * dx], axis=2)
+    centroid = np.array([np.asarray(o.centroid, float) for o in objects])
+    if hull_rows is None:
+        verts = [np.asarray(o.hull_vertices, float) for o in objects]
+        sizes = np.array([len(v) for v in verts])
+        hull_rows = np.stack([v[np.minimum(np.arange(sizes.max()), len(v) - 1)] for v in verts])
+    rel = hull_rows - centroid[:, None]
+    along, across = rel @ dirs.transpose(0, 2, 1), rel @ sides.transpose(0, 2, 1)  # (N, K, 4)
+    widths = across.max(axis=1) - across.min(axis=1)
+    rears = -along.min(axis=1)
+    g = cfg.gripper
+    base_h = np.array([float(o.top_height) for o in objects]) + cfg.push_palm_clearance
+    if cfg.tip_clearance > 0:
+        base_h = np.maximum(base_h, np.asarray(supports, float) + cfg.tip_clearance + g.finger_height)
+    closing_h = base_h - g.finger_height + g.closing_point_to_tip
+    ground = centroid - (_dot3(centroid, n) + table.offset)[:, None] * n
+    points = ground[:, None] + closing_h[:, None, None] * n - (rears + cfg.pushing_distance)[:, :, None] * dirs
+    thin = widths < cfg.thin_object_width
+    rots = np.empty((len(objects), 4, 3, 3))
+    rots[..., 0] = np.where(thin[..., None], sides, -dirs)
+    rots[..., 1] = np.where(thin[..., None], dirs, sides)
+    rots[..., 2] = -n
+    out = []
+    thin_l, widths_l, rears_l = thin.tolist(), widths.tolist(), rears.tolist()
+    for i, obj in enumerate(objects):
+        geoms = {}
+        for k, name in enumerate(DIRECTIONS):
+            is_thin = thin_l[i][k]
+            geoms[name] = PushGeometry(name, dirs[i, k], is_thin, widths_l[i][k],
+                                       _tool_pose(rots[i, k], points[i, k], obj.frame), rears_l[i][k],
+                                       gripper.front_thin if is_thin else gripper.front_wide)
+        out.append(geoms)
+    return out

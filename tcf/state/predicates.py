@@ -44,7 +44,7 @@ from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
 from tcf.stats import median
-from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
+from tcf.state.poses import PushGeometry, approach_axes, fast_pose, grasp_pose, grasp_poses, push_geometries
 
 Fact = tuple[str, ...]
 _EYE = np.eye(3)
@@ -413,11 +413,12 @@ def build_workspace(
     ws.obj_poses = [Pose(_EYE, c) for c in ws.origins]
     ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
     ws.clearances = piece_clearances(gripper, cfg)
-    for i, obj in enumerate(objects):
-        support = ws.support_height(i)
-        ws.approaches.append(approach_axis(obj, table.normal, cfg))  # a PCA of the top: once per object
-        ws.grasps.append(grasp_pose(obj, table, cfg, support, ws.approaches[i]))
-        for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
+    supports = [ws.support_height(i) for i in range(len(objects))]
+    approaches = approach_axes(objects, table.normal, cfg)  # a PCA of each top: once per object
+    ws.approaches = list(approaches)
+    ws.grasps = grasp_poses(objects, table, cfg, supports, approaches)
+    for i, geoms in enumerate(push_geometries(objects, table, cfg, gripper, supports)):
+        for d, geom in geoms.items():
             ws.pushes[(i, d)] = geom
     if cfg.fast_setup:
         prepare_bounds(ws, verts)  # open_gripper_blockers (raising grasps) uses them

@@ -86,38 +86,70 @@ def table_basis(table: Plane) -> np.ndarray:
 
 
 def convex_hull_2d(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray] | None:
-    """The 2D convex hull of (K, 2) ``points`` (plane coordinates, m): its edges' equations (H, 3)
-    (``a u + b v + c <= 0`` inside, (a, b) the unit outward normal), its area (m^2) and its
-    vertices (H, 2), counter-clockwise; None when the points span no area.
+    """The 2D convex hull of (K, 2) ``points`` (plane coordinates, m): :func:`convex_hulls_2d` of one set."""
+    return convex_hulls_2d([points])[0]
 
-    OpenCV's hull of the points in float32 (~6 us; scipy's Qhull costs ~50 us a call, most of it
-    fixed), kept only when every point lies inside its float64 edges to 1e-12 m; otherwise --
-    a vertex float32 rounded away, a degenerate set -- scipy's Qhull decides.
+
+def convex_hulls_2d(point_sets: list[np.ndarray]) -> list[tuple[np.ndarray, float, np.ndarray] | None]:
+    """The 2D convex hull of each (K_i, 2) point set (plane coordinates, m): its edges' equations
+    (H, 3) (``a u + b v + c <= 0`` inside, (a, b) the unit outward normal), its area (m^2) and its
+    vertices (H, 2), counter-clockwise; None for a set that spans no area.
+
+    OpenCV's hull of each set in float32 (~6 us; scipy's Qhull costs ~50 us a call, most of it
+    fixed), its edges and the check that every point lies inside them to 1e-12 m made in float64
+    for all sets at once; a set that fails the check (a vertex float32 rounded away, a degenerate
+    set) gets scipy's Qhull. The same polygons as Qhull's to rounding (areas ~1e-13 relative).
     """
     import cv2  # a core dependency; imported here so that importing tcf.state stays light
 
-    if len(points) >= 3 and np.abs(points).max() < 1e6:
-        order = cv2.convexHull(points.astype(np.float32), clockwise=False, returnPoints=False).ravel()
-        corners = points[order]
-        edges = np.roll(corners, -1, axis=0) - corners
-        lengths = np.hypot(edges[:, 0], edges[:, 1])
-        keep = lengths > 1e-12  # float32 duplicates give zero-length edges
-        corners, edges, lengths = corners[keep], edges[keep], lengths[keep]
-        twice_area = float(np.sum(corners[:, 0] * np.roll(corners[:, 1], -1) - np.roll(corners[:, 0], -1) * corners[:, 1]))
-        if len(corners) >= 3 and abs(twice_area) > 1e-18:
-            if twice_area < 0.0:  # clockwise in these axes: reverse
-                corners, twice_area = corners[::-1].copy(), -twice_area
-                edges = np.roll(corners, -1, axis=0) - corners
-                lengths = np.hypot(edges[:, 0], edges[:, 1])
-            normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / lengths[:, None]
-            eq = np.column_stack([normals, -np.einsum("ij,ij->i", normals, corners)])
-            if (points @ eq[:, :2].T + eq[:, 2]).max() <= 1e-12:
-                return eq, 0.5 * twice_area, corners
-    try:
-        hull = ConvexHull(points)
-    except QhullError:
-        return None
-    return hull.equations, float(hull.volume), points[hull.vertices]  # 2D: volume is the area
+    out: list[tuple[np.ndarray, float, np.ndarray] | None] = [None] * len(point_sets)
+    rows = [i for i, pts in enumerate(point_sets) if len(pts) >= 3]
+    good = np.zeros(len(rows), dtype=bool)
+    if rows:
+        ks = np.array([len(point_sets[i]) for i in rows], dtype=np.int64)
+        kst = np.zeros_like(ks)
+        np.cumsum(ks[:-1], out=kst[1:])
+        flat = np.concatenate([point_sets[i] for i in rows])
+        finite = np.isfinite(flat).all()
+        # float32 about each set's mean: a footprint's own scale, not the world's, sets the rounding
+        local = (flat - np.repeat(np.add.reduceat(flat, kst, axis=0) / ks[:, None], ks, axis=0)).astype(np.float32)
+        orders = [cv2.convexHull(local[k0:k0 + k], clockwise=False, returnPoints=False).ravel()
+                  for k0, k in zip(kst.tolist(), ks.tolist())] if finite else [np.zeros(0, np.int64)] * len(rows)
+        hs = np.array([len(o) for o in orders], dtype=np.int64)
+        hst = np.zeros_like(hs)
+        np.cumsum(hs[:-1], out=hst[1:])
+        if finite and hs.min() >= 3:
+            corners = flat[np.concatenate(orders) + np.repeat(kst, hs)]  # (H, 2), each hull counter-clockwise
+            nxt = np.arange(len(corners)) + 1
+            nxt[hst + hs - 1] = hst  # each hull's last vertex is followed by its first
+            following = corners[nxt]
+            edges = following - corners
+            lengths = np.hypot(edges[:, 0], edges[:, 1])
+            twice_area = np.add.reduceat(corners[:, 0] * following[:, 1] - following[:, 0] * corners[:, 1], hst)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                eq = np.empty((len(corners), 3))
+                eq[:, 0] = edges[:, 1] / lengths
+                eq[:, 1] = -edges[:, 0] / lengths
+                eq[:, 2] = -(eq[:, 0] * corners[:, 0] + eq[:, 1] * corners[:, 1])
+                # every point of each set against every edge of its hull, as (sets, K, H) padded
+                # with repeats of a set's own points and edges
+                p = flat[kst[:, None] + np.minimum(np.arange(ks.max()), ks[:, None] - 1)]
+                e = eq[hst[:, None] + np.minimum(np.arange(hs.max()), hs[:, None] - 1)]
+                worst = (p @ e[:, :, :2].transpose(0, 2, 1) + e[:, None, :, 2]).max(axis=(1, 2))
+            good = (worst <= 1e-12) & (np.minimum.reduceat(lengths, hst) > 1e-12) & (twice_area > 1e-18)
+            for j, i in enumerate(rows):
+                if good[j]:
+                    sl = slice(hst[j], hst[j] + hs[j])
+                    out[i] = (eq[sl], 0.5 * float(twice_area[j]), corners[sl])
+    done = {i for j, i in enumerate(rows) if good[j]}
+    for i, pts in enumerate(point_sets):
+        if i not in done:
+            try:
+                hull = ConvexHull(pts)
+            except (QhullError, ValueError):  # collinear, duplicate or too few points: no area
+                continue
+            out[i] = (hull.equations, float(hull.volume), pts[hull.vertices])  # 2D: volume is the area
+    return out
 
 
 def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> OnResult:
@@ -145,15 +177,14 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     density = np.empty(n_obj)
     lo = np.full((n_obj, 2), np.inf)
     hi = np.full((n_obj, 2), -np.inf)
-    for i, ((u, v), obj) in enumerate(zip(cols, objects)):
+    # C_Pi from the hull vertices: the projection of hull(points + projections) is the hull of
+    # the projections, and it has far fewer points to hull.
+    projected_hulls = [np.asarray(obj.hull_vertices, float) @ basis for obj in objects]
+    hulls = convex_hulls_2d([hv if len(c[0]) >= 3 else hv[:0] for hv, c in zip(projected_hulls, cols)])
+    for i, ((u, v), hv, hull) in enumerate(zip(cols, projected_hulls, hulls)):
         eq, area = None, 0.0
-        # C_Pi from the hull vertices: the projection of hull(points + projections) is the hull
-        # of the projections, and it has far fewer points to hull.
-        hv = np.asarray(obj.hull_vertices, float) @ basis
-        if len(u) >= 3 and len(hv) >= 3:
-            hull = convex_hull_2d(hv)
-            if hull is not None:  # else collinear or duplicate points: no area, contains nothing
-                eq, area, hv = hull
+        if hull is not None:  # else collinear or duplicate points: no area, contains nothing
+            eq, area, hv = hull
         eqs.append(eq)
         corners.append(hv)
         if len(u):

@@ -333,3 +333,24 @@ def test_batched_poses_are_the_single_poses_to_the_bit(seed) -> None:
             assert np.array_equal(got.vector, single.vector)
             assert np.array_equal(got.pushing_pose.rotation, single.pushing_pose.rotation)
             assert np.array_equal(got.pushing_pose.translation, single.pushing_pose.translation)
+
+
+def test_batched_push_actions_are_the_single_actions() -> None:
+    from tcf.scenes.clutter import generate_clutter
+    from tcf.scenes.spec import ClutterSpec, TableSpec
+    from tcf.state.poses import push_actions
+
+    objs = object_models_from_specs(generate_clutter(6, 3, ClutterSpec(min_stacks=1), TableSpec()), 0.0, 40_000.0)
+    gripper = GripperModel(StateConfig().gripper)
+    for cfg in (StateConfig(), StateConfig(end_at_centroid=True)):
+        rows = [(o, g, 0.03 * k, 1 + k, grasp_pose(o, TABLE, cfg)) for o in objs
+                for k, g in enumerate(all_push_geometries(o, TABLE, cfg, gripper).values())]
+        batched = push_actions(*map(list, zip(*rows)), TABLE, cfg)
+        for (o, g, length, cost, grasp), got in zip(rows, batched):
+            want = push_action(o, g, length, cost, grasp, TABLE, cfg)
+            assert (got.obj, got.direction, got.length, got.cost, got.kind, got.args) == (
+                want.obj, want.direction, want.length, want.cost, want.kind, want.args)
+            for (name_a, a), (name_b, b) in zip(got.waypoints + got.predicted, want.waypoints + want.predicted):
+                assert (name_a, a.frame, a.child) == (name_b, b.frame, b.child)
+                assert np.array_equal(a.rotation, b.rotation) and np.array_equal(a.translation, b.translation)
+            assert len(got.waypoints) == len(want.waypoints) and len(got.predicted) == len(want.predicted)

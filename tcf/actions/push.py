@@ -88,16 +88,16 @@ class PushKind(ActionKind):
 
         ``info``: ``results`` ((object, direction) -> Alg. 4's :class:`PushResult`).
         """
-        from tcf.state.poses import push_action
+        from tcf.state.poses import push_actions
         from tcf.state.predicates import block_push
 
         facts, results = block_push(ws)
-        actions: dict[tuple[str, ...], Action] = {}
-        for i, (name, obj) in enumerate(zip(ws.names, ws.objects)):
-            for d in DIRECTIONS:
-                res = results[(name, d)]
-                actions[(name, d)] = push_action(obj, ws.pushes[(i, d)], res.length, res.cost, ws.grasps[i],
-                                                 ws.table, ws.cfg)
+        keys = [(i, name, d) for i, name in enumerate(ws.names) for d in DIRECTIONS]
+        res = [results[(name, d)] for _, name, d in keys]
+        made = push_actions([ws.objects[i] for i, _, _ in keys], [ws.pushes[(i, d)] for i, _, d in keys],
+                            [r.length for r in res], [r.cost for r in res], [ws.grasps[i] for i, _, _ in keys],
+                            ws.table, ws.cfg)
+        actions: dict[tuple[str, ...], Action] = {(name, d): a for (_, name, d), a in zip(keys, made)}
         return KindOutput(facts=facts, actions=actions, costs={key: r.cost for key, r in results.items()},
                           info={"results": results}, queries=ws.queries.get("block_push", 0))
 

@@ -385,3 +385,38 @@ def push_geometries(objects: list[ObjectModel], table: Plane, cfg: StateConfig, 
                                        gripper.front_thin if is_thin else gripper.front_wide)
         out.append(geoms)
     return out
+
+
+def push_actions(objects: list[ObjectModel], geoms: list[PushGeometry], lengths: list[float], costs: list[int],
+                 grasps: list[Pose], table: Plane, cfg: StateConfig) -> list[PushAction]:
+    """:func:`push_action` of every ``(objects[i], geoms[i], lengths[i] (m), costs[i], grasps[i])``:
+    the same actions, every waypoint an elementwise step of the single form (so the same bits),
+    made for all pushes in a few numpy calls."""
+    if not geoms:
+        return []
+    start = np.array([g.pushing_pose.translation for g in geoms])
+    vec = np.array([g.vector for g in geoms])
+    if cfg.end_at_centroid:
+        travel = [g.rear_extent + cfg.pushing_distance + length for g, length in zip(geoms, lengths)]
+    else:
+        travel = [max(cfg.pushing_distance - g.front_extent, 0.0) + length for g, length in zip(geoms, lengths)]
+    end = start + np.array(travel)[:, None] * vec
+    up = cfg.lift_height * table.normal
+    pre, mid, post = start + up, (start + end) / 2.0, end + up
+    grasp_t = np.array([g.translation for g in grasps])
+    moved = grasp_t + np.array([length + cfg.predicted_overshoot for length in lengths])[:, None] * vec
+    lifted = moved + cfg.lift_height * table.normal
+    back = moved + -cfg.approach_distance * np.array([g.rotation[:, 2] for g in grasps])
+    out = []
+    for i, (obj, g, grasp) in enumerate(zip(objects, geoms, grasps)):
+        s = g.pushing_pose
+        rot, frame = s.rotation, s.frame
+        waypoints = [("pre_push", fast_pose(rot, pre[i], frame, s.child)), ("pushing", s),
+                     ("midway", _tool_pose(rot, mid[i], frame)), ("end", _tool_pose(rot, end[i], frame)),
+                     ("post_push", fast_pose(rot, post[i], frame, TOOL))]
+        predicted = [("post_grasp", fast_pose(grasp.rotation, lifted[i], grasp.frame, grasp.child)),
+                     ("approach", fast_pose(grasp.rotation, back[i], grasp.frame, grasp.child)),
+                     ("grasp", fast_pose(grasp.rotation, moved[i], grasp.frame, grasp.child))]
+        out.append(PushAction(obj.name, waypoints, direction=g.direction, length=float(lengths[i]), cost=int(costs[i]),
+                              predicted_grasp=predicted))
+    return out

@@ -276,7 +276,7 @@ def _padded_index(starts: np.ndarray, sizes: np.ndarray) -> np.ndarray:
     return starts[:, None] + np.minimum(np.arange(int(sizes.max())), sizes[:, None] - 1)
 
 
-_BLOCK_ELEMENTS = 1 << 17  # elements of one (hulls, vertices, triangles) height array (~1 MB)
+_BLOCK_ELEMENTS = 1 << 15  # elements of one (hulls, vertices, triangles) height array: 256 KB (1 MB: ~30 % slower, fresh pages)
 
 
 def _fits_planes(v: np.ndarray, normals: np.ndarray, thresholds: np.ndarray, kst: np.ndarray,

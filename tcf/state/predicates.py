@@ -132,10 +132,14 @@ def convex_hulls_2d(point_sets: list[np.ndarray]) -> list[tuple[np.ndarray, floa
                 eq[:, 1] = -edges[:, 0] / lengths
                 eq[:, 2] = -(eq[:, 0] * corners[:, 0] + eq[:, 1] * corners[:, 1])
                 # every point of each set against every edge of its hull, as (sets, K, H) padded
-                # with repeats of a set's own points and edges
-                p = flat[kst[:, None] + np.minimum(np.arange(ks.max()), ks[:, None] - 1)]
-                e = eq[hst[:, None] + np.minimum(np.arange(hs.max()), hs[:, None] - 1)]
-                worst = (p @ e[:, :, :2].transpose(0, 2, 1) + e[:, None, :, 2]).max(axis=(1, 2))
+                # with repeats of a set's own points and edges, a few sets at a time (small arrays)
+                worst = np.empty(len(rows))
+                step = max(1, (1 << 15) // max(int(ks.max() * hs.max()), 1))
+                for g in range(0, len(rows), step):
+                    gk, gh, gks, ghs = kst[g:g + step], hst[g:g + step], ks[g:g + step], hs[g:g + step]
+                    p = flat[gk[:, None] + np.minimum(np.arange(gks.max()), gks[:, None] - 1)]
+                    e = eq[gh[:, None] + np.minimum(np.arange(ghs.max()), ghs[:, None] - 1)]
+                    worst[g:g + step] = (p @ e[:, :, :2].transpose(0, 2, 1) + e[:, None, :, 2]).max(axis=(1, 2))
             good = (worst <= 1e-12) & (np.minimum.reduceat(lengths, hst) > 1e-12) & (twice_area > 1e-18)
             for j, i in enumerate(rows):
                 if good[j]:

@@ -196,3 +196,22 @@ def test_models_pickled_before_the_triangles_existed_still_work(checker) -> None
     assert summary(generate_state(old, TABLE, checker, StateConfig())) == plain
     clear_shape_cache(checker)
     assert same_up_to_solver_bits(summary(generate_state(again, TABLE, checker, StateConfig())), plain)
+
+
+def test_unique_axes_index_groups_as_np_unique() -> None:
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        base = rng.normal(size=(int(rng.integers(1, 8)), 3))
+        rows = base[rng.integers(0, len(base), size=int(rng.integers(1, 80)))] * rng.choice([-1.0, 1.0, 3.0], size=(1, 1))
+        rows = rows + rng.normal(scale=1e-12, size=rows.shape)  # duplicates up to rounding
+        axes, index = unique_axes_index(rows)
+        unit = rows / np.linalg.norm(rows, axis=1, keepdims=True)
+        first = np.argmax(np.abs(unit) > 1e-9, axis=1)
+        unit = unit * np.sign(unit[np.arange(len(unit)), first])[:, None]
+        _, keep, inverse = np.unique(np.round(unit / 1e-7).astype(np.int64), axis=0, return_index=True,
+                                     return_inverse=True)
+        order = np.argsort(keep)  # the reference: np.unique's groups, numbered by first appearance
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        assert np.array_equal(axes, unit[keep[order]])
+        assert np.array_equal(index, rank[np.asarray(inverse).reshape(-1)])

@@ -35,11 +35,22 @@ def unique_axes_index(axes: np.ndarray, tol: float = 1e-7) -> tuple[np.ndarray, 
     first = np.argmax(np.abs(a) > 1e-9, axis=1)
     sign = np.sign(a[np.arange(len(a)), first])
     a = a * sign[:, None]
-    _, keep, inverse = np.unique(np.round(a / tol).astype(np.int64), axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(keep)  # unique rows by first appearance
+    key = np.round(a / tol).astype(np.int64)
+    # Equal keys grouped by one stable lexicographic sort (np.unique(axis=0) does the same through a
+    # structured view, ~5x the cost at a few hundred rows); each group's first row is its first
+    # appearance, and the groups are then numbered in the order of first appearance.
+    perm = np.lexsort(key.T[::-1])
+    ordered = key[perm]
+    new_group = np.ones(len(perm), dtype=bool)
+    new_group[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.cumsum(new_group) - 1  # group of each sorted row
+    first = perm[new_group]  # each group's first appearance (the sort is stable)
+    order = np.argsort(first)
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
-    return a[keep[order]], rank[np.asarray(inverse).reshape(-1)]
+    inverse = np.empty(len(perm), dtype=np.int64)
+    inverse[perm] = rank[group]
+    return a[first[order]], inverse
 
 
 def project_sets(vertex_sets: list[np.ndarray], axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

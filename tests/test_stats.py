@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tcf.stats import median
+from tcf.stats import median, percentile
 
 
 def test_median_is_numpys_to_the_bit() -> None:
@@ -18,3 +18,14 @@ def test_median_is_numpys_to_the_bit() -> None:
     assert np.isnan(median(np.array([1.0, np.nan, 2.0])))
     with pytest.warns(RuntimeWarning):
         assert np.isnan(median(np.zeros(0)))
+
+
+def test_percentile_is_numpys_to_the_bit() -> None:
+    rng = np.random.default_rng(1)
+    for n in [1, 2, 3, 7, 50, 51, 1000]:
+        for q in (0.0, 2.0, 2.5, 50.0, 97.3, 100.0):
+            for _ in range(10):
+                a = rng.normal(size=n) * 10.0 ** rng.uniform(-3, 3)
+                for values in (a, np.round(a, 1)):
+                    assert percentile(values, q) == float(np.percentile(values, q))
+    assert np.isnan(percentile(np.array([1.0, np.nan, 2.0]), 2.0))

@@ -43,7 +43,7 @@ from tcf.pose import Pose
 from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
-from tcf.stats import median
+from tcf.stats import median, percentile
 from tcf.state.poses import PushGeometry, approach_axes, fast_pose, grasp_pose, grasp_poses, push_geometries
 
 Fact = tuple[str, ...]
@@ -235,7 +235,7 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         for i in np.flatnonzero(on.any(axis=1)).tolist():
             h = table.signed_distance(np.asarray(objects[i].points, float).reshape(-1, 3))
             if len(h):
-                low[i] = np.percentile(h, 2.0)
+                low[i] = percentile(h, 2.0)
         for j in np.flatnonzero(on.any(axis=0)).tolist():
             if len(objects[j].top_points):
                 tops[j] = median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))

@@ -17,6 +17,8 @@ normal of both shapes, so the bound is the exact separating-axis test for vertic
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 _PARALLEL = 1e-12  # |u . d| below this: the axis does not see the translation
@@ -70,8 +72,8 @@ CHUNK = 8192
 def _in_row_slices(fn, arrays: tuple, *scalars: float) -> tuple[np.ndarray, ...]:
     """``fn(*arrays, *scalars)`` (elementwise over broadcast leading dims, reduced over the last)
     computed on slices of the leading axis when the broadcast is large; the same values."""
-    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
-    size = int(np.prod(shape))
+    shape = np.broadcast(*arrays).shape  # the C broadcast object: np.broadcast_shapes costs ~5x more
+    size = math.prod(shape)
     if size <= CHUNK or len(shape) < 2 or shape[0] < 2:
         return fn(*arrays, *scalars)
     step = max(1, CHUNK * shape[0] // size)

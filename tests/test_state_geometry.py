@@ -354,3 +354,15 @@ def test_batched_push_actions_are_the_single_actions() -> None:
                 assert (name_a, a.frame, a.child) == (name_b, b.frame, b.child)
                 assert np.array_equal(a.rotation, b.rotation) and np.array_equal(a.translation, b.translation)
             assert len(got.waypoints) == len(want.waypoints) and len(got.predicted) == len(want.predicted)
+
+
+def test_batched_grasp_waypoints_are_the_single_ones() -> None:
+    from tcf.state.poses import grasp_waypoints, grasp_waypoints_many
+
+    cfg = StateConfig()
+    objs = object_models_from_specs([box("a", (0.05, 0.04, 0.1), (0.5, 0.0)), box("b", (0.2, 0.04, 0.03), (0.7, 0.1), 0.4)])
+    poses = [grasp_pose(o, TABLE, cfg) for o in objs]
+    for got, pose in zip(grasp_waypoints_many(poses, TABLE, cfg), poses):
+        for (na, a), (nb, b) in zip(got, grasp_waypoints(pose, TABLE, cfg), strict=True):
+            assert (na, a.frame, a.child) == (nb, b.frame, b.child)
+            assert np.array_equal(a.rotation, b.rotation) and np.array_equal(a.translation, b.translation)

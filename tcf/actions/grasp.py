@@ -63,12 +63,12 @@ class GraspKind(ActionKind):
 
     def generate(self, ws: Workspace) -> KindOutput:
         """``block_grasp`` facts (Alg. 3) and one grasp per object."""
-        from tcf.state.poses import grasp_waypoints
+        from tcf.state.poses import grasp_waypoints_many
         from tcf.state.predicates import block_grasp
 
         facts = block_grasp(ws)
-        actions = {(name,): GraspAction(name, grasp_waypoints(ws.grasps[i], ws.table, ws.cfg))
-                   for i, name in enumerate(ws.names)}
+        actions = {(name,): GraspAction(name, waypoints)
+                   for name, waypoints in zip(ws.names, grasp_waypoints_many(ws.grasps, ws.table, ws.cfg))}
         return KindOutput(facts=facts, actions=actions, queries=ws.queries.get("block_grasp", 0))
 
     def checks(self) -> tuple[str, ...]:

@@ -420,3 +420,15 @@ def push_actions(objects: list[ObjectModel], geoms: list[PushGeometry], lengths:
         out.append(PushAction(obj.name, waypoints, direction=g.direction, length=float(lengths[i]), cost=int(costs[i]),
                               predicted_grasp=predicted))
     return out
+
+
+def grasp_waypoints_many(poses: list[Pose], table: Plane, cfg: StateConfig) -> list[list[tuple[str, Pose]]]:
+    """:func:`grasp_waypoints` of every grasp pose: the same waypoints (elementwise steps), in a few calls."""
+    if not poses:
+        return []
+    t = np.array([p.translation for p in poses])
+    lifted = t + cfg.lift_height * table.normal
+    back = t + -cfg.approach_distance * np.array([p.rotation[:, 2] for p in poses])
+    return [[("post_grasp", fast_pose(p.rotation, lifted[i], p.frame, p.child)),
+             ("approach", fast_pose(p.rotation, back[i], p.frame, p.child)), ("grasp", p)]
+            for i, p in enumerate(poses)]

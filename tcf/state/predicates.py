@@ -552,10 +552,11 @@ def _grasp_blockers_now(ws: Workspace) -> list[list[int]]:
                           np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
                           np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
     n_idx, p_idx = np.arange(n_obj), np.arange(n_p)
-    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
-    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
-    b_sel = n_idx[None, :, None]
-    pre = separation(g_lo, g_hi, ws.olo[b_sel, sel][:, :, None], ws.ohi[b_sel, sel][:, :, None])  # (A, B, p)
+    k = ws.axes.shape[0]
+    at_g = (n_idx[:, None, None, None] * n_p + p_idx[None, None, :, None]) * k + sel[:, :, None]
+    g_lo, g_hi = np.take(glo, at_g), np.take(ghi, at_g)  # (A, B, p, 5), as build_bounds gathers them
+    at_b = n_idx[None, :, None] * k + sel
+    pre = separation(g_lo, g_hi, np.take(ws.olo, at_b)[:, :, None], np.take(ws.ohi, at_b)[:, :, None])  # (A, B, p)
     a_, b_, p_ = np.nonzero((pre <= clear) & not_support[:, :, None])
     near = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (ws.olo, (b_,)), (ws.ohi, (b_,))])[0] <= clear[p_]
     distance = ws.checker.distance
@@ -714,13 +715,16 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     sel = np.concatenate([np.zeros((n_obj, n_obj, 1), dtype=np.int64),
                           np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
                           np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
-    a_g, b_g = n_idx[:, None, None], n_idx[None, :, None]
-    ob_lo, ob_hi = olo[b_g, sel], ohi[b_g, sel]  # B on the pair's axes (A, B, 5)
-    oa_lo, oa_hi = olo[a_g, sel], ohi[a_g, sel]  # A
-    s_sel = s[n_idx[:, None, None, None], np.arange(4)[None, :, None, None], sel[:, None]]  # (A, d, B, 5)
+    # The gathers as flat indices into the C-contiguous arrays (np.take): numpy's multi-index
+    # gathers cost ~1.5-2x more at these sizes, for the same values.
+    at_b = n_idx[None, :, None] * k + sel
+    ob_lo, ob_hi = np.take(olo, at_b), np.take(ohi, at_b)  # B on the pair's axes (A, B, 5)
+    at_a = n_idx[:, None, None] * k + sel
+    oa_lo, oa_hi = np.take(olo, at_a), np.take(ohi, at_a)  # A
+    s_sel = np.take(s, (n_idx[:, None, None, None] * 4 + np.arange(4)[None, :, None, None]) * k + sel[:, None])  # (A, d, B, 5)
     p_idx = np.arange(n_p)
-    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
-    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
+    at_g = (n_idx[:, None, None, None] * n_p + p_idx[None, None, :, None]) * k + sel[:, :, None]
+    g_lo, g_hi = np.take(glo, at_g), np.take(ghi, at_g)  # (A, B, p, 5)
     # open gripper at the grasp pose vs objects, as (A, B, p)
     pre = separation(g_lo, g_hi, ob_lo[:, :, None], ob_hi[:, :, None])
     a_, b_, p_ = np.nonzero((pre <= grip_margin + _TIE) & not_support[:, :, None])
@@ -746,10 +750,9 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     _group_rows(ws.grip_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [tlo[keep], thi[keep]])
     # closed gripper at each pushing pose vs objects, as (A, d, B, p)
     sel_c = sel[:, None, :, None, :]  # (A, 1, B, 1, 5)
-    c_lo = clo[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
-               p_idx[None, None, None, :, None], sel_c]  # (A, d, B, p, 5)
-    c_hi = chi[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
-               p_idx[None, None, None, :, None], sel_c]
+    at_c = ((n_idx[:, None, None, None, None] * 4 + np.arange(4)[None, :, None, None, None]) * n_p
+            + p_idx[None, None, None, :, None]) * k + sel_c
+    c_lo, c_hi = np.take(clo, at_c), np.take(chi, at_c)  # (A, d, B, p, 5)
     pre = separation(c_lo, c_hi, ob_lo[:, None, :, None], ob_hi[:, None, :, None])
     a_, d_, b_, p_ = np.nonzero((pre < c.cost_n + _TIE) & other[:, None, :, None])
     sep = _gathered(separation, [(clo, (a_, d_, p_)), (chi, (a_, d_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]

@@ -804,12 +804,16 @@ def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[
     change[0] = True
     for k in keys:
         change[1:] |= k[1:] != k[:-1]
-    starts = np.flatnonzero(change).tolist() + [len(change)]
-    rest = [c.tolist() for c in index[key_dims:]] + [v.tolist() for v in values]
-    heads = [k[starts[:-1]].tolist() for k in keys]
-    for g, (lo, hi) in enumerate(zip(starts[:-1], starts[1:])):
-        key = heads[0][g] if key_dims == 1 else tuple(h[g] for h in heads)
-        out.setdefault(key, []).extend(zip(*(c[lo:hi] for c in rest)))
+    first = np.flatnonzero(change)
+    starts = first.tolist() + [len(change)]
+    rows = list(zip(*[c.tolist() for c in index[key_dims:]], *[v.tolist() for v in values]))
+    heads = keys[0][first].tolist() if key_dims == 1 else list(zip(*[k[first].tolist() for k in keys]))
+    for key, lo, hi in zip(heads, starts[:-1], starts[1:]):
+        got = out.get(key)
+        if got is None:
+            out[key] = rows[lo:hi]
+        else:
+            got.extend(rows[lo:hi])
 
 
 def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:
@@ -874,9 +878,13 @@ class PushResult:
 
 
 def _grasp_blockers(
-    ws: Workspace, cands: list, t: float, grasp_t: Pose, skip: set[int], first_only: bool, ahead: dict
+    ws: Workspace, cands: list, t: float, grasp_t: Pose | tuple[Pose, np.ndarray], skip: set[int], first_only: bool,
+    ahead: dict
 ) -> list[int]:
     """Objects (not in ``skip``) that block the open gripper at A's grasp pose moved by ``t``.
+
+    ``grasp_t``: that pose, or ``(grasp, direction)`` to have it made (``grasp`` translated by
+    ``t * direction``) only when a candidate needs a query.
 
     ``cands`` are the broad-phase candidates ``(B, piece, t_lo, t_hi)``, grouped by B.
     ``ahead[(b, p)]`` is a translation up to which (b, p) is known to stay clear: a distance
@@ -890,6 +898,8 @@ def _grasp_blockers(
         if b in skip or t < lo or t > hi or (found and found[-1] == b) or t <= ahead.get((b, p), -1.0):
             continue
         queries += 1
+        if type(grasp_t) is tuple:
+            grasp_t = fast_pose(grasp_t[0].rotation, grasp_t[0].translation + t * grasp_t[1])
         dist = distance(ws.open_shapes[p], grasp_t, ws.obj_shapes[b], ws.obj_poses[b])
         clearance = ws.clearances[p]
         if dist < clearance:
@@ -934,7 +944,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
                 if collide(shape_a, pose_t, ws.obj_shapes[b], ws.obj_poses[b]):
                     blockers.append(b)
                     skip.add(b)
-        grasp_t = grasp if k == 0 else fast_pose(grasp.rotation, grasp.translation + t * vec)
+        grasp_t = grasp if k == 0 else (grasp, vec)  # the moved pose made only if a query needs it
         if not _grasp_blockers(ws, grip_cands, t, grasp_t, skip, True, ahead):
             length = t
             break

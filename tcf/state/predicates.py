@@ -30,7 +30,7 @@ import bisect
 import math
 import weakref
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -320,6 +320,21 @@ class Workspace:
         return self._resting[j]
 
 
+_GRIPPER_MODELS: dict[tuple, GripperModel] = {}
+
+
+def gripper_model(params: Any) -> GripperModel:
+    """The :class:`GripperModel` of ``params`` (:class:`tcf.gripper.GripperParams`), built once per
+    distinct set of values (~60 us a build; a gripper's values do not change between states)."""
+    key = tuple(vars(params).items())
+    model = _GRIPPER_MODELS.get(key)
+    if model is None:
+        if len(_GRIPPER_MODELS) >= 16:  # a sweep over gripper values: keep the last few
+            _GRIPPER_MODELS.pop(next(iter(_GRIPPER_MODELS)))
+        model = _GRIPPER_MODELS[key] = GripperModel(replace(params))  # a copy: the caller may change its own
+    return model
+
+
 _GRIPPER_SHAPES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
 
 
@@ -439,7 +454,7 @@ def build_workspace(
     objects: list[ObjectModel], table: Plane, checker: Any, cfg: StateConfig, supports: list[list[int]]
 ) -> Workspace:
     """Backend shapes (one convex per object hull and per gripper piece), poses and broad-phase bounds."""
-    gripper = GripperModel(cfg.gripper)
+    gripper = gripper_model(cfg.gripper)
     ws = Workspace(list(objects), table, cfg, checker, gripper, supports)
     ws.names = [o.name for o in objects]
     # Shapes in a frame at the hull's mean vertex: small coordinates keep GJK accurate.

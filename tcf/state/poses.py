@@ -278,7 +278,7 @@ def push_action(
 # the same kernel per object. tests/test_state_geometry.py checks them against the single forms.
 
 
-def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise dot products of (..., 3) arrays, summed as numpy's 1-D dot of two 3-vectors does."""
     return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
@@ -299,9 +299,9 @@ def approach_axes(objects: list[ObjectModel], normal: np.ndarray, cfg: StateConf
         scatter.append(centred.T @ centred)
     evals, evecs = np.linalg.eigh(np.array(scatter))
     first = evecs[:, :, 0]
-    third = first * np.where(_dot3(first, n) >= 0.0, 1.0, -1.0)[:, None]  # sign: pointing up
+    third = first * np.where(dot3(first, n) >= 0.0, 1.0, -1.0)[:, None]  # sign: pointing up
     plane = ~(evals[:, 1] <= 1e-12 * np.maximum(evals[:, 2], 1e-300))  # not collinear
-    upright = ~(_dot3(third, n) < np.cos(cfg.max_approach_tilt))
+    upright = ~(dot3(third, n) < np.cos(cfg.max_approach_tilt))
     keep = plane & upright
     out[np.asarray(rows)[keep]] = -third[keep]
     return out
@@ -316,8 +316,8 @@ def grasp_poses(objects: list[ObjectModel], table: Plane, cfg: StateConfig, supp
     g = cfg.gripper
     z = np.asarray(approaches, float)
     d1 = np.array([np.asarray(o.directions[0], float) for o in objects])
-    x = d1 - _dot3(d1, z)[:, None] * z  # principal axis, orthogonal to the approach
-    length = np.sqrt(_dot3(x, x))
+    x = d1 - dot3(d1, z)[:, None] * z  # principal axis, orthogonal to the approach
+    length = np.sqrt(dot3(x, x))
     x = x / length[:, None]
     y = np.stack([z[:, 1] * x[:, 2] - z[:, 2] * x[:, 1], z[:, 2] * x[:, 0] - z[:, 0] * x[:, 2],
                   z[:, 0] * x[:, 1] - z[:, 1] * x[:, 0]], axis=1)  # z x x: the closing direction
@@ -325,8 +325,8 @@ def grasp_poses(objects: list[ObjectModel], table: Plane, cfg: StateConfig, supp
     depth = np.full(len(objects), cfg.closing_depth)
     if cfg.tip_clearance > 0:
         n = table.normal
-        cos_tilt = -_dot3(z, n)
-        top_h = (_dot3(top, n) + table.offset) - np.asarray(supports, float)
+        cos_tilt = -dot3(z, n)
+        top_h = (dot3(top, n) + table.offset) - np.asarray(supports, float)
         depth = np.minimum(depth, (top_h - cfg.tip_clearance) / cos_tilt - g.closing_point_to_tip)
         depth = np.maximum(depth, -g.closing_point_to_tip)
     points = top + depth[:, None] * z
@@ -367,7 +367,7 @@ def push_geometries(objects: list[ObjectModel], table: Plane, cfg: StateConfig, 
     if cfg.tip_clearance > 0:
         base_h = np.maximum(base_h, np.asarray(supports, float) + cfg.tip_clearance + g.finger_height)
     closing_h = base_h - g.finger_height + g.closing_point_to_tip
-    ground = centroid - (_dot3(centroid, n) + table.offset)[:, None] * n
+    ground = centroid - (dot3(centroid, n) + table.offset)[:, None] * n
     points = ground[:, None] + closing_h[:, None, None] * n - (rears + cfg.pushing_distance)[:, :, None] * dirs
     thin = widths < cfg.thin_object_width
     rots = np.empty((len(objects), 4, 3, 3))

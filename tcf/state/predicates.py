@@ -44,7 +44,7 @@ from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
 from tcf.stats import median, percentile
-from tcf.state.poses import PushGeometry, approach_axes, fast_pose, grasp_pose, grasp_poses, push_geometries
+from tcf.state.poses import PushGeometry, dot3, approach_axes, fast_pose, grasp_pose, grasp_poses, push_geometries
 
 Fact = tuple[str, ...]
 _EYE = np.eye(3)
@@ -535,6 +535,22 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
         return []
     raised = []
     first = _grasp_blockers_now(ws) if ws.axes is not None else None
+    if first is not None and ws.approaches:  # the raised poses of every blocked object in one batch
+        blocked = [a for a in range(len(ws.objects)) if first[a]]
+        supports = [max(ws.support_height(a), max(float(ws.objects[b].top_height) for b in first[a])
+                        + cfg.grasp_clearance - cfg.tip_clearance) for a in blocked]
+        poses = grasp_poses([ws.objects[a] for a in blocked], ws.table, cfg, supports,
+                            np.array([ws.approaches[a] for a in blocked]).reshape(-1, 3))
+        if poses:
+            tips = (np.array([p.translation for p in poses])
+                    + cfg.gripper.closing_point_to_tip * np.array([p.rotation[:, 2] for p in poses]))
+            tip_heights = (dot3(tips, ws.table.normal) + ws.table.offset).tolist()
+        for a, pose, tip_h in zip(blocked, poses, tip_heights if poses else []):
+            hold = ws.objects[a].top_level(ws.table) - tip_h
+            if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose, bounded=True):
+                ws.grasps[a] = pose
+                raised.append(a)
+        return raised
     for a, obj in enumerate(ws.objects):
         blockers = first[a] if first is not None else open_gripper_blockers(ws, a, ws.grasps[a])
         if not blockers:

@@ -172,10 +172,14 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     basis = table_basis(table)
     # Plane coordinates as separate contiguous columns: numpy reduces (N, 2) arrays along axis 0
     # with a strided loop, ~10x slower than per column, and Kinect segments have 1e3-1e4 points.
-    cols = []
-    for o in objects:
-        uv = (np.asarray(o.projected, float).reshape(-1, 3) @ basis).T
-        cols.append((np.ascontiguousarray(uv[0]), np.ascontiguousarray(uv[1])))
+    # All objects' points in one product (the same rows as one product per object), each object's
+    # u and v then contiguous slices.
+    projected = [np.asarray(o.projected, float).reshape(-1, 3) for o in objects]
+    sizes = np.array([len(p) for p in projected], dtype=np.int64)
+    starts = np.zeros(n_obj, dtype=np.int64)
+    np.cumsum(sizes[:-1], out=starts[1:])
+    uv = np.ascontiguousarray((np.concatenate(projected) @ basis).T) if n_obj else np.zeros((2, 0))
+    cols = [(uv[0, s0:s0 + k], uv[1, s0:s0 + k]) for s0, k in zip(starts.tolist(), sizes.tolist())]
     eqs: list[np.ndarray | None] = []
     corners: list[np.ndarray] = []  # each 2D hull's vertices
     density = np.empty(n_obj)
@@ -191,13 +195,14 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
             eq, area, hv = hull
         eqs.append(eq)
         corners.append(hv)
-        if len(u):
-            lo[i] = u.min(), v.min()
-            hi[i] = u.max(), v.max()
         if cfg.cloud_density is not None:
             density[i] = cfg.cloud_density
         else:
             density[i] = len(u) / area if area > 1e-12 else cfg.on_reference_density
+    seen = sizes > 0  # each object's 2D box, for the objects with points (one reduction for all)
+    if seen.any():
+        lo[seen] = np.minimum.reduceat(uv, starts[seen], axis=1).T
+        hi[seen] = np.maximum.reduceat(uv, starts[seen], axis=1).T
     m = cfg.on_margin
     # Broad phase: P_i can only reach margin-deep into C_Pj where their 2D boxes overlap.
     near = np.all((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m), axis=2)

@@ -1016,6 +1016,22 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
     return PushResult(round(length, 9), blockers + shoved, push_cost(d_min, cfg), d_min, exhausted, shoved)
 
 
+_OFFSETS: dict[tuple[float, float], list[float]] = {}
+
+
+def _approach_offsets(step: float, gap: float) -> list[float]:
+    """The offsets (m) at which the closed gripper is tested on its approach: every ``step`` up to
+    ``gap`` (or ``gap`` alone when shorter), as floats; a pure function of the two, memoised (a
+    gripper has two front extents, so a state asks for the same two lists ~4N times)."""
+    key = (step, gap)
+    got = _OFFSETS.get(key)
+    if got is None:
+        if len(_OFFSETS) > 64:
+            _OFFSETS.clear()
+        got = _OFFSETS[key] = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
+    return got
+
+
 def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:
     """(objects not in ``blockers`` that the closed gripper hits on its way from the pushing pose to ``a``, queries).
 
@@ -1033,8 +1049,9 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     if step <= 0 or gap <= 0 or not cands:
         return [], 0
     pp = geom.pushing_pose
-    offsets = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
+    offsets = _approach_offsets(step, gap)
     poses: list[Pose | None] = [None] * len(offsets)  # made when first needed
+    places = None  # every offset's closing point ((offsets, 3), world), made at the first query
     collide = ws.checker.collide
     skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
@@ -1046,7 +1063,9 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
         for i in range(bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0, len(offsets)):
             pose = poses[i]
             if pose is None:
-                pose = poses[i] = fast_pose(pp.rotation, pp.translation + offsets[i] * geom.vector)
+                if places is None:  # pp.translation + offset * vector, for all offsets at once (the same values)
+                    places = pp.translation + np.array(offsets)[:, None] * geom.vector
+                pose = poses[i] = fast_pose(pp.rotation, places[i])
             queries += 1
             if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
                 shoved.append(b)

@@ -92,7 +92,7 @@ def separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarra
 
 
 def _separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> tuple[np.ndarray]:
-    return (np.max(np.maximum(blo - ahi, alo - bhi), axis=-1),)
+    return (np.maximum(blo - ahi, alo - bhi).max(axis=-1),)  # methods: np.max's wrapper costs ~1 us a call
 
 
 def sweep_interval(
@@ -124,4 +124,4 @@ def _sweep_interval(
     never = ~moving & ~static_ok
     t_lo_ax = np.where(never, np.inf, t_lo_ax)
     t_hi_ax = np.where(never, -np.inf, t_hi_ax)
-    return np.max(t_lo_ax, axis=-1), np.min(t_hi_ax, axis=-1)
+    return t_lo_ax.max(axis=-1), t_hi_ax.min(axis=-1)

@@ -205,7 +205,7 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         hi[seen] = np.maximum.reduceat(uv, starts[seen], axis=1).T
     m = cfg.on_margin
     # Broad phase: P_i can only reach margin-deep into C_Pj where their 2D boxes overlap.
-    near = np.all((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m), axis=2)
+    near = ((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m)).all(axis=2)
     np.fill_diagonal(near, False)
     counts = np.zeros((n_obj, n_obj), dtype=np.int64)
     for i, j in zip(*np.nonzero(near)):
@@ -215,9 +215,9 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         side = corners[i] @ eq[:, :2].T + eq[:, 2]  # (corners of C_Pi, edges of C_Pj)
         # C_Pi wholly outside one edge of C_Pj (shrunk by the margin): no point of P_i counts;
         # wholly inside all of them (a stacked object): every point does (P_i lies in C_Pi).
-        if np.any(np.min(side, axis=0) > -m):
+        if (side.min(axis=0) > -m).any():
             continue
-        if np.all(side <= -m):
+        if (side <= -m).all():
             counts[i, j] = len(cols[i][0])
             continue
         u, v = cols[i]

@@ -92,19 +92,21 @@ class PushKind(ActionKind):
 
         ``info``: ``results`` ((object, direction) -> Alg. 4's :class:`PushResult`).
         """
-        from tcf.state.poses import push_action
+        from tcf.state.poses import push_actions
         from tcf.state.predicates import block_push
 
         facts, results = block_push(ws)
+        keys = [(i, name, d) for i, name in enumerate(ws.names) for d in DIRECTIONS]
+        res = [results[(name, d)] for _, name, d in keys]
+        made = push_actions([ws.objects[i] for i, _, _ in keys], [ws.pushes[(i, d)] for i, _, d in keys],
+                            [r.length for r in res], [r.cost for r in res], [ws.grasps[i] for i, _, _ in keys],
+                            ws.table, ws.cfg)
         actions: dict[tuple[str, ...], Action] = {}
-        for i, (name, obj) in enumerate(zip(ws.names, ws.objects)):
-            for d in DIRECTIONS:
-                res = results[(name, d)]
-                geom = ws.pushes[(i, d)]
-                push = push_action(obj, geom, res.length, res.cost, ws.grasps[i], ws.table, ws.cfg)
-                push.shoved = [(ws.names[b], np.asarray(ws.objects[b].centroid, float) + dist * geom.vector)
-                               for b, dist in res.shoves().items()]
-                actions[(name, d)] = push
+        for (i, name, d), push, r in zip(keys, made, res):
+            vec = ws.pushes[(i, d)].vector
+            push.shoved = [(ws.names[b], np.asarray(ws.objects[b].centroid, float) + dist * vec)
+                           for b, dist in r.shoves().items()]
+            actions[(name, d)] = push
         return KindOutput(facts=facts, actions=actions, costs={key: r.cost for key, r in results.items()},
                           info={"results": results}, queries=ws.queries.get("block_push", 0))
 

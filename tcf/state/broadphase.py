@@ -17,6 +17,8 @@ normal of both shapes, so the bound is the exact separating-axis test for vertic
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 _PARALLEL = 1e-12  # |u . d| below this: the axis does not see the translation
@@ -35,11 +37,22 @@ def unique_axes_index(axes: np.ndarray, tol: float = 1e-7) -> tuple[np.ndarray, 
     first = np.argmax(np.abs(a) > 1e-9, axis=1)
     sign = np.sign(a[np.arange(len(a)), first])
     a = a * sign[:, None]
-    _, keep, inverse = np.unique(np.round(a / tol).astype(np.int64), axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(keep)  # unique rows by first appearance
+    key = np.round(a / tol).astype(np.int64)
+    # Equal keys grouped by one stable lexicographic sort (np.unique(axis=0) does the same through a
+    # structured view, ~5x the cost at a few hundred rows); each group's first row is its first
+    # appearance, and the groups are then numbered in the order of first appearance.
+    perm = np.lexsort(key.T[::-1])
+    ordered = key[perm]
+    new_group = np.ones(len(perm), dtype=bool)
+    new_group[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.cumsum(new_group) - 1  # group of each sorted row
+    first = perm[new_group]  # each group's first appearance (the sort is stable)
+    order = np.argsort(first)
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
-    return a[keep[order]], rank[np.asarray(inverse).reshape(-1)]
+    inverse = np.empty(len(perm), dtype=np.int64)
+    inverse[perm] = rank[group]
+    return a[first[order]], inverse
 
 
 def project_sets(vertex_sets: list[np.ndarray], axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -59,8 +72,8 @@ CHUNK = 8192
 def _in_row_slices(fn, arrays: tuple, *scalars: float) -> tuple[np.ndarray, ...]:
     """``fn(*arrays, *scalars)`` (elementwise over broadcast leading dims, reduced over the last)
     computed on slices of the leading axis when the broadcast is large; the same values."""
-    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
-    size = int(np.prod(shape))
+    shape = np.broadcast(*arrays).shape  # the C broadcast object: np.broadcast_shapes costs ~5x more
+    size = math.prod(shape)
     if size <= CHUNK or len(shape) < 2 or shape[0] < 2:
         return fn(*arrays, *scalars)
     step = max(1, CHUNK * shape[0] // size)
@@ -79,7 +92,7 @@ def separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarra
 
 
 def _separation(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray) -> tuple[np.ndarray]:
-    return (np.max(np.maximum(blo - ahi, alo - bhi), axis=-1),)
+    return (np.maximum(blo - ahi, alo - bhi).max(axis=-1),)  # methods: np.max's wrapper costs ~1 us a call
 
 
 def sweep_interval(
@@ -111,4 +124,4 @@ def _sweep_interval(
     never = ~moving & ~static_ok
     t_lo_ax = np.where(never, np.inf, t_lo_ax)
     t_hi_ax = np.where(never, -np.inf, t_hi_ax)
-    return np.max(t_lo_ax, axis=-1), np.min(t_hi_ax, axis=-1)
+    return t_lo_ax.max(axis=-1), t_hi_ax.min(axis=-1)

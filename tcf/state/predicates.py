@@ -30,7 +30,7 @@ import bisect
 import math
 import weakref
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -43,7 +43,8 @@ from tcf.pose import Pose
 from tcf.state.broadphase import CHUNK, project_sets, separation, sweep_interval, unique_axes_index
 from tcf.state.config import StateConfig
 from tcf.state.gripper_model import GripperModel
-from tcf.state.poses import PushGeometry, all_push_geometries, approach_axis, fast_pose, grasp_pose
+from tcf.stats import median, percentile
+from tcf.state.poses import PushGeometry, dot3, approach_axes, fast_pose, grasp_pose, grasp_poses, push_geometries
 
 Fact = tuple[str, ...]
 _EYE = np.eye(3)
@@ -84,6 +85,77 @@ def table_basis(table: Plane) -> np.ndarray:
     return plane_basis(table.normal).T
 
 
+def convex_hull_2d(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray] | None:
+    """The 2D convex hull of (K, 2) ``points`` (plane coordinates, m): :func:`convex_hulls_2d` of one set."""
+    return convex_hulls_2d([points])[0]
+
+
+def convex_hulls_2d(point_sets: list[np.ndarray]) -> list[tuple[np.ndarray, float, np.ndarray] | None]:
+    """The 2D convex hull of each (K_i, 2) point set (plane coordinates, m): its edges' equations
+    (H, 3) (``a u + b v + c <= 0`` inside, (a, b) the unit outward normal), its area (m^2) and its
+    vertices (H, 2), counter-clockwise; None for a set that spans no area.
+
+    OpenCV's hull of each set in float32 (~6 us; scipy's Qhull costs ~50 us a call, most of it
+    fixed), its edges and the check that every point lies inside them to 1e-12 m made in float64
+    for all sets at once; a set that fails the check (a vertex float32 rounded away, a degenerate
+    set) gets scipy's Qhull. The same polygons as Qhull's to rounding (areas ~1e-13 relative).
+    """
+    import cv2  # a core dependency; imported here so that importing tcf.state stays light
+
+    out: list[tuple[np.ndarray, float, np.ndarray] | None] = [None] * len(point_sets)
+    rows = [i for i, pts in enumerate(point_sets) if len(pts) >= 3]
+    good = np.zeros(len(rows), dtype=bool)
+    if rows:
+        ks = np.array([len(point_sets[i]) for i in rows], dtype=np.int64)
+        kst = np.zeros_like(ks)
+        np.cumsum(ks[:-1], out=kst[1:])
+        flat = np.concatenate([point_sets[i] for i in rows])
+        finite = np.isfinite(flat).all()
+        # float32 about each set's mean: a footprint's own scale, not the world's, sets the rounding
+        local = (flat - np.repeat(np.add.reduceat(flat, kst, axis=0) / ks[:, None], ks, axis=0)).astype(np.float32)
+        orders = [cv2.convexHull(local[k0:k0 + k], clockwise=False, returnPoints=False).ravel()
+                  for k0, k in zip(kst.tolist(), ks.tolist())] if finite else [np.zeros(0, np.int64)] * len(rows)
+        hs = np.array([len(o) for o in orders], dtype=np.int64)
+        hst = np.zeros_like(hs)
+        np.cumsum(hs[:-1], out=hst[1:])
+        if finite and hs.min() >= 3:
+            corners = flat[np.concatenate(orders) + np.repeat(kst, hs)]  # (H, 2), each hull counter-clockwise
+            nxt = np.arange(len(corners)) + 1
+            nxt[hst + hs - 1] = hst  # each hull's last vertex is followed by its first
+            following = corners[nxt]
+            edges = following - corners
+            lengths = np.hypot(edges[:, 0], edges[:, 1])
+            twice_area = np.add.reduceat(corners[:, 0] * following[:, 1] - following[:, 0] * corners[:, 1], hst)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                eq = np.empty((len(corners), 3))
+                eq[:, 0] = edges[:, 1] / lengths
+                eq[:, 1] = -edges[:, 0] / lengths
+                eq[:, 2] = -(eq[:, 0] * corners[:, 0] + eq[:, 1] * corners[:, 1])
+                # every point of each set against every edge of its hull, as (sets, K, H) padded
+                # with repeats of a set's own points and edges, a few sets at a time (small arrays)
+                worst = np.empty(len(rows))
+                step = max(1, (1 << 15) // max(int(ks.max() * hs.max()), 1))
+                for g in range(0, len(rows), step):
+                    gk, gh, gks, ghs = kst[g:g + step], hst[g:g + step], ks[g:g + step], hs[g:g + step]
+                    p = flat[gk[:, None] + np.minimum(np.arange(gks.max()), gks[:, None] - 1)]
+                    e = eq[gh[:, None] + np.minimum(np.arange(ghs.max()), ghs[:, None] - 1)]
+                    worst[g:g + step] = (p @ e[:, :, :2].transpose(0, 2, 1) + e[:, None, :, 2]).max(axis=(1, 2))
+            good = (worst <= 1e-12) & (np.minimum.reduceat(lengths, hst) > 1e-12) & (twice_area > 1e-18)
+            for j, i in enumerate(rows):
+                if good[j]:
+                    sl = slice(hst[j], hst[j] + hs[j])
+                    out[i] = (eq[sl], 0.5 * float(twice_area[j]), corners[sl])
+    done = {i for j, i in enumerate(rows) if good[j]}
+    for i, pts in enumerate(point_sets):
+        if i not in done:
+            try:
+                hull = ConvexHull(pts)
+            except (QhullError, ValueError):  # collinear, duplicate or too few points: no area
+                continue
+            out[i] = (hull.equations, float(hull.volume), pts[hull.vertices])  # 2D: volume is the area
+    return out
+
+
 def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> OnResult:
     """Eq. 4.4.1: ``(on i j)`` iff |C_Pi ∩ P_j| < th and |C_Pj ∩ P_i| > th.
 
@@ -100,39 +172,40 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
     basis = table_basis(table)
     # Plane coordinates as separate contiguous columns: numpy reduces (N, 2) arrays along axis 0
     # with a strided loop, ~10x slower than per column, and Kinect segments have 1e3-1e4 points.
-    cols = []
-    for o in objects:
-        uv = (np.asarray(o.projected, float).reshape(-1, 3) @ basis).T
-        cols.append((np.ascontiguousarray(uv[0]), np.ascontiguousarray(uv[1])))
+    # All objects' points in one product (the same rows as one product per object), each object's
+    # u and v then contiguous slices.
+    projected = [np.asarray(o.projected, float).reshape(-1, 3) for o in objects]
+    sizes = np.array([len(p) for p in projected], dtype=np.int64)
+    starts = np.zeros(n_obj, dtype=np.int64)
+    np.cumsum(sizes[:-1], out=starts[1:])
+    uv = np.ascontiguousarray((np.concatenate(projected) @ basis).T) if n_obj else np.zeros((2, 0))
+    cols = [(uv[0, s0:s0 + k], uv[1, s0:s0 + k]) for s0, k in zip(starts.tolist(), sizes.tolist())]
     eqs: list[np.ndarray | None] = []
     corners: list[np.ndarray] = []  # each 2D hull's vertices
     density = np.empty(n_obj)
     lo = np.full((n_obj, 2), np.inf)
     hi = np.full((n_obj, 2), -np.inf)
-    for i, ((u, v), obj) in enumerate(zip(cols, objects)):
+    # C_Pi from the hull vertices: the projection of hull(points + projections) is the hull of
+    # the projections, and it has far fewer points to hull.
+    projected_hulls = [np.asarray(obj.hull_vertices, float) @ basis for obj in objects]
+    hulls = convex_hulls_2d([hv if len(c[0]) >= 3 else hv[:0] for hv, c in zip(projected_hulls, cols)])
+    for i, ((u, v), hv, hull) in enumerate(zip(cols, projected_hulls, hulls)):
         eq, area = None, 0.0
-        # C_Pi from the hull vertices: the projection of hull(points + projections) is the hull
-        # of the projections, and it has far fewer points to hull.
-        hv = np.asarray(obj.hull_vertices, float) @ basis
-        if len(u) >= 3 and len(hv) >= 3:
-            try:
-                hull = ConvexHull(hv)
-                eq, area = hull.equations, float(hull.volume)  # 2D: volume is the area
-                hv = hv[hull.vertices]
-            except QhullError:  # collinear or duplicate points: no area, contains nothing
-                pass
+        if hull is not None:  # else collinear or duplicate points: no area, contains nothing
+            eq, area, hv = hull
         eqs.append(eq)
         corners.append(hv)
-        if len(u):
-            lo[i] = u.min(), v.min()
-            hi[i] = u.max(), v.max()
         if cfg.cloud_density is not None:
             density[i] = cfg.cloud_density
         else:
             density[i] = len(u) / area if area > 1e-12 else cfg.on_reference_density
+    seen = sizes > 0  # each object's 2D box, for the objects with points (one reduction for all)
+    if seen.any():
+        lo[seen] = np.minimum.reduceat(uv, starts[seen], axis=1).T
+        hi[seen] = np.maximum.reduceat(uv, starts[seen], axis=1).T
     m = cfg.on_margin
     # Broad phase: P_i can only reach margin-deep into C_Pj where their 2D boxes overlap.
-    near = np.all((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m), axis=2)
+    near = ((lo[:, None] < hi[None] - m) & (hi[:, None] > lo[None] + m)).all(axis=2)
     np.fill_diagonal(near, False)
     counts = np.zeros((n_obj, n_obj), dtype=np.int64)
     for i, j in zip(*np.nonzero(near)):
@@ -142,9 +215,9 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         side = corners[i] @ eq[:, :2].T + eq[:, 2]  # (corners of C_Pi, edges of C_Pj)
         # C_Pi wholly outside one edge of C_Pj (shrunk by the margin): no point of P_i counts;
         # wholly inside all of them (a stacked object): every point does (P_i lies in C_Pi).
-        if np.any(np.min(side, axis=0) > -m):
+        if (side.min(axis=0) > -m).any():
             continue
-        if np.all(side <= -m):
+        if (side <= -m).all():
             counts[i, j] = len(cols[i][0])
             continue
         u, v = cols[i]
@@ -167,10 +240,10 @@ def on_relations(objects: list[ObjectModel], table: Plane, cfg: StateConfig) -> 
         for i in np.flatnonzero(on.any(axis=1)).tolist():
             h = table.signed_distance(np.asarray(objects[i].points, float).reshape(-1, 3))
             if len(h):
-                low[i] = np.percentile(h, 2.0)
+                low[i] = percentile(h, 2.0)
         for j in np.flatnonzero(on.any(axis=0)).tolist():
             if len(objects[j].top_points):
-                tops[j] = np.median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))
+                tops[j] = median(table.signed_distance(np.asarray(objects[j].top_points, float).reshape(-1, 3)))
         on &= low[:, None] >= tops[None, :] - cfg.on_height_margin
     facts = {("on", objects[i].name, objects[j].name) for i, j in zip(*np.nonzero(on))}
     supports = [[int(j) for j in np.nonzero(on[i])[0]] for i in range(n_obj)]
@@ -252,6 +325,21 @@ class Workspace:
         return self._resting[j]
 
 
+_GRIPPER_MODELS: dict[tuple, GripperModel] = {}
+
+
+def gripper_model(params: Any) -> GripperModel:
+    """The :class:`GripperModel` of ``params`` (:class:`tcf.gripper.GripperParams`), built once per
+    distinct set of values (~60 us a build; a gripper's values do not change between states)."""
+    key = tuple(vars(params).items())
+    model = _GRIPPER_MODELS.get(key)
+    if model is None:
+        if len(_GRIPPER_MODELS) >= 16:  # a sweep over gripper values: keep the last few
+            _GRIPPER_MODELS.pop(next(iter(_GRIPPER_MODELS)))
+        model = _GRIPPER_MODELS[key] = GripperModel(replace(params))  # a copy: the caller may change its own
+    return model
+
+
 _GRIPPER_SHAPES: "weakref.WeakKeyDictionary[Any, dict]" = weakref.WeakKeyDictionary()
 
 
@@ -292,49 +380,86 @@ def object_shapes(
     ``fast``: no Qhull for an object whose model carries its hull's triangles
     (``ObjectModel.hull_triangles``, perception's own Qhull) and a checker with
     ``convex_mesh``, else one Qhull per object; the eroded copy reuses the triangles through the
-    checker's ``convex_like`` when it has one; and the shapes of a hull seen before -- the same
+    checker's ``convex_like`` when it has one; the checker's batched forms (``convex_meshes``,
+    ``convex_like_many``) check every object's mesh in one go, and the origins and erosions are
+    computed for all objects at once (the same values); and the shapes of a hull seen before -- the same
     vertices, directions and ``tol``, bit for bit -- are taken from a per-checker cache of the
     last ``_SHAPE_CACHE_SIZE``. Otherwise every shape is built by ``checker.convex`` (the plain setup).
     """
     verts = [np.asarray(o.hull_vertices, float) for o in objects]
-    origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
     if not fast:
+        origins = np.array([v.mean(axis=0) for v in verts]).reshape(-1, 3)
         shapes = [checker.convex(v - c) for v, c in zip(verts, origins)]
         slides = ([checker.convex(eroded_sides(v, o, tol) - c) for v, o, c in zip(verts, objects, origins)]
                   if tol > 0 else shapes)
         return verts, origins, shapes, slides
+    if not objects:
+        return verts, np.zeros((0, 3)), [], []
+    # Every hull at once, as (N, K_max, 3) rows padded with each hull's last vertex (a repeated
+    # vertex changes no min, max or hull): the stacked products and reductions below give each
+    # hull's values to the bit (the same kernels as one hull at a time), in a few numpy calls.
+    sizes = np.array([len(v) for v in verts], dtype=np.int64)
+    padded = np.concatenate(verts)[_padded_rows(sizes)]
+    inside = np.arange(padded.shape[1]) < sizes[:, None]
+    origins = np.where(inside[:, :, None], padded, 0.0).sum(axis=1) / sizes[:, None]  # each hull's mean vertex
+    axes = np.stack([np.asarray(o.directions, float)[[0, 2]] for o in objects])  # (N, 2, 3): dir1, dir3
     try:
         cache = _OBJECT_SHAPES.setdefault(checker, OrderedDict())
     except TypeError:  # a checker that cannot be weakly referenced: no cache
         cache = OrderedDict()
-    like = getattr(checker, "convex_like", None)  # optional: the coal and fcl plugins have it
-    with_mesh = getattr(checker, "convex_mesh", None)  # optional too
-    shapes, slides = [], []
-    for v, o, c in zip(verts, objects, origins):
-        key = (v.shape, v.tobytes(), np.asarray(o.directions, float)[[0, 2]].tobytes(), float(tol))
-        hit = cache.get(key)
-        if hit is None:
-            tris = getattr(o, "hull_triangles", None)  # duck-typed models may not have the field
-            shape = checker.convex(v - c) if tris is None or with_mesh is None else with_mesh(v - c, tris)
-            slide = shape
-            if tol > 0:
-                eroded = eroded_sides(v, o, tol) - c
-                slide = like(shape, eroded) if like is not None else checker.convex(eroded)
-            hit = cache[key] = (shape, slide)
+    keys = [(v.shape, v.tobytes(), a.tobytes(), float(tol)) for v, a in zip(verts, axes)]
+    hits = [cache.get(key) for key in keys]
+    for key, hit in zip(keys, hits):
+        if hit is not None:
+            cache.move_to_end(key)
+    missed = [i for i, hit in enumerate(hits) if hit is None]
+    if missed:
+        rel = padded - origins[:, None]
+        eroded = eroded_sides_stacked(padded, axes, tol) - origins[:, None] if tol > 0 else None
+        built = _build_shapes(checker, [objects[i] for i in missed], [rel[i, :sizes[i]] for i in missed],
+                              None if eroded is None else [eroded[i, :sizes[i]] for i in missed])
+        for i, pair in zip(missed, built):
+            hits[i] = cache[keys[i]] = pair
             if len(cache) > _SHAPE_CACHE_SIZE:
                 cache.popitem(last=False)
-        else:
-            cache.move_to_end(key)
-        shapes.append(hit[0])
-        slides.append(hit[1])
-    return verts, origins, shapes, slides
+    return verts, origins, [h[0] for h in hits], [h[1] for h in hits]
+
+
+def _padded_rows(sizes: np.ndarray) -> np.ndarray:
+    """(N, max size) row indices into the concatenation of N blocks of ``sizes`` rows: block i's
+    rows, its last one repeated past its end."""
+    starts = np.zeros(len(sizes), dtype=np.int64)
+    np.cumsum(sizes[:-1], out=starts[1:])
+    return starts[:, None] + np.minimum(np.arange(int(sizes.max())), sizes[:, None] - 1)
+
+
+def _build_shapes(checker: Any, objects: list[ObjectModel], rel: list[np.ndarray],
+                  eroded: list[np.ndarray] | None) -> list[tuple[Any, Any]]:
+    """(shape, eroded shape) of each object from its hull vertices and eroded vertices (relative to
+    its origin, m): perception's triangles when the model has them and the checker can use them
+    (``convex_meshes`` / ``convex_mesh``, checked), the eroded copy on the shape's triangles
+    (``convex_like_many`` / ``convex_like``); otherwise a hull per shape (``convex``)."""
+    tris = [getattr(o, "hull_triangles", None) for o in objects]  # duck-typed models may not have the field
+    many, one = getattr(checker, "convex_meshes", None), getattr(checker, "convex_mesh", None)
+    if many is not None:
+        shapes = many(rel, tris)
+    else:
+        shapes = [checker.convex(v) if t is None or one is None else one(v, t) for v, t in zip(rel, tris)]
+    if eroded is None:
+        return [(shape, shape) for shape in shapes]
+    like_many, like = getattr(checker, "convex_like_many", None), getattr(checker, "convex_like", None)
+    if like_many is not None:
+        slides = like_many(shapes, eroded)
+    else:
+        slides = [like(sh, e) if like is not None else checker.convex(e) for sh, e in zip(shapes, eroded)]
+    return list(zip(shapes, slides))
 
 
 def build_workspace(
     objects: list[ObjectModel], table: Plane, checker: Any, cfg: StateConfig, supports: list[list[int]]
 ) -> Workspace:
     """Backend shapes (one convex per object hull and per gripper piece), poses and broad-phase bounds."""
-    gripper = GripperModel(cfg.gripper)
+    gripper = gripper_model(cfg.gripper)
     ws = Workspace(list(objects), table, cfg, checker, gripper, supports)
     ws.names = [o.name for o in objects]
     # Shapes in a frame at the hull's mean vertex: small coordinates keep GJK accurate.
@@ -343,11 +468,12 @@ def build_workspace(
     ws.obj_poses = [Pose(_EYE, c) for c in ws.origins]
     ws.open_shapes, ws.closed_shapes = gripper_shapes(checker, gripper)
     ws.clearances = piece_clearances(gripper, cfg)
-    for i, obj in enumerate(objects):
-        support = ws.support_height(i)
-        ws.approaches.append(approach_axis(obj, table.normal, cfg))  # a PCA of the top: once per object
-        ws.grasps.append(grasp_pose(obj, table, cfg, support, ws.approaches[i]))
-        for d, geom in all_push_geometries(obj, table, cfg, gripper, support).items():
+    supports = [ws.support_height(i) for i in range(len(objects))]
+    approaches = approach_axes(objects, table.normal, cfg)  # a PCA of each top: once per object
+    ws.approaches = list(approaches)
+    ws.grasps = grasp_poses(objects, table, cfg, supports, approaches)
+    for i, geoms in enumerate(push_geometries(objects, table, cfg, gripper, supports)):
+        for d, geom in geoms.items():
             ws.pushes[(i, d)] = geom
     if cfg.fast_setup:
         prepare_bounds(ws, verts)  # open_gripper_blockers (raising grasps) uses them
@@ -414,6 +540,22 @@ def raise_blocked_grasps(ws: Workspace) -> list[int]:
         return []
     raised = []
     first = _grasp_blockers_now(ws) if ws.axes is not None else None
+    if first is not None and ws.approaches:  # the raised poses of every blocked object in one batch
+        blocked = [a for a in range(len(ws.objects)) if first[a]]
+        supports = [max(ws.support_height(a), max(float(ws.objects[b].top_height) for b in first[a])
+                        + cfg.grasp_clearance - cfg.tip_clearance) for a in blocked]
+        poses = grasp_poses([ws.objects[a] for a in blocked], ws.table, cfg, supports,
+                            np.array([ws.approaches[a] for a in blocked]).reshape(-1, 3))
+        if poses:
+            tips = (np.array([p.translation for p in poses])
+                    + cfg.gripper.closing_point_to_tip * np.array([p.rotation[:, 2] for p in poses]))
+            tip_heights = (dot3(tips, ws.table.normal) + ws.table.offset).tolist()
+        for a, pose, tip_h in zip(blocked, poses, tip_heights if poses else []):
+            hold = ws.objects[a].top_level(ws.table) - tip_h
+            if hold >= cfg.raised_grasp_min_hold and not open_gripper_blockers(ws, a, pose, bounded=True):
+                ws.grasps[a] = pose
+                raised.append(a)
+        return raised
     for a, obj in enumerate(ws.objects):
         blockers = first[a] if first is not None else open_gripper_blockers(ws, a, ws.grasps[a])
         if not blockers:
@@ -446,10 +588,11 @@ def _grasp_blockers_now(ws: Workspace) -> list[list[int]]:
                           np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
                           np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
     n_idx, p_idx = np.arange(n_obj), np.arange(n_p)
-    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
-    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
-    b_sel = n_idx[None, :, None]
-    pre = separation(g_lo, g_hi, ws.olo[b_sel, sel][:, :, None], ws.ohi[b_sel, sel][:, :, None])  # (A, B, p)
+    k = ws.axes.shape[0]
+    at_g = (n_idx[:, None, None, None] * n_p + p_idx[None, None, :, None]) * k + sel[:, :, None]
+    g_lo, g_hi = np.take(glo, at_g), np.take(ghi, at_g)  # (A, B, p, 5), as build_bounds gathers them
+    at_b = n_idx[None, :, None] * k + sel
+    pre = separation(g_lo, g_hi, np.take(ws.olo, at_b)[:, :, None], np.take(ws.ohi, at_b)[:, :, None])  # (A, B, p)
     a_, b_, p_ = np.nonzero((pre <= clear) & not_support[:, :, None])
     near = _gathered(separation, [(glo, (a_, p_)), (ghi, (a_, p_)), (ws.olo, (b_,)), (ws.ohi, (b_,))])[0] <= clear[p_]
     distance = ws.checker.distance
@@ -480,6 +623,18 @@ def eroded_sides(vertices: np.ndarray, obj: ObjectModel, tol: float) -> np.ndarr
     scale = np.maximum(1.0 - 2.0 * tol / extent, 0.5)
     centre = 0.5 * (lo + hi)
     return v + ((s - centre) * (scale - 1.0)) @ axes
+
+
+def eroded_sides_stacked(vertices: np.ndarray, axes: np.ndarray, tol: float) -> np.ndarray:
+    """:func:`eroded_sides` of N hulls at once: ``vertices`` (N, K, 3) (world, m; a hull shorter
+    than K padded with copies of one of its vertices), ``axes`` (N, 2, 3) each object's dir1 and
+    dir3. The same vertices to the bit (stacked products run the same kernel per hull)."""
+    s = vertices @ axes.transpose(0, 2, 1)  # (N, K, 2)
+    lo, hi = s.min(axis=1), s.max(axis=1)
+    extent = np.maximum(hi - lo, 1e-9)
+    scale = np.maximum(1.0 - 2.0 * tol / extent, 0.5)
+    centre = 0.5 * (lo + hi)
+    return vertices + ((s - centre[:, None]) * (scale - 1.0)[:, None]) @ axes
 
 
 def _bound_axes(ws: Workspace) -> tuple[np.ndarray, np.ndarray]:
@@ -596,13 +751,16 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     sel = np.concatenate([np.zeros((n_obj, n_obj, 1), dtype=np.int64),
                           np.broadcast_to(ws.axis_of[:, None, :], (n_obj, n_obj, 2)),
                           np.broadcast_to(ws.axis_of[None, :, :], (n_obj, n_obj, 2))], axis=2)  # (A, B, 5)
-    a_g, b_g = n_idx[:, None, None], n_idx[None, :, None]
-    ob_lo, ob_hi = olo[b_g, sel], ohi[b_g, sel]  # B on the pair's axes (A, B, 5)
-    oa_lo, oa_hi = olo[a_g, sel], ohi[a_g, sel]  # A
-    s_sel = s[n_idx[:, None, None, None], np.arange(4)[None, :, None, None], sel[:, None]]  # (A, d, B, 5)
+    # The gathers as flat indices into the C-contiguous arrays (np.take): numpy's multi-index
+    # gathers cost ~1.5-2x more at these sizes, for the same values.
+    at_b = n_idx[None, :, None] * k + sel
+    ob_lo, ob_hi = np.take(olo, at_b), np.take(ohi, at_b)  # B on the pair's axes (A, B, 5)
+    at_a = n_idx[:, None, None] * k + sel
+    oa_lo, oa_hi = np.take(olo, at_a), np.take(ohi, at_a)  # A
+    s_sel = np.take(s, (n_idx[:, None, None, None] * 4 + np.arange(4)[None, :, None, None]) * k + sel[:, None])  # (A, d, B, 5)
     p_idx = np.arange(n_p)
-    g_lo = glo[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]  # (A, B, p, 5)
-    g_hi = ghi[n_idx[:, None, None, None], p_idx[None, None, :, None], sel[:, :, None]]
+    at_g = (n_idx[:, None, None, None] * n_p + p_idx[None, None, :, None]) * k + sel[:, :, None]
+    g_lo, g_hi = np.take(glo, at_g), np.take(ghi, at_g)  # (A, B, p, 5)
     # open gripper at the grasp pose vs objects, as (A, B, p)
     pre = separation(g_lo, g_hi, ob_lo[:, :, None], ob_hi[:, :, None])
     a_, b_, p_ = np.nonzero((pre <= grip_margin + _TIE) & not_support[:, :, None])
@@ -628,10 +786,9 @@ def build_bounds(ws: Workspace, verts: list[np.ndarray]) -> None:
     _group_rows(ws.grip_cands, 2, [a_[keep], d_[keep], b_[keep], p_[keep]], [tlo[keep], thi[keep]])
     # closed gripper at each pushing pose vs objects, as (A, d, B, p)
     sel_c = sel[:, None, :, None, :]  # (A, 1, B, 1, 5)
-    c_lo = clo[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
-               p_idx[None, None, None, :, None], sel_c]  # (A, d, B, p, 5)
-    c_hi = chi[n_idx[:, None, None, None, None], np.arange(4)[None, :, None, None, None],
-               p_idx[None, None, None, :, None], sel_c]
+    at_c = ((n_idx[:, None, None, None, None] * 4 + np.arange(4)[None, :, None, None, None]) * n_p
+            + p_idx[None, None, None, :, None]) * k + sel_c
+    c_lo, c_hi = np.take(clo, at_c), np.take(chi, at_c)  # (A, d, B, p, 5)
     pre = separation(c_lo, c_hi, ob_lo[:, None, :, None], ob_hi[:, None, :, None])
     a_, d_, b_, p_ = np.nonzero((pre < c.cost_n + _TIE) & other[:, None, :, None])
     sep = _gathered(separation, [(clo, (a_, d_, p_)), (chi, (a_, d_, p_)), (olo, (b_,)), (ohi, (b_,))])[0]
@@ -683,12 +840,16 @@ def _group_rows(out: dict, key_dims: int, index: list[np.ndarray], values: list[
     change[0] = True
     for k in keys:
         change[1:] |= k[1:] != k[:-1]
-    starts = np.flatnonzero(change).tolist() + [len(change)]
-    rest = [c.tolist() for c in index[key_dims:]] + [v.tolist() for v in values]
-    heads = [k[starts[:-1]].tolist() for k in keys]
-    for g, (lo, hi) in enumerate(zip(starts[:-1], starts[1:])):
-        key = heads[0][g] if key_dims == 1 else tuple(h[g] for h in heads)
-        out.setdefault(key, []).extend(zip(*(c[lo:hi] for c in rest)))
+    first = np.flatnonzero(change)
+    starts = first.tolist() + [len(change)]
+    rows = list(zip(*[c.tolist() for c in index[key_dims:]], *[v.tolist() for v in values]))
+    heads = keys[0][first].tolist() if key_dims == 1 else list(zip(*[k[first].tolist() for k in keys]))
+    for key, lo, hi in zip(heads, starts[:-1], starts[1:]):
+        got = out.get(key)
+        if got is None:
+            out[key] = rows[lo:hi]
+        else:
+            got.extend(rows[lo:hi])
 
 
 def _group(out: dict, mask: np.ndarray, key_dims: int, *values: np.ndarray) -> None:
@@ -767,9 +928,13 @@ class PushResult:
 
 
 def _grasp_blockers(
-    ws: Workspace, cands: list, t: float, grasp_t: Pose, skip: set[int], first_only: bool, ahead: dict
+    ws: Workspace, cands: list, t: float, grasp_t: Pose | tuple[Pose, np.ndarray], skip: set[int], first_only: bool,
+    ahead: dict
 ) -> list[int]:
     """Objects (not in ``skip``) that block the open gripper at A's grasp pose moved by ``t``.
+
+    ``grasp_t``: that pose, or ``(grasp, direction)`` to have it made (``grasp`` translated by
+    ``t * direction``) only when a candidate needs a query.
 
     ``cands`` are the broad-phase candidates ``(B, piece, t_lo, t_hi)``, grouped by B.
     ``ahead[(b, p)]`` is a translation up to which (b, p) is known to stay clear: a distance
@@ -783,6 +948,8 @@ def _grasp_blockers(
         if b in skip or t < lo or t > hi or (found and found[-1] == b) or t <= ahead.get((b, p), -1.0):
             continue
         queries += 1
+        if type(grasp_t) is tuple:
+            grasp_t = fast_pose(grasp_t[0].rotation, grasp_t[0].translation + t * grasp_t[1])
         dist = distance(ws.open_shapes[p], grasp_t, ws.obj_shapes[b], ws.obj_poses[b])
         clearance = ws.clearances[p]
         if dist < clearance:
@@ -829,7 +996,7 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
                     blockers.append(b)
                     clear_until.append(t - cfg.push_step)
                     skip.add(b)
-        grasp_t = grasp if k == 0 else fast_pose(grasp.rotation, grasp.translation + t * vec)
+        grasp_t = grasp if k == 0 else (grasp, vec)  # the moved pose made only if a query needs it
         if not _grasp_blockers(ws, grip_cands, t, grasp_t, skip, True, ahead):
             length = t
             break
@@ -868,6 +1035,22 @@ def evaluate_push(ws: Workspace, a: int, direction: str) -> PushResult:
                       [b for b, _ in into], [t for _, t in into])
 
 
+_OFFSETS: dict[tuple[float, float], list[float]] = {}
+
+
+def _approach_offsets(step: float, gap: float) -> list[float]:
+    """The offsets (m) at which the closed gripper is tested on its approach: every ``step`` up to
+    ``gap`` (or ``gap`` alone when shorter), as floats; a pure function of the two, memoised (a
+    gripper has two front extents, so a state asks for the same two lists ~4N times)."""
+    key = (step, gap)
+    got = _OFFSETS.get(key)
+    if got is None:
+        if len(_OFFSETS) > 64:
+            _OFFSETS.clear()
+        got = _OFFSETS[key] = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
+    return got
+
+
 def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list[int]) -> tuple[list[int], int]:
     """(objects not in ``blockers`` that the closed gripper hits on its way from the pushing pose to ``a``, queries).
 
@@ -885,8 +1068,9 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
     if step <= 0 or gap <= 0 or not cands:
         return [], 0
     pp = geom.pushing_pose
-    offsets = (np.arange(step, gap + 1e-9, step) if gap >= step else np.array([gap])).tolist()
+    offsets = _approach_offsets(step, gap)
     poses: list[Pose | None] = [None] * len(offsets)  # made when first needed
+    places = None  # every offset's closing point ((offsets, 3), world), made at the first query
     collide = ws.checker.collide
     skip = set(ws.supports[a]) | set(blockers)
     shoved: list[int] = []
@@ -898,7 +1082,9 @@ def _approach_blockers(ws: Workspace, a: int, geom: PushGeometry, blockers: list
         for i in range(bisect.bisect_left(offsets, bound - _CONTACT_SLACK) if fast else 0, len(offsets)):
             pose = poses[i]
             if pose is None:
-                pose = poses[i] = fast_pose(pp.rotation, pp.translation + offsets[i] * geom.vector)
+                if places is None:  # pp.translation + offset * vector, for all offsets at once (the same values)
+                    places = pp.translation + np.array(offsets)[:, None] * geom.vector
+                pose = poses[i] = fast_pose(pp.rotation, places[i])
             queries += 1
             if collide(ws.closed_shapes[p], pose, ws.obj_shapes[b], ws.obj_poses[b]):
                 shoved.append(b)

@@ -15,7 +15,7 @@ written here from scipy's k-means and k-d tree:
    nothing, are left out of the clustering (and go to the nearest part in step 3);
 2. k-means with two clusters (seeded); the split is kept only when the cluster means are at
    least ``min_delta`` apart in (a*, b*) and each cluster's largest spatially connected
-   component (points closer than ``gap``) holds at least ``min_points`` points and has a
+   component (steps of at most ``gap``: :mod:`tcf.perception.components`) holds at least ``min_points`` points and has a
    footprint at least ``min_thickness`` thick (a highlight, a coloured stripe or a label is
    smaller than an object);
 3. every point of the segment goes to the component (of the two) with the nearest point, so
@@ -41,10 +41,9 @@ import warnings
 
 import numpy as np
 from scipy.cluster.vq import kmeans2
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from tcf.perception.components import radius_components
 from tcf.perception.slivers import footprint_thickness
 from tcf.plane import Plane
 
@@ -67,11 +66,9 @@ def chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _largest_component(xyz: np.ndarray, gap: float) -> np.ndarray:
-    """Indices into ``xyz`` of its largest set of points connected by steps shorter than ``gap`` (m)."""
-    pairs = cKDTree(xyz).query_pairs(gap, output_type="ndarray")
-    n = len(xyz)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, comp = connected_components(graph, directed=False)
+    """Indices into ``xyz`` of its largest set of points connected by steps of at most ``gap`` (m); ties: the
+    one with the lowest first index."""
+    comp = radius_components(xyz, gap)
     return np.flatnonzero(comp == np.bincount(comp).argmax())
 
 

@@ -150,3 +150,24 @@ def test_simulated_floor_behind_the_table_picks_the_table() -> None:
     assert cands[0]["inliers"] > 2 * result.tabletop.table_mask.sum()  # ... is by far the largest plane
     assert abs(result.plane.offset) < 0.005 and result.plane.normal[2] > 0.999  # the table top, z = 0
     assert len(result.objects) == 3 and codes(result.tabletop) == []
+
+
+def test_table_candidate_probability_must_be_a_probability() -> None:
+    from tcf.errors import ConfigError
+
+    for bad in (0.0, 1.0, 1.5):
+        with pytest.raises(ConfigError, match="table_candidate_probability"):
+            PerceptionConfig(table_candidate_probability=bad)
+
+
+def test_a_later_candidate_with_the_default_confidence_is_still_found() -> None:
+    """The wall of a frame whose table is its largest plane is a candidate at 0.99, as at open3d's 1 - 1e-8."""
+    rng = np.random.default_rng(1)
+    table = plane_grid((0.3, 1.0), (-0.4, 0.4), 0.0, 0.004, rng)
+    wall = plane_grid((-0.4, 0.4), (0.0, 0.6), 0.0, 0.006, rng)[:, [2, 0, 1]] + [1.2, 0.0, 0.05]  # x = 1.2
+    pts = np.vstack([table, wall, box((0.6, 0.0), (0.05, 0.05, 0.08), rng)])
+    tops = [extract_tabletop(pts, PerceptionConfig(table_candidate_probability=p)) for p in (0.99, 1.0 - 1e-8)]
+    for top in tops:
+        assert len(top.candidates) >= 2 and top.candidates[0]["chosen"]
+        assert abs(top.candidates[1]["coefficients"][0]) > 0.99  # the wall, x = const
+    assert np.array_equal(tops[0].object_mask, tops[1].object_mask)

@@ -48,6 +48,11 @@ class PerceptionConfig:
     # in its prism wins. Planes within table_parallel_deg are parallel.
     table_candidates: int = 3
     table_candidate_fraction: float = 0.05
+    # RANSAC's stopping confidence for the planes after the first (hypotheses until an all-inlier sample
+    # was drawn with this probability at the best plane's inlier ratio): they only have to be found to be
+    # compared. The usual 0.99: 300 instead of 1000 hypotheses on the ~25 %-inlier residual of a cluttered
+    # frame. The first plane keeps 1 - 1e-8 (open3d's segment_plane default).
+    table_candidate_probability: float = 0.99
     table_parallel_deg: float = 15.0
     # ... and "nearer" means at least this far (m) on the sensor's side: a table top stands higher over a floor,
     # a plane through the tops of objects on the table (mOSD learn39: 23k inliers) lower over the table.
@@ -133,6 +138,12 @@ class PerceptionConfig:
             raise ConfigError(
                 f"perception.plane_downsample ({self.plane_downsample} m) must be >= 0",
                 "give the voxel size of the copy the table RANSAC runs on, e.g. perception.plane_downsample=0.005",
+            )
+        if not 0.0 < self.table_candidate_probability < 1.0:
+            raise ConfigError(
+                f"perception.table_candidate_probability ({self.table_candidate_probability}) must be in (0, 1)",
+                "give RANSAC's stopping confidence for the later table candidates, e.g. "
+                "perception.table_candidate_probability=0.99",
             )
         if self.split_color_delta < 0 or self.split_color_gap <= 0 or self.split_color_max_parts < 1:
             raise ConfigError(

@@ -236,15 +236,17 @@ def _candidate_planes(
 ) -> list[_Candidate]:
     """Up to ``cfg.table_candidates`` planes, largest first: RANSAC on the sample, the plane's sample
     inliers (within 2 thresholds) removed, again; a plane after the first needs ``table_candidate_fraction``
-    of the valid points. Each is refitted by least squares (PCL's setOptimizeCoefficients), oriented and
+    of the valid points, and its RANSAC stops at ``table_candidate_probability``. Each is refitted by least squares (PCL's setOptimizeCoefficients), oriented and
     its inliers counted on every finite point."""
     out: list[_Candidate] = []
     rest = sampled
     for k in range(max(1, cfg.table_candidates)):
         if len(rest) < max(cfg.ransac_points, 3):
             break
+        # A later plane is only compared with the first: RANSAC's usual confidence (the first keeps the default).
+        probability = {"probability": cfg.table_candidate_probability} if k else {}
         coeffs, sample_inliers = ransac_plane(rest, cfg.plane_threshold, cfg.ransac_iterations, cfg.ransac_points,
-                                              seed + k)
+                                              seed + k, **probability)
         if np.linalg.norm(coeffs[:3]) < 1e-12:
             break
         if np.count_nonzero(sample_inliers) >= 3:

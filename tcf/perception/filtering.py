@@ -6,8 +6,8 @@ are outliers. The statistic is open3d's ``remove_statistical_outlier``'s, comput
 k-d tree so that perception imports no open3d (2 s of a cold first call on the shared machine):
 the ``mean_k`` neighbours count the point itself, the std has Bessel's correction, a point is
 kept when its mean distance is positive and strictly below the threshold. The kept set is
-open3d's (0 of 49k prism points differ on the 8-object bench frames); the query costs
-~35 ms of CPU on 16k points where open3d's threads take ~20. NaN/inf points are allowed.
+open3d's (0 of 49k prism points differ on the 8-object bench frames); the tree and query cost
+~26 ms of CPU on 16k points. NaN/inf points are allowed.
 """
 
 from __future__ import annotations
@@ -37,7 +37,9 @@ def statistical_outlier_mask(points: np.ndarray, mean_k: int = 10, std_ratio: fl
         keep[index] = True
         return keep
     q = np.ascontiguousarray(pts[index])
-    dist, _ = cKDTree(q).query(q, k=int(mean_k))
+    # Sliding-midpoint splits (balanced_tree=False): the same exact distances, and on the bench frames' 15-18k
+    # prism points build + query 30 -> 26 ms CPU (median splits cost more to build and search these surfaces).
+    dist, _ = cKDTree(q, balanced_tree=False).query(q, k=int(mean_k))
     mean = dist.mean(axis=1) if dist.ndim == 2 else dist
     valid = mean > 0.0
     if valid.sum() < 2:

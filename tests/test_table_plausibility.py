@@ -148,6 +148,7 @@ def test_simulated_floor_behind_the_table_picks_the_table() -> None:
     cands = result.tabletop.candidates
     assert cands[0]["coefficients"][3] == pytest.approx(0.75, abs=0.01) and not cands[0]["chosen"]  # the floor
     assert cands[0]["inliers"] > 2 * result.tabletop.table_mask.sum()  # ... is by far the largest plane
+    assert cands[0]["points_above"] > 0  # the floor competes: its points above are counted
     assert abs(result.plane.offset) < 0.005 and result.plane.normal[2] > 0.999  # the table top, z = 0
     assert len(result.objects) == 3 and codes(result.tabletop) == []
 
@@ -170,4 +171,6 @@ def test_a_later_candidate_with_the_default_confidence_is_still_found() -> None:
     for top in tops:
         assert len(top.candidates) >= 2 and top.candidates[0]["chosen"]
         assert abs(top.candidates[1]["coefficients"][0]) > 0.99  # the wall, x = const
+        # the wall neither competes nor is parallel to the table: its points above are not counted
+        assert top.candidates[0]["points_above"] > 0 and top.candidates[1]["points_above"] is None
     assert np.array_equal(tops[0].object_mask, tops[1].object_mask)

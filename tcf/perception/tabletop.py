@@ -95,7 +95,8 @@ class Tabletop:
         timings: seconds per step (``validate``, ``downsample``, ``ransac``: the candidate planes with
             their least-squares refits and inlier counts, ``hull``, ``prism``, ``total``).
         warnings: ``{"code", "message"}`` per doubt about the table (:data:`WARNINGS`), also logged.
-        candidates: per large plane found: coefficients, inliers, tilt, prism points, ``chosen``.
+        candidates: per large plane found: coefficients, inliers, tilt, table points, coverage, prism points
+            (``points_above``; None for a plane that neither competes nor is parallel to one that does), ``chosen``.
         cpu_timings: process CPU seconds of the same steps (:mod:`tcf.perception.timing`).
     """
 
@@ -210,14 +211,16 @@ class _Candidate:
     basis: np.ndarray | None = None
     found: int = 0  # points of the table patches
     coverage: float = 0.0  # share of the hull's grid cells holding table points
-    above: int = 0  # prism points that are no other large plane's inliers
+    above: int = 0  # prism points that are no other large plane's inliers (when ``counted``)
+    counted: bool = False  # ``above`` was counted: the candidate competes, or is parallel to one that does
     band_rows: np.ndarray | None = None  # rows (of the finite points) in the prism's height band
     uv_band: np.ndarray | None = None  # (band, 2) their plane coordinates (m)
     in_prism: np.ndarray | None = None  # (band,) bool: inside the hull
 
     def to_dict(self, chosen: bool) -> dict[str, Any]:
         return {"coefficients": [round(float(v), 6) for v in self.coefficients], "inliers": self.count,
-                "table_points": self.found, "points_above": self.above, "tilt_deg": round(self.tilt, 1),
+                "table_points": self.found, "points_above": self.above if self.counted else None,
+                "tilt_deg": round(self.tilt, 1),
                 "coverage": round(self.coverage, 3),
                 "chosen": chosen}
 
@@ -276,9 +279,8 @@ def _take_rows(p: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.take(p.T, rows, axis=1).T
 
 
-def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: list[_Candidate]) -> None:
-    """The candidate's table patches (:func:`largest_patch_hull`), hull and the points above it that are
-    no other candidate's inliers (a table's points are not objects standing on the floor)."""
+def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig) -> None:
+    """The candidate's table patches (:func:`largest_patch_hull`), hull and coverage."""
     rows = np.flatnonzero(c.inliers)
     c.basis = plane_basis(c.plane.normal)
     q = _take_rows(p, rows)
@@ -293,11 +295,17 @@ def _fit_extent(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: lis
     on_table[other] = points_in_convex_polygon(uv[other], hull)
     c.on_table, c.hull, c.found = on_table, hull, int(on_table.sum())
     c.coverage = _coverage(uv, hull, cfg.table_component_cell, on_table)
+
+
+def _count_above(c: _Candidate, p: np.ndarray, cfg: PerceptionConfig, others: list[_Candidate]) -> None:
+    """The points above the candidate's hull that are no other candidate's inliers (a table's points are not
+    objects standing on the floor); the candidate needs its hull (:func:`_fit_extent`)."""
     # The prism of this candidate (kept: the chosen one's is the result, not computed twice), then its points
     # that are no other candidate's inliers. The hull test is per point: the same verdicts on the whole band.
+    c.counted = True
     c.band_rows = np.flatnonzero(_band(c.height, cfg))
     c.uv_band = dot_rows(_take_rows(p, c.band_rows), c.basis) - c.basis @ c.origin
-    c.in_prism = points_in_convex_polygon(c.uv_band, hull)
+    c.in_prism = points_in_convex_polygon(c.uv_band, c.hull)
     counted = c.in_prism.copy()
     for o in others:
         if o is not c:
@@ -329,11 +337,15 @@ def _coverage(uv: np.ndarray, hull: np.ndarray, cell: float, mask: np.ndarray | 
     return float((occupied & inside).sum() / max(int(inside.sum()), 1))
 
 
+def _parallel(a: _Candidate, b: _Candidate, cfg: PerceptionConfig) -> bool:
+    """True when the two planes' normals are within ``table_parallel_deg``."""
+    return bool(abs(a.plane.normal @ b.plane.normal) >= np.cos(np.radians(cfg.table_parallel_deg)))
+
+
 def _nearer(a: _Candidate, b: _Candidate, cfg: PerceptionConfig) -> bool:
     """True when ``a`` is parallel to ``b`` and at least ``table_floor_gap`` on the sensor's side of it: a table
     over the floor, not the tops of objects standing on ``b`` (they form planes too, 0.1-0.2 m up on mOSD)."""
-    parallel = abs(a.plane.normal @ b.plane.normal) >= np.cos(np.radians(cfg.table_parallel_deg))
-    return bool(parallel and np.median(b.height[a.inliers]) >= cfg.table_floor_gap)
+    return _parallel(a, b, cfg) and bool(np.median(b.height[a.inliers]) >= cfg.table_floor_gap)
 
 
 def _choose_table(qualified: list[_Candidate], cfg: PerceptionConfig) -> _Candidate:
@@ -510,7 +522,7 @@ def extract_tabletop(
     if not qualified:
         _check_tilt(large[0].plane, frame, up, large[0].count, valid, cfg)
     for c in candidates:
-        _fit_extent(c, p, cfg, candidates)
+        _fit_extent(c, p, cfg)
     # The largest plane always competes; a later one must be one surface, not a plane through box tops.
     qualified = [c for c in qualified if c.hull is not None and c.found >= need
                  and (c is first or c.coverage >= cfg.table_min_coverage)]
@@ -518,6 +530,11 @@ def extract_tabletop(
         best = max((c for c in large if c.hull is not None), key=lambda c: c.found, default=large[0])
         raise _no_plane(best.found, valid, cfg, " in one connected patch" if best.hull is not None
                         else ": the table points are collinear")
+    # The points above decide among the qualified planes and the floor warning (a plane parallel to the chosen
+    # one); a wall's or a small plane's would only be reported (its band: half the frame, ~4 ms), so not counted.
+    for c in candidates:
+        if c.hull is not None and any(c is q or _parallel(c, q, cfg) for q in qualified):
+            _count_above(c, p, cfg, candidates)
     chosen = _choose_table(qualified, cfg)
     plane, height, inliers, on_table, hull, origin, basis = (
         chosen.plane, chosen.height, chosen.inliers, chosen.on_table, chosen.hull, chosen.origin, chosen.basis)

@@ -29,6 +29,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from tcf.perception.geometry import column_max, column_min
+
 # Cube offsets within reach of a radius of sqrt(3) cube sides: every offset of at most 2 per axis.
 _OFFSETS = np.array([d for d in itertools.product(range(-2, 3), repeat=3) if d != (0, 0, 0)], dtype=np.int64)
 
@@ -51,8 +53,8 @@ def radius_components(points: np.ndarray, radius: float) -> np.ndarray:
         raise ValueError(f"radius_components needs a radius > 0 m, got {radius}")
     side = radius / np.sqrt(3.0) * (1.0 - 1e-6)  # a cube's diagonal stays below the radius
     # +2: the neighbours two cubes below the lowest stay at non-negative coordinates; dims leave 2 above.
-    cube = np.floor((pts - pts.min(axis=0)) / side).astype(np.int64) + 2
-    dims = cube.max(axis=0) + 3
+    cube = np.floor((pts - column_min(pts)) / side).astype(np.int64) + 2
+    dims = column_max(cube) + 3
     strides = np.array([dims[1] * dims[2], dims[2], 1], dtype=np.int64)
     keys, first, inverse = np.unique(cube @ strides, return_index=True, return_inverse=True)
     inverse = inverse.reshape(-1)

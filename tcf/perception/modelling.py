@@ -38,7 +38,15 @@ import numpy as np
 
 from tcf.objects import ObjectModel
 from tcf.perception.config import PerceptionConfig
-from tcf.perception.geometry import convex_hull_3d, fit_plane_lsq, plane_basis, principal_axes, ransac_plane
+from tcf.perception.geometry import (
+    column_max,
+    column_min,
+    convex_hull_3d,
+    fit_plane_lsq,
+    plane_basis,
+    principal_axes,
+    ransac_plane,
+)
 from tcf.plane import Plane
 
 log = logging.getLogger("tcf.perception")
@@ -171,7 +179,7 @@ def model_object(
     hull_vertices, hull_triangles = convex_hull_3d(solid, triangles=True)  # state generation reuses the triangles
     directions = pushing_directions(top, plane, cfg.directions_from_outline)
     along = solid @ np.stack([directions[0], directions[2], normal]).T
-    box_dims = along.max(axis=0) - along.min(axis=0)
+    box_dims = column_max(along) - column_min(along)  # per column: axis-0 reductions of tall arrays are slow
     heights = plane.signed_distance(pts)
     return ObjectModel(
         name=name,

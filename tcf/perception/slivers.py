@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from tcf.perception.geometry import plane_basis
+from tcf.perception.geometry import column_max, column_min, plane_basis
 from tcf.plane import Plane
 
 
@@ -68,7 +68,8 @@ def merge_slivers(xyz: np.ndarray, ids: np.ndarray, plane: Plane, max_thickness:
         # Only segmented points in the sliver's bounding box grown by gap can be within gap of it: the k-d
         # tree is built on those (a few hundred) instead of the whole cloud. Every (sliver point, point)
         # pair within gap comes as arrays: the same pairs as one query_ball_point per point on every point.
-        lo, hi = pts[rows].min(axis=0) - reach, pts[rows].max(axis=0) + reach
+        sliver = pts[rows]
+        lo, hi = column_min(sliver) - reach, column_max(sliver) + reach
         near = segmented[np.all((box >= lo) & (box <= hi), axis=1)]
         pairs = cKDTree(pts[rows]).sparse_distance_matrix(cKDTree(pts[near]), gap, output_type="ndarray")
         hits = ids[near[pairs["j"]]]

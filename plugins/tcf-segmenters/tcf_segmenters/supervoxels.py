@@ -52,7 +52,7 @@ import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix
 from scipy.spatial import cKDTree
 
-from tcf_segmenters.voxelgrid import VoxelGrid, voxelize
+from tcf_segmenters.voxelgrid import VoxelGrid, column_max, column_min, voxelize
 
 #: Near-vertical normals (|n . up| below this, i.e. within 30 deg of the table) need the sensor side.
 _VERTICAL_COS = 0.5
@@ -133,7 +133,7 @@ def moment_normals(grid: VoxelGrid, xyz: np.ndarray, block: csr_matrix, up: np.n
     (coordinates < 1 m, point spreads > 0.1 mm). Flipped to ``n . up >= 0``.
     """
     num, pv = len(grid), grid.point_voxel
-    p = xyz - xyz.min(axis=0)
+    p = xyz - column_min(xyz)
     cols = [np.ones(len(p)), p[:, 0], p[:, 1], p[:, 2]]
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
     cols += [p[:, a] * p[:, b] for a, b in pairs]
@@ -168,7 +168,7 @@ def select_seeds(grid: VoxelGrid, origin: np.ndarray, seed_resolution: float) ->
     cell = np.floor((grid.centroid - origin) / seed_resolution).astype(np.int64)
     centre = origin + (cell + 0.5) * seed_resolution
     d2 = np.sum((grid.centroid - centre) ** 2, axis=1)
-    dims = cell.max(axis=0) + 1
+    dims = column_max(cell) + 1
     key = (cell[:, 0] * dims[1] + cell[:, 1]) * dims[2] + cell[:, 2]
     order = np.lexsort((np.arange(len(d2)), d2, key))  # per cell: nearest first, ties by index
     first = np.r_[True, key[order][1:] != key[order][:-1]]
@@ -279,9 +279,9 @@ def column_votes(
     basis = _plane_basis(up)
     reach = max(offsets, default=0.0)
     p2 = points @ basis
-    origin = p2.min(axis=0) - reach - cell
+    origin = column_min(p2) - reach - cell
     ij = np.floor((p2 - origin) / cell).astype(np.int64)
-    dims = ij.max(axis=0) + int(np.ceil(2.0 * reach / cell)) + 3
+    dims = column_max(ij) + int(np.ceil(2.0 * reach / cell)) + 3
     height = np.full(int(dims[0] * dims[1]), -np.inf)
     np.maximum.at(height, ij[:, 0] * dims[1] + ij[:, 1], points @ up)
     q2, qh = probes @ basis, probes @ up
@@ -412,7 +412,7 @@ def compute_supervoxels(
         vn = moment_normals(grid, xyz, block_matrix(num, vox_edges), up)
     else:
         vn = open3d_normals(grid.centroid, up, normal_radius, normal_max_nn)
-    seeds = select_seeds(grid, xyz.min(axis=0), seed_resolution)
+    seeds = select_seeds(grid, column_min(xyz), seed_resolution)
     iterations = max(1, int(1.8 * seed_resolution / voxel_resolution))
     label = flow_constrained_clustering(
         table, grid.centroid, vn, color, seeds, iterations,

@@ -213,16 +213,17 @@ def flow_constrained_clustering(
     """
     num, num_sv = len(xyz), len(seeds)
     w_s, w_n, w_c = weights
-    label = np.full(num, -1, dtype=np.int64)
+    # int32 labels (sorted faster) with one more slot, always -1, that empty table slots point to: one gather.
+    label = np.full(num + 1, -1, dtype=np.int32)
     label[seeds] = np.arange(num_sv)
     c_xyz, c_n, c_col = xyz[seeds].copy(), normal[seeds].copy(), color[seeds].copy()
-    valid_slot = table >= 0
-    nb = np.maximum(table, 0)
+    nb = np.where(table >= 0, table, num)
     spatial_scale = w_s / (3.0 * seed_resolution**2)
     for _ in range(iterations):
         # Candidate supervoxels of each voxel: its own and its neighbours', each once (sorted row,
         # duplicates dropped: most voxels see one or two labels, so few distances are computed).
-        cand = np.sort(np.where(valid_slot, label[nb], -1), axis=1)
+        cand = label[nb]
+        cand.sort(axis=1)
         keep = cand >= 0
         keep[:, 1:] &= cand[:, 1:] != cand[:, :-1]
         rows, slots = np.nonzero(keep)
@@ -232,19 +233,25 @@ def flow_constrained_clustering(
             d2 += w_n * (1.0 - np.abs(np.einsum("ij,ij->i", normal[rows], c_n[lab]))) ** 2
         if w_c > 0.0:
             d2 += w_c * np.sum((color[rows] - c_col[lab]) ** 2, axis=1)
-        full = np.full(cand.shape, np.inf)
-        full[rows, slots] = d2
-        best = np.argmin(full, axis=1)  # the first minimum: ties go to the lower supervoxel id
-        label = np.where(np.isfinite(full[np.arange(num), best]), cand[np.arange(num), best], -1)
+        # Per voxel with candidates (rows ascending, labels ascending within a row) the first minimum: ties go to
+        # the lower supervoxel id; voxels without candidates stay -1.
+        counts = np.bincount(rows, minlength=num)
+        present = np.flatnonzero(counts)
+        starts = np.cumsum(counts)[present] - counts[present]
+        nearest = np.repeat(np.minimum.reduceat(d2, starts), counts[present])
+        first = np.minimum.reduceat(np.where(d2 == nearest, np.arange(len(d2)), len(d2)), starts)
+        label[:num] = -1
+        label[present] = lab[first]
+        current = label[:num]
         # k-means step: recompute the supervoxel centres from their voxels (empty ones keep theirs, unreachable).
-        ok = label >= 0
-        cnt = np.bincount(label[ok], minlength=num_sv).astype(np.float64)
+        ok = current >= 0
+        cnt = np.bincount(current[ok], minlength=num_sv).astype(np.float64)
         nz = cnt > 0
         for centre, values in ((c_xyz, xyz), (c_col, color)):
-            s = np.stack([np.bincount(label[ok], values[ok, k], num_sv) for k in range(3)], axis=1)
+            s = np.stack([np.bincount(current[ok], values[ok, k], num_sv) for k in range(3)], axis=1)
             centre[nz] = s[nz] / cnt[nz, None]
-        c_n = _aligned_mean(normal, c_n, label, num_sv)
-    return label
+        c_n = _aligned_mean(normal, c_n, current, num_sv)
+    return label[:num].astype(np.int64)
 
 
 # --- orientation towards the sensor -------------------------------------------------------------------

@@ -266,27 +266,29 @@ def largest_patch_hull(
     # (np.take) is several times faster than 2D fancy indexing on 10^5 points.
     cell_of = (((points2d[:, 0] - lo[0]) / cell).astype(np.intp) * shape[1]
                + ((points2d[:, 1] - lo[1]) / cell).astype(np.intp))
-    occupied = np.zeros(shape[0] * shape[1], dtype=bool)
-    occupied[cell_of] = True
+    # Per cell: its point count, then patch and border flags, each read back per point by one gather (the per-point
+    # passes are the cost on 10^5 table points; the grid has a few thousand cells).
+    per_cell = np.bincount(cell_of, minlength=shape[0] * shape[1])
+    occupied = per_cell > 0
     components, count = ndimage.label(occupied.reshape(shape), structure=np.ones((3, 3), dtype=bool))
     if count > 1:
-        of_point = np.take(components.ravel(), cell_of)
-        sizes = np.bincount(of_point, minlength=count + 1)
+        sizes = np.bincount(components.ravel(), weights=per_cell, minlength=count + 1)  # points per component
         sizes[0] = 0
         best = int(np.argmax(sizes))
         keep = np.flatnonzero(sizes >= max(join_fraction, 1e-12) * sizes[best]) if join_fraction > 0 else [best]
         keep_mask = np.zeros(count + 1, dtype=bool)
         keep_mask[keep] = True
         keep_mask[0] = False
-        in_patch = keep_mask[of_point]
         patch = keep_mask[components]
+        in_patch = np.take(patch.ravel(), cell_of)
     else:
         in_patch = np.ones(len(points2d), dtype=bool)
         patch = occupied.reshape(shape)
     pad = np.pad(patch, 1)
     interior = pad[:-2, :-2] & pad[2:, 2:] & pad[:-2, 2:] & pad[2:, :-2]
-    border = in_patch & ~np.take(interior.ravel(), cell_of)
-    candidates = np.compress(border, points2d, axis=0)
+    border = np.take((patch & ~interior).ravel(), cell_of)
+    # Column by column: the points may be held column-major (the (N, 2) view of a (2, N) array).
+    candidates = np.column_stack([np.compress(border, points2d[:, j]) for j in range(2)])
     return in_patch, convex_hull_2d(candidates[_maybe_hull_vertices(candidates)])
 
 

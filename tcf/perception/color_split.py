@@ -101,7 +101,8 @@ class _Splitter:
             return None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # an empty cluster: the group sizes below reject it
-            centres, label = kmeans2(ab, 2, minit="++", seed=self.rng)
+            # chroma of uint8 colours is finite: scipy's finiteness checks (every iteration) cost ~10 % of the call
+            centres, label = kmeans2(ab, 2, minit="++", seed=self.rng, check_finite=False)
         if np.linalg.norm(centres[0] - centres[1]) < self.min_delta:
             return None
         cores = []
@@ -122,8 +123,9 @@ class _Splitter:
         cores = self.two_cores(rows)
         if cores is None:
             return [rows]
-        d0, _ = cKDTree(self.xyz[cores[0]]).query(self.xyz[rows])
-        d1, _ = cKDTree(self.xyz[cores[1]]).query(self.xyz[rows])
+        # distances only (sliding-midpoint trees: the same exact distances, cheaper to build, as in the outlier filter)
+        d0, _ = cKDTree(self.xyz[cores[0]], balanced_tree=False).query(self.xyz[rows])
+        d1, _ = cKDTree(self.xyz[cores[1]], balanced_tree=False).query(self.xyz[rows])
         first, second = rows[d0 <= d1], rows[d0 > d1]
         head = self.parts(first, budget - 1)
         return head + self.parts(second, budget - len(head))

@@ -30,7 +30,7 @@ def statistical_outlier_mask(points: np.ndarray, mean_k: int = 10, std_ratio: fl
     from scipy.spatial import cKDTree
 
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    finite = np.isfinite(pts).all(axis=1)
+    finite = np.isfinite(pts[:, 0]) & np.isfinite(pts[:, 1]) & np.isfinite(pts[:, 2])  # per column: axis-1 reductions of (N, 3) are slow
     index = np.flatnonzero(finite)
     keep = np.zeros(len(pts), dtype=bool)
     if len(index) <= mean_k:

@@ -70,7 +70,10 @@ def merge_slivers(xyz: np.ndarray, ids: np.ndarray, plane: Plane, max_thickness:
         # pair within gap comes as arrays: the same pairs as one query_ball_point per point on every point.
         sliver = pts[rows]
         lo, hi = column_min(sliver) - reach, column_max(sliver) + reach
-        near = segmented[np.all((box >= lo) & (box <= hi), axis=1)]
+        inside = (box[:, 0] >= lo[0]) & (box[:, 0] <= hi[0])  # per column: axis-1 reductions of (N, 3) are slow
+        for j in (1, 2):
+            inside &= (box[:, j] >= lo[j]) & (box[:, j] <= hi[j])
+        near = segmented[inside]
         pairs = cKDTree(pts[rows]).sparse_distance_matrix(cKDTree(pts[near]), gap, output_type="ndarray")
         hits = ids[near[pairs["j"]]]
         hits = hits[hits != s]

@@ -181,6 +181,15 @@ def select_seeds(grid: VoxelGrid, origin: np.ndarray, seed_resolution: float) ->
     return seeds[np.asarray(counts) > min_voxels]
 
 
+def _squared_norms(v: np.ndarray) -> np.ndarray:
+    """(N,) squared lengths of (N, 3) vectors: ``np.sum(v ** 2, axis=1)``'s values (the same sums, left to right),
+    column by column (numpy reduces a (N, 3) array along axis 1 row by row, ~10x slower)."""
+    out = v[:, 0] ** 2
+    out += v[:, 1] ** 2
+    out += v[:, 2] ** 2
+    return out
+
+
 def _aligned_mean(vectors: np.ndarray, reference: np.ndarray, label: np.ndarray, num: int) -> np.ndarray:
     """Per-label unit mean of ``vectors`` after flipping each to agree with its label's ``reference``."""
     ok = label >= 0
@@ -228,11 +237,11 @@ def flow_constrained_clustering(
         keep[:, 1:] &= cand[:, 1:] != cand[:, :-1]
         rows, slots = np.nonzero(keep)
         lab = cand[rows, slots]
-        d2 = spatial_scale * np.sum((xyz[rows] - c_xyz[lab]) ** 2, axis=1)
+        d2 = spatial_scale * _squared_norms(xyz[rows] - c_xyz[lab])
         if w_n > 0.0:
             d2 += w_n * (1.0 - np.abs(np.einsum("ij,ij->i", normal[rows], c_n[lab]))) ** 2
         if w_c > 0.0:
-            d2 += w_c * np.sum((color[rows] - c_col[lab]) ** 2, axis=1)
+            d2 += w_c * _squared_norms(color[rows] - c_col[lab])
         # Per voxel with candidates (rows ascending, labels ascending within a row) the first minimum: ties go to
         # the lower supervoxel id; voxels without candidates stay -1.
         counts = np.bincount(rows, minlength=num)

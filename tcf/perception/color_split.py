@@ -61,7 +61,8 @@ def chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     rgb = np.asarray(rgb, np.uint8).reshape(-1, 3)
     lab = cv2.cvtColor(rgb.astype(np.float32).reshape(-1, 1, 3) / 255.0, cv2.COLOR_RGB2Lab).reshape(-1, 3)
-    usable = (rgb.min(axis=1) < SATURATED) & (lab[:, 0] >= MIN_LIGHTNESS)
+    darkest = np.minimum(np.minimum(rgb[:, 0], rgb[:, 1]), rgb[:, 2])  # per column: axis-1 reductions are slow
+    usable = (darkest < SATURATED) & (lab[:, 0] >= MIN_LIGHTNESS)
     return lab[:, 1:].astype(np.float64), usable
 
 
@@ -97,7 +98,8 @@ class _Splitter:
         ab = self.ab[use]
         # One colour when fewer than min_points points are min_delta / 2 from the median colour: two
         # groups min_delta apart with min_points points each would put one of them that far.
-        if np.sort(np.linalg.norm(ab - np.median(ab, axis=0), axis=1))[-self.min_points] < 0.5 * self.min_delta:
+        off = ab - np.median(ab, axis=0)
+        if np.sort(np.sqrt(off[:, 0] ** 2 + off[:, 1] ** 2))[-self.min_points] < 0.5 * self.min_delta:
             return None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # an empty cluster: the group sizes below reject it

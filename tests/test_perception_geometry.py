@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from tcf.perception import geometry
-from tcf.perception.geometry import _inlier_counts, dot_rows, voxel_centroids
+from tcf.perception.geometry import _inlier_counts, cross3, dot_rows, voxel_centroids
 
 
 def _reference_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
@@ -98,3 +98,10 @@ def test_hull_candidates_keep_every_hull_vertex(shape: str) -> None:
     full = set(map(tuple, pts[ConvexHull(pts).vertices]))
     kept = set(map(tuple, pts[keep][ConvexHull(pts[keep]).vertices]))
     assert kept == full
+
+
+def test_cross3_is_numpys_cross_to_the_bit() -> None:
+    rng = np.random.default_rng(3)
+    for a_shape, b_shape in (((3,), (3,)), ((64, 3), (64, 3)), ((3,), (9, 3))):
+        a, b = rng.standard_normal(a_shape), rng.standard_normal(b_shape)
+        assert np.array_equal(cross3(a, b), np.cross(a, b))

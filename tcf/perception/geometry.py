@@ -33,6 +33,18 @@ def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     return out
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.cross`` of 3-vectors (the last axis; (3,) or (N, 3) each, broadcast): the same products and differences,
+    without ``np.cross``'s axis bookkeeping (~10 us a call: RANSAC takes one per batch of hypotheses)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(np.shape(a), np.shape(b)), dtype=np.result_type(a, b))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
 def column_mean(a: np.ndarray) -> np.ndarray:
     """Mean of the rows of a 2D float array."""
     return np.array([a[:, j].mean() for j in range(a.shape[1])])
@@ -60,7 +72,7 @@ def plane_basis(normal: np.ndarray) -> np.ndarray:
     ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     u = ref - (ref @ n) * n
     u /= np.linalg.norm(u)
-    return np.stack([u, np.cross(n, u)])
+    return np.stack([u, cross3(n, u)])
 
 
 def fit_plane_lsq(points: np.ndarray) -> np.ndarray:
@@ -120,7 +132,7 @@ def ransac_plane(
         batch = min(2 * batch, max_batch)
         sample = pts[rng.integers(0, n, size=(size, sample_size))]  # (size, k, 3)
         if sample_size == 3:
-            normals = np.cross(sample[:, 1] - sample[:, 0], sample[:, 2] - sample[:, 0])
+            normals = cross3(sample[:, 1] - sample[:, 0], sample[:, 2] - sample[:, 0])
         else:  # least-squares plane of each sample: smallest eigenvector of its covariance
             centred = sample - sample.mean(axis=1, keepdims=True)
             normals = np.linalg.eigh(np.einsum("bki,bkj->bij", centred, centred))[1][:, :, 0]

@@ -199,9 +199,12 @@ def perceive(
         ids = np.zeros(0, np.int32)
     clock.record("segment", t)
 
+    # The kept points and colours once for every post-step (the segmenter got its own copies above).
+    kept_xyz = xyz[kept]
+    kept_rgb = None if rgb_all is None else rgb_all[kept]
     if cfg.merge_sliver_thickness > 0 and len(ids):
         t = clock.now()
-        ids, merges = merge_slivers(xyz[kept], ids, top.plane, cfg.merge_sliver_thickness, cfg.merge_sliver_gap,
+        ids, merges = merge_slivers(kept_xyz, ids, top.plane, cfg.merge_sliver_thickness, cfg.merge_sliver_gap,
                                     cfg.min_object_points)
         if merges:
             log.info("perception: merged %d sliver segment(s) into their neighbours %s", len(merges), merges)
@@ -209,7 +212,7 @@ def perceive(
 
     if cfg.split_color_delta > 0 and len(ids):
         t = clock.now()
-        ids, splits = split_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids, top.plane,
+        ids, splits = split_by_color(kept_xyz, kept_rgb, ids, top.plane,
                                      cfg.split_color_delta, cfg.split_color_gap, cfg.merge_sliver_thickness,
                                      cfg.min_object_points, cfg.split_color_max_parts, seed)
         if splits:
@@ -218,7 +221,7 @@ def perceive(
 
     if cfg.merge_color_delta > 0 and len(ids):
         t = clock.now()
-        ids, joined = merge_by_color(xyz[kept], None if rgb_all is None else rgb_all[kept], ids,
+        ids, joined = merge_by_color(kept_xyz, kept_rgb, ids,
                                      cfg.merge_color_delta, cfg.merge_color_gap)
         if joined:
             log.info("perception: merged %d touching segment(s) of one colour (kept, absorbed) %s", len(joined), joined)
@@ -229,7 +232,7 @@ def perceive(
         if cloud.shape is None or rows is not None or cloud.sensor_position is None or rgb_all is None:
             log.debug("perception: merge_occluded needs an organized, coloured cloud with a known sensor: skipped")
         else:
-            ids, joined = merge_occluded(xyz[kept], rgb_all[kept], ids, kept, cloud.shape, cfg.merge_occluded_delta,
+            ids, joined = merge_occluded(kept_xyz, kept_rgb, ids, kept, cloud.shape, cfg.merge_occluded_delta,
                                          cfg.merge_occluded_gap, top.finite_mask, cloud.sensor_position)
             if joined:
                 log.info("perception: joined %d segment pair(s) across an occluder (kept, absorbed) %s", len(joined),
@@ -237,7 +240,7 @@ def perceive(
         clock.record("merge_occluded", t)
 
     t = clock.now()
-    objects = model_objects(xyz[kept], ids, top.plane, cfg, seed)
+    objects = model_objects(kept_xyz, ids, top.plane, cfg, seed)
     clock.record("model", t)
 
     labels = np.full(len(xyz), -1, dtype=np.int32)

@@ -345,20 +345,26 @@ def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     points' minimum corner, in the order of their linear cube index (deterministic)."""
     pts = np.asarray(points, dtype=np.float64)
     lo = column_min(pts)
-    # One column at a time (no (N, 3) temporaries): the same keys.
-    keys = [np.floor((pts[:, j] - lo[j]) / voxel).astype(np.int64) for j in range(3)]
-    dims = [int(k.max()) + 1 for k in keys]
+    # One column at a time (no (N, 3) temporaries), each floored in place: the same keys.
+    floored = []
+    for j in range(3):
+        column = np.subtract(pts[:, j], lo[j])
+        column /= voxel
+        floored.append(np.floor(column, out=column))
+    dims = [int(c.max()) + 1 for c in floored]
     cells = dims[0] * dims[1] * dims[2]
-    linear = keys[0] * dims[1]
+    # int32 keys when the grid fits the dense table below (fewer bytes per pass), int64 otherwise.
+    kind = np.int32 if cells <= _DENSE_VOXEL_CELLS else np.int64
+    keys = [c.astype(kind) for c in floored]
+    linear = keys[0] * kind(dims[1])
     linear += keys[1]
-    linear *= dims[2]
+    linear *= kind(dims[2])
     linear += keys[2]
     if cells <= _DENSE_VOXEL_CELLS:
         # np.unique's argsort of 250k int64 keys was most of this step: sorted int32 keys give the occupied cubes
         # in the same (ascending) order, and a cube -> slot table (allocated, only the occupied cells written)
         # gives every point's slot. The same slots, so the same centroids: 10 -> 6.5 ms on a frame's 250k
         # points (5.5 ms when they are held column by column, as the tabletop holds them).
-        linear = linear.astype(np.int32)
         ordered = np.sort(linear)
         occupied = ordered[np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])]
         slot = np.empty(cells, dtype=np.int32)

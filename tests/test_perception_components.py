@@ -46,3 +46,12 @@ def test_radius_components_rejects_a_radius_that_is_not_positive() -> None:
     with pytest.raises(ValueError, match="radius > 0"):
         radius_components(np.zeros((3, 3)), 0.0)
     assert radius_components(np.zeros((0, 3)), 0.01).shape == (0,)
+
+
+def test_radius_components_in_blocks_of_cubes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Sparse points (many cubes, many components) give the same labels when the cube lookups run in blocks."""
+    import tcf.perception.components as components
+
+    points = np.random.default_rng(5).random((6000, 3)) * [0.5, 0.5, 0.1]
+    monkeypatch.setattr(components, "_CUBES_PER_BLOCK", 300)
+    assert np.array_equal(radius_components(points, 0.01), all_pairs_components(points, 0.01))

@@ -33,6 +33,8 @@ from tcf.perception.geometry import column_max, column_min
 
 # Cube offsets within reach of a radius of sqrt(3) cube sides: every offset of at most 2 per axis.
 _OFFSETS = np.array([d for d in itertools.product(range(-2, 3), repeat=3) if d != (0, 0, 0)], dtype=np.int64)
+# Cubes whose neighbour lookups are done at once (8192 x 124 int64 keys: 8 MB).
+_CUBES_PER_BLOCK = 8192
 
 
 def _components(n: int, pairs: np.ndarray) -> np.ndarray:
@@ -62,10 +64,13 @@ def radius_components(points: np.ndarray, radius: float) -> np.ndarray:
     comp = _components(cubes, cKDTree(pts[first]).query_pairs(radius, output_type="ndarray"))
     if comp.max() > 0:
         # Cubes within reach of a cube of another component: only their points can carry the missing edges.
-        near = keys[:, None] + (_OFFSETS @ strides)[None, :]
-        slot = np.minimum(np.searchsorted(keys, near), cubes - 1)
-        found = keys[slot] == near
-        boundary = (found & (comp[slot] != comp[:, None])).any(axis=1)
+        steps = _OFFSETS @ strides
+        boundary = np.zeros(cubes, dtype=bool)
+        for a in range(0, cubes, _CUBES_PER_BLOCK):  # (block, 124) lookups at a time: bounded memory
+            b = min(a + _CUBES_PER_BLOCK, cubes)
+            near = keys[a:b, None] + steps[None, :]
+            slot = np.minimum(np.searchsorted(keys, near), cubes - 1)
+            boundary[a:b] = ((keys[slot] == near) & (comp[slot] != comp[a:b, None])).any(axis=1)
         rows = np.flatnonzero(boundary[inverse])
         pairs = cKDTree(pts[rows]).query_pairs(radius, output_type="ndarray")
         a, b = comp[inverse[rows[pairs[:, 0]]]], comp[inverse[rows[pairs[:, 1]]]]

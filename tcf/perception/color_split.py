@@ -15,7 +15,7 @@ written here from scipy's k-means and k-d tree:
    nothing, are left out of the clustering (and go to the nearest part in step 3);
 2. k-means with two clusters (seeded); the split is kept only when the cluster means are at
    least ``min_delta`` apart in (a*, b*) and each cluster's largest spatially connected
-   component (points closer than ``gap``) holds at least ``min_points`` points and has a
+   component (steps of at most ``gap``: :mod:`tcf.perception.components`) holds at least ``min_points`` points and has a
    footprint at least ``min_thickness`` thick (a highlight, a coloured stripe or a label is
    smaller than an object);
 3. every point of the segment goes to the component (of the two) with the nearest point, so
@@ -41,10 +41,9 @@ import warnings
 
 import numpy as np
 from scipy.cluster.vq import kmeans2
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from tcf.perception.components import radius_components
 from tcf.perception.slivers import footprint_thickness
 from tcf.plane import Plane
 
@@ -62,16 +61,15 @@ def chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     rgb = np.asarray(rgb, np.uint8).reshape(-1, 3)
     lab = cv2.cvtColor(rgb.astype(np.float32).reshape(-1, 1, 3) / 255.0, cv2.COLOR_RGB2Lab).reshape(-1, 3)
-    usable = (rgb.min(axis=1) < SATURATED) & (lab[:, 0] >= MIN_LIGHTNESS)
+    darkest = np.minimum(np.minimum(rgb[:, 0], rgb[:, 1]), rgb[:, 2])  # per column: axis-1 reductions are slow
+    usable = (darkest < SATURATED) & (lab[:, 0] >= MIN_LIGHTNESS)
     return lab[:, 1:].astype(np.float64), usable
 
 
 def _largest_component(xyz: np.ndarray, gap: float) -> np.ndarray:
-    """Indices into ``xyz`` of its largest set of points connected by steps shorter than ``gap`` (m)."""
-    pairs = cKDTree(xyz).query_pairs(gap, output_type="ndarray")
-    n = len(xyz)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
-    _, comp = connected_components(graph, directed=False)
+    """Indices into ``xyz`` of its largest set of points connected by steps of at most ``gap`` (m); ties: the
+    one with the lowest first index."""
+    comp = radius_components(xyz, gap)
     return np.flatnonzero(comp == np.bincount(comp).argmax())
 
 
@@ -100,11 +98,13 @@ class _Splitter:
         ab = self.ab[use]
         # One colour when fewer than min_points points are min_delta / 2 from the median colour: two
         # groups min_delta apart with min_points points each would put one of them that far.
-        if np.sort(np.linalg.norm(ab - np.median(ab, axis=0), axis=1))[-self.min_points] < 0.5 * self.min_delta:
+        off = ab - np.median(ab, axis=0)
+        if np.sort(np.sqrt(off[:, 0] ** 2 + off[:, 1] ** 2))[-self.min_points] < 0.5 * self.min_delta:
             return None
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # an empty cluster: the group sizes below reject it
-            centres, label = kmeans2(ab, 2, minit="++", seed=self.rng)
+            # chroma of uint8 colours is finite: scipy's finiteness checks (every iteration) cost ~10 % of the call
+            centres, label = kmeans2(ab, 2, minit="++", seed=self.rng, check_finite=False)
         if np.linalg.norm(centres[0] - centres[1]) < self.min_delta:
             return None
         cores = []
@@ -125,8 +125,9 @@ class _Splitter:
         cores = self.two_cores(rows)
         if cores is None:
             return [rows]
-        d0, _ = cKDTree(self.xyz[cores[0]]).query(self.xyz[rows])
-        d1, _ = cKDTree(self.xyz[cores[1]]).query(self.xyz[rows])
+        # distances only (sliding-midpoint trees: the same exact distances, cheaper to build, as in the outlier filter)
+        d0, _ = cKDTree(self.xyz[cores[0]], balanced_tree=False).query(self.xyz[rows])
+        d1, _ = cKDTree(self.xyz[cores[1]], balanced_tree=False).query(self.xyz[rows])
         first, second = rows[d0 <= d1], rows[d0 > d1]
         head = self.parts(first, budget - 1)
         return head + self.parts(second, budget - len(head))

@@ -33,6 +33,18 @@ def dot_rows(points: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     return out
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.cross`` of 3-vectors (the last axis; (3,) or (N, 3) each, broadcast): the same products and differences,
+    without ``np.cross``'s axis bookkeeping (~10 us a call: RANSAC takes one per batch of hypotheses)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(np.shape(a), np.shape(b)), dtype=np.result_type(a, b))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
 def column_mean(a: np.ndarray) -> np.ndarray:
     """Mean of the rows of a 2D float array."""
     return np.array([a[:, j].mean() for j in range(a.shape[1])])
@@ -60,7 +72,7 @@ def plane_basis(normal: np.ndarray) -> np.ndarray:
     ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     u = ref - (ref @ n) * n
     u /= np.linalg.norm(u)
-    return np.stack([u, np.cross(n, u)])
+    return np.stack([u, cross3(n, u)])
 
 
 def fit_plane_lsq(points: np.ndarray) -> np.ndarray:
@@ -120,7 +132,7 @@ def ransac_plane(
         batch = min(2 * batch, max_batch)
         sample = pts[rng.integers(0, n, size=(size, sample_size))]  # (size, k, 3)
         if sample_size == 3:
-            normals = np.cross(sample[:, 1] - sample[:, 0], sample[:, 2] - sample[:, 0])
+            normals = cross3(sample[:, 1] - sample[:, 0], sample[:, 2] - sample[:, 0])
         else:  # least-squares plane of each sample: smallest eigenvector of its covariance
             centred = sample - sample.mean(axis=1, keepdims=True)
             normals = np.linalg.eigh(np.einsum("bki,bkj->bij", centred, centred))[1][:, :, 0]
@@ -266,27 +278,29 @@ def largest_patch_hull(
     # (np.take) is several times faster than 2D fancy indexing on 10^5 points.
     cell_of = (((points2d[:, 0] - lo[0]) / cell).astype(np.intp) * shape[1]
                + ((points2d[:, 1] - lo[1]) / cell).astype(np.intp))
-    occupied = np.zeros(shape[0] * shape[1], dtype=bool)
-    occupied[cell_of] = True
+    # Per cell: its point count, then patch and border flags, each read back per point by one gather (the per-point
+    # passes are the cost on 10^5 table points; the grid has a few thousand cells).
+    per_cell = np.bincount(cell_of, minlength=shape[0] * shape[1])
+    occupied = per_cell > 0
     components, count = ndimage.label(occupied.reshape(shape), structure=np.ones((3, 3), dtype=bool))
     if count > 1:
-        of_point = np.take(components.ravel(), cell_of)
-        sizes = np.bincount(of_point, minlength=count + 1)
+        sizes = np.bincount(components.ravel(), weights=per_cell, minlength=count + 1)  # points per component
         sizes[0] = 0
         best = int(np.argmax(sizes))
         keep = np.flatnonzero(sizes >= max(join_fraction, 1e-12) * sizes[best]) if join_fraction > 0 else [best]
         keep_mask = np.zeros(count + 1, dtype=bool)
         keep_mask[keep] = True
         keep_mask[0] = False
-        in_patch = keep_mask[of_point]
         patch = keep_mask[components]
+        in_patch = np.take(patch.ravel(), cell_of)
     else:
         in_patch = np.ones(len(points2d), dtype=bool)
         patch = occupied.reshape(shape)
     pad = np.pad(patch, 1)
     interior = pad[:-2, :-2] & pad[2:, 2:] & pad[:-2, 2:] & pad[2:, :-2]
-    border = in_patch & ~np.take(interior.ravel(), cell_of)
-    candidates = np.compress(border, points2d, axis=0)
+    border = np.take((patch & ~interior).ravel(), cell_of)
+    # Column by column: the points may be held column-major (the (N, 2) view of a (2, N) array).
+    candidates = np.column_stack([np.compress(border, points2d[:, j]) for j in range(2)])
     return in_patch, convex_hull_2d(candidates[_maybe_hull_vertices(candidates)])
 
 
@@ -331,20 +345,26 @@ def voxel_centroids(points: np.ndarray, voxel: float) -> np.ndarray:
     points' minimum corner, in the order of their linear cube index (deterministic)."""
     pts = np.asarray(points, dtype=np.float64)
     lo = column_min(pts)
-    # One column at a time (no (N, 3) temporaries): the same keys.
-    keys = [np.floor((pts[:, j] - lo[j]) / voxel).astype(np.int64) for j in range(3)]
-    dims = [int(k.max()) + 1 for k in keys]
+    # One column at a time (no (N, 3) temporaries), each floored in place: the same keys.
+    floored = []
+    for j in range(3):
+        column = np.subtract(pts[:, j], lo[j])
+        column /= voxel
+        floored.append(np.floor(column, out=column))
+    dims = [int(c.max()) + 1 for c in floored]
     cells = dims[0] * dims[1] * dims[2]
-    linear = keys[0] * dims[1]
+    # int32 keys when the grid fits the dense table below (fewer bytes per pass), int64 otherwise.
+    kind = np.int32 if cells <= _DENSE_VOXEL_CELLS else np.int64
+    keys = [c.astype(kind) for c in floored]
+    linear = keys[0] * kind(dims[1])
     linear += keys[1]
-    linear *= dims[2]
+    linear *= kind(dims[2])
     linear += keys[2]
     if cells <= _DENSE_VOXEL_CELLS:
         # np.unique's argsort of 250k int64 keys was most of this step: sorted int32 keys give the occupied cubes
         # in the same (ascending) order, and a cube -> slot table (allocated, only the occupied cells written)
         # gives every point's slot. The same slots, so the same centroids: 10 -> 6.5 ms on a frame's 250k
         # points (5.5 ms when they are held column by column, as the tabletop holds them).
-        linear = linear.astype(np.int32)
         ordered = np.sort(linear)
         occupied = ordered[np.flatnonzero(np.r_[True, ordered[1:] != ordered[:-1]])]
         slot = np.empty(cells, dtype=np.int32)

@@ -52,7 +52,7 @@ import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix
 from scipy.spatial import cKDTree
 
-from tcf_segmenters.voxelgrid import VoxelGrid, voxelize
+from tcf_segmenters.voxelgrid import VoxelGrid, column_max, column_min, voxelize
 
 #: Near-vertical normals (|n . up| below this, i.e. within 30 deg of the table) need the sensor side.
 _VERTICAL_COS = 0.5
@@ -133,7 +133,7 @@ def moment_normals(grid: VoxelGrid, xyz: np.ndarray, block: csr_matrix, up: np.n
     (coordinates < 1 m, point spreads > 0.1 mm). Flipped to ``n . up >= 0``.
     """
     num, pv = len(grid), grid.point_voxel
-    p = xyz - xyz.min(axis=0)
+    p = xyz - column_min(xyz)
     cols = [np.ones(len(p)), p[:, 0], p[:, 1], p[:, 2]]
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
     cols += [p[:, a] * p[:, b] for a, b in pairs]
@@ -168,7 +168,7 @@ def select_seeds(grid: VoxelGrid, origin: np.ndarray, seed_resolution: float) ->
     cell = np.floor((grid.centroid - origin) / seed_resolution).astype(np.int64)
     centre = origin + (cell + 0.5) * seed_resolution
     d2 = np.sum((grid.centroid - centre) ** 2, axis=1)
-    dims = cell.max(axis=0) + 1
+    dims = column_max(cell) + 1
     key = (cell[:, 0] * dims[1] + cell[:, 1]) * dims[2] + cell[:, 2]
     order = np.lexsort((np.arange(len(d2)), d2, key))  # per cell: nearest first, ties by index
     first = np.r_[True, key[order][1:] != key[order][:-1]]
@@ -179,6 +179,15 @@ def select_seeds(grid: VoxelGrid, origin: np.ndarray, seed_resolution: float) ->
     min_voxels = 0.05 * np.pi * radius**2 / grid.size**2
     counts = cKDTree(grid.centroid).query_ball_point(grid.centroid[seeds], radius, return_length=True)
     return seeds[np.asarray(counts) > min_voxels]
+
+
+def _squared_norms(v: np.ndarray) -> np.ndarray:
+    """(N,) squared lengths of (N, 3) vectors: ``np.sum(v ** 2, axis=1)``'s values (the same sums, left to right),
+    column by column (numpy reduces a (N, 3) array along axis 1 row by row, ~10x slower)."""
+    out = v[:, 0] ** 2
+    out += v[:, 1] ** 2
+    out += v[:, 2] ** 2
+    return out
 
 
 def _aligned_mean(vectors: np.ndarray, reference: np.ndarray, label: np.ndarray, num: int) -> np.ndarray:
@@ -213,38 +222,45 @@ def flow_constrained_clustering(
     """
     num, num_sv = len(xyz), len(seeds)
     w_s, w_n, w_c = weights
-    label = np.full(num, -1, dtype=np.int64)
+    # int32 labels (sorted faster) with one more slot, always -1, that empty table slots point to: one gather.
+    label = np.full(num + 1, -1, dtype=np.int32)
     label[seeds] = np.arange(num_sv)
     c_xyz, c_n, c_col = xyz[seeds].copy(), normal[seeds].copy(), color[seeds].copy()
-    valid_slot = table >= 0
-    nb = np.maximum(table, 0)
+    nb = np.where(table >= 0, table, num)
     spatial_scale = w_s / (3.0 * seed_resolution**2)
     for _ in range(iterations):
         # Candidate supervoxels of each voxel: its own and its neighbours', each once (sorted row,
         # duplicates dropped: most voxels see one or two labels, so few distances are computed).
-        cand = np.sort(np.where(valid_slot, label[nb], -1), axis=1)
+        cand = label[nb]
+        cand.sort(axis=1)
         keep = cand >= 0
         keep[:, 1:] &= cand[:, 1:] != cand[:, :-1]
         rows, slots = np.nonzero(keep)
         lab = cand[rows, slots]
-        d2 = spatial_scale * np.sum((xyz[rows] - c_xyz[lab]) ** 2, axis=1)
+        d2 = spatial_scale * _squared_norms(xyz[rows] - c_xyz[lab])
         if w_n > 0.0:
             d2 += w_n * (1.0 - np.abs(np.einsum("ij,ij->i", normal[rows], c_n[lab]))) ** 2
         if w_c > 0.0:
-            d2 += w_c * np.sum((color[rows] - c_col[lab]) ** 2, axis=1)
-        full = np.full(cand.shape, np.inf)
-        full[rows, slots] = d2
-        best = np.argmin(full, axis=1)  # the first minimum: ties go to the lower supervoxel id
-        label = np.where(np.isfinite(full[np.arange(num), best]), cand[np.arange(num), best], -1)
+            d2 += w_c * _squared_norms(color[rows] - c_col[lab])
+        # Per voxel with candidates (rows ascending, labels ascending within a row) the first minimum: ties go to
+        # the lower supervoxel id; voxels without candidates stay -1.
+        counts = np.bincount(rows, minlength=num)
+        present = np.flatnonzero(counts)
+        starts = np.cumsum(counts)[present] - counts[present]
+        nearest = np.repeat(np.minimum.reduceat(d2, starts), counts[present])
+        first = np.minimum.reduceat(np.where(d2 == nearest, np.arange(len(d2)), len(d2)), starts)
+        label[:num] = -1
+        label[present] = lab[first]
+        current = label[:num]
         # k-means step: recompute the supervoxel centres from their voxels (empty ones keep theirs, unreachable).
-        ok = label >= 0
-        cnt = np.bincount(label[ok], minlength=num_sv).astype(np.float64)
+        ok = current >= 0
+        cnt = np.bincount(current[ok], minlength=num_sv).astype(np.float64)
         nz = cnt > 0
         for centre, values in ((c_xyz, xyz), (c_col, color)):
-            s = np.stack([np.bincount(label[ok], values[ok, k], num_sv) for k in range(3)], axis=1)
+            s = np.stack([np.bincount(current[ok], values[ok, k], num_sv) for k in range(3)], axis=1)
             centre[nz] = s[nz] / cnt[nz, None]
-        c_n = _aligned_mean(normal, c_n, label, num_sv)
-    return label
+        c_n = _aligned_mean(normal, c_n, current, num_sv)
+    return label[:num].astype(np.int64)
 
 
 # --- orientation towards the sensor -------------------------------------------------------------------
@@ -279,9 +295,9 @@ def column_votes(
     basis = _plane_basis(up)
     reach = max(offsets, default=0.0)
     p2 = points @ basis
-    origin = p2.min(axis=0) - reach - cell
+    origin = column_min(p2) - reach - cell
     ij = np.floor((p2 - origin) / cell).astype(np.int64)
-    dims = ij.max(axis=0) + int(np.ceil(2.0 * reach / cell)) + 3
+    dims = column_max(ij) + int(np.ceil(2.0 * reach / cell)) + 3
     height = np.full(int(dims[0] * dims[1]), -np.inf)
     np.maximum.at(height, ij[:, 0] * dims[1] + ij[:, 1], points @ up)
     q2, qh = probes @ basis, probes @ up
@@ -412,7 +428,7 @@ def compute_supervoxels(
         vn = moment_normals(grid, xyz, block_matrix(num, vox_edges), up)
     else:
         vn = open3d_normals(grid.centroid, up, normal_radius, normal_max_nn)
-    seeds = select_seeds(grid, xyz.min(axis=0), seed_resolution)
+    seeds = select_seeds(grid, column_min(xyz), seed_resolution)
     iterations = max(1, int(1.8 * seed_resolution / voxel_resolution))
     label = flow_constrained_clustering(
         table, grid.centroid, vn, color, seeds, iterations,

@@ -260,24 +260,32 @@ class Executor:
         out.sim_time = self.robot.sim_time - sim0
         return out
 
-    def release(self, drop: np.ndarray, segments: list[dict[str, Any]]) -> None:
+    def release(self, drop: np.ndarray, segments: list[dict[str, Any]], check_from: np.ndarray | None = None) -> None:
         """Open over the bin, and make sure the hand is empty (gripper width feedback only).
 
         A box about as wide as the opening can stay wedged between the open fingers. Closing
         again tells: empty fingers close fully, a held object stops them. Then squeeze it
         (the coupled fingers square it up between the pads), open, tilt the wrist both ways
-        and check again, up to ``release_retries`` times.
+        and check again, up to ``release_retries`` times. ``check_from``: joints (rad) the arm
+        rises to after opening, before the check: an object released low over the pile is
+        still between the fingertips, and closing there grasped it again (23 % of the grasps),
+        and the shake then threw it out of the bin (15 of 17 grasped objects lost, clutter and
+        packed 7). ``drop``: the joints (rad) the object is released at.
         """
         p, robot = self.params, self.robot
         opening = self.opening
+        here = drop
         for attempt in range(p.release_retries + 1):
             robot.set_gripper(opening)
             robot.step(p.release_time)
+            if attempt == 0 and check_from is not None:
+                self.move("raise", [check_from], p.joint_speed, segments)
+                here = check_from
             if attempt > 0 and p.shake > 0:
                 for sign in (1.0, -1.0):
-                    tilted = drop.copy()
+                    tilted = here.copy()
                     tilted[5] = np.clip(tilted[5] + sign * p.shake, robot.arm.lower[5], robot.arm.upper[5])
-                    self.move("shake", [tilted, drop], p.joint_speed, segments)
+                    self.move("shake", [tilted, here], p.joint_speed, segments)
             if p.release_retries == 0:
                 return
             held = robot.set_gripper(0.0)

@@ -2,7 +2,7 @@
 
 ``state.gripper.opening_width`` is how wide the state's open-gripper model is and how wide the
 executor opens the fingers (grasp, release, after a push), so the fingers never go where the
-collision checks did not look; null is the robot's own opening (``robot.opening_width``).
+collision checks did not look; null is the robot's own opening (the Panda hand: 8 cm).
 """
 
 from __future__ import annotations
@@ -63,5 +63,43 @@ def test_an_opening_wider_than_the_robot_is_one_line_naming_the_key(tcf_cli, tmp
     out = tcf_cli("tcf", "state.gripper.opening_width=0.09", "loop.max_iterations=1", f"hydra.run.dir={tmp_path}")
     assert out.returncode != 0
     last = out.stderr.strip().splitlines()[-1]
-    assert last.startswith("tcf: error: state.gripper.opening_width (0.09 m) is wider than robot pybullet opens (0.07 m)")
+    assert last.startswith("tcf: error: state.gripper.opening_width (0.09 m) is wider than robot pybullet opens (0.08 m)")
     assert "fix:" in last
+
+
+class MovingRobot(RecordingRobot):
+    """A RecordingRobot that also moves: events in order ("move", joints) / ("grip", width)."""
+
+    def __init__(self, opening: float) -> None:
+        super().__init__(opening)
+        self.q = np.zeros(7)
+        self.events: list[tuple[str, object]] = []
+
+    def set_gripper(self, width: float) -> float:
+        self.events.append(("grip", width))
+        return 0.0  # an empty hand closes fully
+
+    def joint_positions(self) -> np.ndarray:
+        return self.q.copy()
+
+    def execute_trajectory(self, waypoints: np.ndarray, duration: float) -> SimpleNamespace:
+        self.q = np.asarray(waypoints[-1], float)
+        self.events.append(("move", tuple(self.q)))
+        return SimpleNamespace(reached=True, final_error=0.0, duration=duration, message="")
+
+
+def test_a_low_release_rises_before_it_closes_to_check_the_hand_is_empty() -> None:
+    """Released 2 cm over the pile, the object is still between the fingertips: closing there
+    grasped it again. The check closes only after the arm rose to ``check_from``."""
+    robot = MovingRobot(opening=0.08)
+    executor = Executor(robot, reachability=None, params=ExecutionParams(), opening=0.07)  # type: ignore[arg-type]
+    low, above = np.full(7, 0.1), np.full(7, 0.2)
+    segments: list[dict] = []
+    executor.release(low, segments, check_from=above)
+    first_close = robot.events.index(("grip", 0.0))
+    assert ("move", tuple(above)) in robot.events[:first_close]
+    assert [s["segment"] for s in segments] == ["raise", "release_check"]
+    # without check_from (the thesis's drop from drop_height) it checks where it let go
+    robot = MovingRobot(opening=0.08)
+    Executor(robot, reachability=None, opening=0.07).release(low, [])  # type: ignore[arg-type]
+    assert not any(kind == "move" for kind, _ in robot.events)

@@ -201,7 +201,7 @@ def _clearance(checker, objs, pose, skip: set[int], cfg: StateConfig) -> float:
     ``skip`` less the piece's clearance (the palm's ``palm_clearance``, the fingers' ``grasp_clearance``)."""
     shapes = [checker.convex(o.hull_vertices) for o in objs]
     pieces = [(checker.convex(p.vertices), cfg.palm_clearance if p.name == "palm" else cfg.grasp_clearance)
-              for p in GripperModel().open]
+              for p in GripperModel(cfg.gripper).open]
     from tcf.pose import Pose
 
     return min(

@@ -45,7 +45,7 @@ def test_config_defaults_are_the_thesis_values():
     assert (cfg.grasp_clearance, cfg.push_step, cfg.pushing_distance) == (0.02, 0.03, 0.05)
     assert (cfg.cost_k, cfg.cost_n, cfg.closing_depth) == (100.0, 0.05, 0.0225)
     assert (cfg.approach_distance, cfg.lift_height, cfg.on_threshold) == (0.10, 0.30, 100.0)
-    assert cfg.gripper == GripperParams()
+    assert cfg.gripper == GripperParams(opening_width=0.08)  # the thesis's gripper but the Panda's 8 cm opening
     assert cfg.on_threshold_area == pytest.approx(4e-4)  # 100 points at 250000 /m^2 = 4 cm^2
     assert cfg.max_push_steps == 15
 

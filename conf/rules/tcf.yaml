@@ -26,7 +26,7 @@ state:
   end_at_centroid: false
   tip_clearance: 0.005
   gripper:
-    opening_width: 0.07
+    opening_width: 0.08
 perception:
   directions_from_outline: true
   merge_sliver_thickness: 0.02

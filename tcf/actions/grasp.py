@@ -101,10 +101,9 @@ class GraspKind(ActionKind):
         executor.move("to_drop", [above], p.carry_joint_speed, segments)
         if low is None:  # the thesis's drop from drop_height
             executor.release(above, segments)
-        else:  # lowered over the pile's lowest spot, released, raised again
+        else:  # lowered over the pile's lowest spot, released, raised again (then checked empty)
             executor.move("lower", [low], p.contact_joint_speed, segments)
-            executor.release(low, segments)
-            executor.move("raise", [above], p.joint_speed, segments)
+            executor.release(low, segments, check_from=above)
         executor.move("home", [np.asarray(robot.arm.home, float)], p.joint_speed, segments)
         return {"gripper_width": float(width)}
 

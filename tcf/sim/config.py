@@ -42,7 +42,7 @@ class SimRobotConfig:
     settle_timeout: float = 1.0  # extra time after a trajectory for the joints to converge (s)
 
     # --- the gripper --------------------------------------------------------------------
-    opening_width: float = 0.07  # the finger opening is limited to this (m), the thesis gripper (the Panda hand: up to 0.08)
+    opening_width: float = 0.08  # the finger opening is limited to this (m): the Panda hand's full 8 cm
     closing_width: float = 0.03  # the thesis gripper's closed width (m), used by the planner's model
     gripper_force: float = 40.0  # force limit of each finger's motor/drive (N)
     gripper_velocity: float = 0.1  # maximum speed of each finger (m/s)

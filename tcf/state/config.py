@@ -101,7 +101,8 @@ class StateConfig:
     # axes before its full bound; false: the plain setup (a Qhull per shape, every pair on every axis).
     fast_setup: bool = True
 
-    gripper: GripperParams = field(default_factory=GripperParams)
+    # The open-gripper model: the Panda's 8 cm opening (null: the robot's opening; rules=thesis: 7 cm).
+    gripper: GripperParams = field(default_factory=lambda: GripperParams(opening_width=0.08))
     # Not a rule, the robot's fact (docs/rules.md): with a robot at hand, gripper.closing_point_to_tip is the
     # robot's tool frame (the Panda's pads: 0.89 cm; the thesis's 2.25 cm put every fingertip 1.4 cm off).
     # false: gripper.* as configured. (gripper.opening_width null: the robot's opening, whatever this says.)

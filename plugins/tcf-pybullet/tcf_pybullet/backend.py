@@ -13,8 +13,8 @@ is :mod:`tcf.sim.panda`'s. What this module adds:
 - The fingers are position-controlled with ``gripper_force`` per finger at
   ``gripper_velocity``; PyBullet ignores the URDF's mimic joint, so with
   ``finger_coupling`` a gear constraint keeps q1 = q2 as the Franka hand's mechanism does.
-  The finger travel is limited so the pads open to ``opening_width`` at most (7 cm by
-  default, the thesis gripper; the Panda hand allows 8 cm; the executor opens them as wide as the state's gripper model); ``closing_width`` (3 cm) is the thesis model's closed width,
+  The finger travel is limited so the pads open to ``opening_width`` at most (8 cm by
+  default, the Panda hand's; the executor opens them as wide as the state's gripper model); ``closing_width`` (3 cm) is the thesis model's closed width,
   used by the planner's gripper model; the Panda fingers themselves close fully (to 0).
 - Grasping is by friction by default (``grasp_mode="friction"``): the fingers squeeze the
   object with ``gripper_force`` per finger and friction holds it. ``grasp_mode="constraint"``

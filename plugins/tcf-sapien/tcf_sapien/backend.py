@@ -18,7 +18,7 @@ every joint is a PhysX joint drive (stiffness, damping, ``joint_forces`` torque 
 following a minimum-jerk joint-space trajectory with velocity feed-forward. The fingers
 are coupled (q1 = q2) by the fixed tendon SAPIEN builds from the URDF's mimic joint; each
 is driven with the force limit ``gripper_force`` and its travel is limited so that the
-pads open to ``opening_width`` (7 cm) at most. Grasps are held by friction only.
+pads open to ``opening_width`` (8 cm) at most. Grasps are held by friction only.
 
 Rendering uses SAPIEN's Vulkan rasterizer (on the CPU through Mesa's lavapipe where there
 is no GPU). Cameras are OpenCV pinholes (x right, y down, z forward); depth is the

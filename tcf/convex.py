@@ -427,3 +427,63 @@ def hulls_like(shapes: list, vertices: list, min_thickness: float) -> list[HullM
                 continue
             out[i] = HullMesh(np.ascontiguousarray(vs[j]), ts[j], 0, srcs[j])
     return [m if m is not None else build_hull(v, min_thickness) for m, v in zip(out, vertices)]
+
+
+# --- the checkers' shape constructors -------------------------------------------------------------
+
+
+class HullShapes:
+    """The shape constructors of a collision checker whose shapes are built from a :class:`HullMesh`.
+
+    A checker mixes this in and names its shape class ``shape_type`` (called as
+    ``shape_type(vertices, triangles, source)``) and has ``cfg.min_thickness`` (m). Every method
+    takes vertices in the shape's own frame (m); the coal and fcl plugins differ only in the
+    engine object their shape class wraps around the same mesh.
+    """
+
+    shape_type: type
+    cfg: object
+
+    def _shape(self, mesh: HullMesh) -> object:
+        return self.shape_type(mesh.vertices, mesh.triangles, mesh.source)
+
+    def convex(self, vertices: np.ndarray) -> object:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame) as a collision object.
+
+        Fewer than 4 points and flat or collinear sets are padded to ``cfg.min_thickness``
+        (:func:`pad_degenerate`); non-finite or mis-shaped input raises InvalidShapeError.
+        """
+        return self._shape(build_hull(vertices, self.cfg.min_thickness))  # type: ignore[attr-defined]
+
+    def convex_mesh(self, vertices: np.ndarray, triangles: np.ndarray | None) -> object:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame) whose (F, 3) outward ``triangles``
+        are already known (perception's own Qhull, ``ObjectModel.hull_triangles``).
+
+        The same polytope as :meth:`convex` without its Qhull when the triangles are the closed
+        convex hull of all the vertices (:func:`mesh_from_triangles`); otherwise, or for None,
+        the hull is built anew by :meth:`convex`.
+        """
+        return self._shape(hull_from_triangles(vertices, triangles, self.cfg.min_thickness))  # type: ignore[attr-defined]
+
+    def convex_like(self, shape: object, vertices: np.ndarray) -> object:
+        """The convex hull of (N, 3) ``vertices`` (m, own frame), reusing ``shape``'s triangles.
+
+        ``vertices`` must be the rows ``shape`` was built from (by :meth:`convex`) moved by one
+        affine map with a positive determinant (e.g. sides eroded about the centre); the hull
+        is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
+        Qhull (:func:`remap_hull`). Falls back to :meth:`convex` when the mesh cannot be reused
+        (a padded or degenerate set, or a shape of another checker): :func:`hull_like`.
+        """
+        own = shape if isinstance(shape, self.shape_type) else None
+        return self._shape(hull_like(own, vertices, self.cfg.min_thickness))  # type: ignore[attr-defined]
+
+    def convex_meshes(self, vertices: list[np.ndarray], triangles: list[np.ndarray | None]) -> list[object]:
+        """:meth:`convex_mesh` of every ``(vertices[i], triangles[i])`` pair (m, own frames), the
+        meshes checked all at once (:func:`hulls_from_triangles`): the same shapes."""
+        return [self._shape(m) for m in hulls_from_triangles(vertices, triangles, self.cfg.min_thickness)]  # type: ignore[attr-defined]
+
+    def convex_like_many(self, shapes: list[object], vertices: list[np.ndarray]) -> list[object]:
+        """:meth:`convex_like` of every ``(shapes[i], vertices[i])`` pair (m, own frames), checked
+        all at once (:func:`hulls_like`): the same shapes."""
+        own = [s if isinstance(s, self.shape_type) else None for s in shapes]
+        return [self._shape(m) for m in hulls_like(own, vertices, self.cfg.min_thickness)]  # type: ignore[attr-defined]

@@ -9,6 +9,13 @@ batch of pairs in one call. ``convex`` accepts one or more points and gives thin
 top surface) a tiny thickness (:mod:`tcf.convex`); unusable vertices raise
 :class:`tcf.errors.CollisionError`. A shape works only with the checker that built it, and
 checkers are not thread-safe: use one per thread.
+
+Optional, for speed (state generation uses them when a checker has them, else ``convex``):
+``convex_mesh(vertices, triangles)`` (a hull whose outward triangles are known, e.g.
+perception's ``ObjectModel.hull_triangles``), ``convex_like(shape, vertices)`` (the hull of
+``shape``'s vertices under an affine map, its triangles reused) and their batches
+``convex_meshes`` / ``convex_like_many``; a checker whose shapes wrap a
+:class:`tcf.convex.HullMesh` gets all five from :class:`tcf.convex.HullShapes`.
 """
 
 from __future__ import annotations

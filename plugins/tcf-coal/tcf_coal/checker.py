@@ -40,7 +40,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_coal.config import CoalConfig
-from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like, hulls_from_triangles, hulls_like
+from tcf.convex import HullShapes, InvalidShapeError
 
 # coal reports an EPA failure as -DBL_MAX; anything below this is such a failure.
 _EPA_FAILED = -1e300
@@ -79,8 +79,10 @@ class CoalShape:
         return f"CoalShape({len(self.vertices)} vertices, {len(self.triangles)} triangles)"
 
 
-class CoalChecker:
+class CoalChecker(HullShapes):
     """:class:`tcf.interfaces.collision.CollisionChecker` on coal (see the module notes)."""
+
+    shape_type = CoalShape
 
     def __init__(self, cfg: CoalConfig) -> None:
         problems = []
@@ -104,50 +106,7 @@ class CoalChecker:
         self._cres, self._dres = coal.CollisionResult(), coal.DistanceResult()
         self._ta, self._tb = coal.Transform3s(), coal.Transform3s()
 
-    # shapes --------------------------------------------------------------------------
-    def convex(self, vertices: np.ndarray) -> CoalShape:
-        """The convex hull of (N, 3) ``vertices`` (m, in the shape's own frame).
-
-        Fewer than 4 points and flat or collinear sets are padded to ``cfg.min_thickness``
-        (see :mod:`tcf.convex`); non-finite or mis-shaped input raises InvalidShapeError.
-        """
-        mesh = build_hull(vertices, self.cfg.min_thickness)
-        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_mesh(self, vertices: np.ndarray, triangles: np.ndarray | None) -> CoalShape:
-        """The convex hull of (N, 3) ``vertices`` (m, own frame) whose (F, 3) outward ``triangles``
-        are already known (perception's own Qhull, ``ObjectModel.hull_triangles``).
-
-        The same polytope as :meth:`convex` without its Qhull when the triangles are the closed
-        convex hull of all the vertices (:func:`tcf.convex.mesh_from_triangles`); otherwise, or
-        for None, the hull is built anew by :meth:`convex`.
-        """
-        mesh = hull_from_triangles(vertices, triangles, self.cfg.min_thickness)
-        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_like(self, shape: CoalShape, vertices: np.ndarray) -> CoalShape:
-        """The convex hull of (N, 3) ``vertices`` (m, own frame), reusing ``shape``'s triangles.
-
-        ``vertices`` must be the rows ``shape`` was built from (by :meth:`convex`) moved by one
-        affine map with a positive determinant (e.g. sides eroded about the centre); the hull
-        is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
-        Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
-        cannot be reused (a padded or degenerate set): :func:`tcf.convex.hull_like`.
-        """
-        mesh = hull_like(shape if isinstance(shape, CoalShape) else None, vertices, self.cfg.min_thickness)
-        return CoalShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_meshes(self, vertices: list[np.ndarray], triangles: list[np.ndarray | None]) -> list[CoalShape]:
-        """:meth:`convex_mesh` of every ``(vertices[i], triangles[i])`` pair (m, own frames), the
-        meshes checked all at once (:func:`tcf.convex.hulls_from_triangles`): the same shapes."""
-        return [CoalShape(m.vertices, m.triangles, m.source)
-                for m in hulls_from_triangles(vertices, triangles, self.cfg.min_thickness)]
-
-    def convex_like_many(self, shapes: list[CoalShape], vertices: list[np.ndarray]) -> list[CoalShape]:
-        """:meth:`convex_like` of every ``(shapes[i], vertices[i])`` pair (m, own frames), checked
-        all at once (:func:`tcf.convex.hulls_like`): the same shapes."""
-        return [CoalShape(m.vertices, m.triangles, m.source) for m in
-                hulls_like([s if isinstance(s, CoalShape) else None for s in shapes], vertices, self.cfg.min_thickness)]
+    # shapes: tcf.convex.HullShapes (convex, convex_mesh, convex_like and their batches)
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

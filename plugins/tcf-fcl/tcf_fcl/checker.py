@@ -45,7 +45,7 @@ from tcf.errors import ConfigError
 from tcf.pose import Pose
 from tcf.registry import BuildContext
 from tcf_fcl.config import GJK_SOLVERS, FclConfig
-from tcf.convex import InvalidShapeError, build_hull, hull_from_triangles, hull_like, hulls_from_triangles, hulls_like
+from tcf.convex import HullShapes, InvalidShapeError
 
 _SOLVER_TYPES = {"libccd": fcl.GJKSolverType.GST_LIBCCD, "indep": fcl.GJKSolverType.GST_INDEP}
 
@@ -81,8 +81,10 @@ class FclShape:
         return f"FclShape({len(self.vertices)} vertices, {len(self.triangles)} triangles)"
 
 
-class FclChecker:
+class FclChecker(HullShapes):
     """:class:`tcf.interfaces.collision.CollisionChecker` on python-fcl (see the module notes)."""
+
+    shape_type = FclShape
 
     def __init__(self, cfg: FclConfig) -> None:
         problems = []
@@ -103,50 +105,7 @@ class FclChecker:
         self._dres = fcl.DistanceResult(-math.inf)  # never replaced: see the module notes
         self._tf = fcl.Transform()
 
-    # shapes --------------------------------------------------------------------------
-    def convex(self, vertices: np.ndarray) -> FclShape:
-        """The convex hull of (N, 3) ``vertices`` (m, in the shape's own frame).
-
-        Fewer than 4 points and flat or collinear sets are padded to ``cfg.min_thickness``
-        (see :mod:`tcf.convex`); non-finite or mis-shaped input raises InvalidShapeError.
-        """
-        mesh = build_hull(vertices, self.cfg.min_thickness)
-        return FclShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_mesh(self, vertices: np.ndarray, triangles: np.ndarray | None) -> FclShape:
-        """The convex hull of (N, 3) ``vertices`` (m, own frame) whose (F, 3) outward ``triangles``
-        are already known (perception's own Qhull, ``ObjectModel.hull_triangles``).
-
-        The same polytope as :meth:`convex` without its Qhull when the triangles are the closed
-        convex hull of all the vertices (:func:`tcf.convex.mesh_from_triangles`); otherwise, or
-        for None, the hull is built anew by :meth:`convex`.
-        """
-        mesh = hull_from_triangles(vertices, triangles, self.cfg.min_thickness)
-        return FclShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_like(self, shape: FclShape, vertices: np.ndarray) -> FclShape:
-        """The convex hull of (N, 3) ``vertices`` (m, own frame), reusing ``shape``'s triangles.
-
-        ``vertices`` must be the rows ``shape`` was built from (by :meth:`convex`) moved by one
-        affine map with a positive determinant (e.g. sides eroded about the centre); the hull
-        is then the same polytope as ``convex(vertices)`` would triangulate anew, without its
-        Qhull (:func:`tcf.convex.remap_hull`). Falls back to :meth:`convex` when the mesh
-        cannot be reused (a padded or degenerate set): :func:`tcf.convex.hull_like`.
-        """
-        mesh = hull_like(shape if isinstance(shape, FclShape) else None, vertices, self.cfg.min_thickness)
-        return FclShape(mesh.vertices, mesh.triangles, mesh.source)
-
-    def convex_meshes(self, vertices: list[np.ndarray], triangles: list[np.ndarray | None]) -> list[FclShape]:
-        """:meth:`convex_mesh` of every ``(vertices[i], triangles[i])`` pair (m, own frames), the
-        meshes checked all at once (:func:`tcf.convex.hulls_from_triangles`): the same shapes."""
-        return [FclShape(m.vertices, m.triangles, m.source)
-                for m in hulls_from_triangles(vertices, triangles, self.cfg.min_thickness)]
-
-    def convex_like_many(self, shapes: list[FclShape], vertices: list[np.ndarray]) -> list[FclShape]:
-        """:meth:`convex_like` of every ``(shapes[i], vertices[i])`` pair (m, own frames), checked
-        all at once (:func:`tcf.convex.hulls_like`): the same shapes."""
-        return [FclShape(m.vertices, m.triangles, m.source) for m in
-                hulls_like([s if isinstance(s, FclShape) else None for s in shapes], vertices, self.cfg.min_thickness)]
+    # shapes: tcf.convex.HullShapes (convex, convex_mesh, convex_like and their batches)
 
     # errors --------------------------------------------------------------------------
     def _bad_query(self, exc: Exception, a: Any, pose_a: Any, b: Any, pose_b: Any) -> InvalidShapeError:

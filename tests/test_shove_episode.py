@@ -12,11 +12,11 @@ import pytest
 @pytest.mark.kinect
 @pytest.mark.ik
 def test_a_deadlocked_packed_grid_is_opened_by_shoving_a_row(tcf_cli, tmp_path) -> None:
-    # Seed 1's 7 packed blocks: every grasp blocked by a touching neighbour, every push either
+    # Seed 24's 7 packed blocks: every grasp blocked by a touching neighbour, every push either
     # needs the gripper inside the grid or runs into a neighbour. Only pushes that shove their
     # neighbours along are left (before they were allowed, the episode stopped here).
     run = tmp_path / "run"
-    out = tcf_cli("tcf", "scene=packed", "scene.num_objects=7", "scene.seed=1", "seed=1", "loop.max_iterations=1",
+    out = tcf_cli("tcf", "scene=packed", "scene.num_objects=7", "scene.seed=24", "seed=24", "loop.max_iterations=1",
                   "loop.images=false", "output.images=false", "output.cloud=false", "output.animation=false",
                   f"hydra.run.dir={run}", timeout=900)
     assert out.returncode == 0, out.stderr[-2000:]
